@@ -14,6 +14,12 @@ void NetworkFlags::addTo(CLI::App& app) {
   app.add_option("--domain", domain_id, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--dds-profiles", profiles_file, "Fast DDS XML profiles file (configs/dds/)")
       ->check(CLI::ExistingFile);
+  app.add_option("--security-dir", security_dir,
+                 "directory of this participant's DDS Security files (scripts/make_certs)")
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--inject-delay-ms", inject_delay_ms,
+                 "fault injection: delay every received RTPS message by MS milliseconds")
+      ->check(CLI::Range(0.0, 10000.0));
 }
 
 dds::DdsOptions ddsOptionsFor(const config::Scenario& s, const NetworkFlags& f,
@@ -26,6 +32,8 @@ dds::DdsOptions ddsOptionsFor(const config::Scenario& s, const NetworkFlags& f,
   o.initial_peers = f.peers.empty() ? s.network.initial_peers : f.peers;
   o.discovery_server = f.discovery_server.empty() ? s.network.discovery_server : f.discovery_server;
   o.profiles_file = f.profiles_file;
+  o.security_dir = f.security_dir;
+  o.inject_delay_ms = f.inject_delay_ms;
   o.validate();
   return o;
 }

@@ -39,6 +39,9 @@ void DdsOptions::validate() const {
   if (!std::isfinite(liveliness_lease_s) || liveliness_lease_s <= 0.0) {
     fail("liveliness_lease_s", std::to_string(liveliness_lease_s), "must be finite and > 0");
   }
+  if (!std::isfinite(inject_delay_ms) || inject_delay_ms < 0.0 || inject_delay_ms > 10000.0) {
+    fail("inject_delay_ms", std::to_string(inject_delay_ms), "must be in [0, 10000]");
+  }
   // A killed vehicle must be reported by its writer's liveliness before its participant is
   // dropped: an unmatched writer is indistinguishable from an orderly exit.
   if (liveliness_lease_s >= participant_lease_s) {

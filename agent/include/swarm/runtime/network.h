@@ -22,6 +22,8 @@ struct NetworkFlags {
   std::string transport;           ///< --transport default|udp
   int domain_id = -1;              ///< --domain N
   std::string profiles_file;       ///< --dds-profiles FILE
+  std::string security_dir;        ///< --security-dir DIR (DDS Security; see scripts/make_certs)
+  double inject_delay_ms = 0.0;    ///< --inject-delay-ms MS (fault injection, tests only)
 
   /// Registers the flags on an app.
   void addTo(CLI::App& app);

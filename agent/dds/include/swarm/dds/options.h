@@ -40,6 +40,12 @@ struct DdsOptions {
   double liveliness_lease_s = 1.0;
   /// Optional Fast DDS XML profile file (see configs/dds/); empty: none.
   std::string profiles_file;
+  /// DDS Security: directory holding this participant's identity and the swarm's signed
+  /// governance and permissions (layout: scripts/make_certs); empty: security off.
+  std::string security_dir;
+  /// Fault injection for tests: every RTPS message this participant receives is held back this
+  /// long before delivery (a ChainingTransport over UDPv4); 0: off.
+  double inject_delay_ms = 0.0;
   /// Subscribe to vehicle states (the monitor does; a vehicle may not need them).
   bool subscribe_states = true;
 
