@@ -146,3 +146,56 @@ TEST(TimeScaling, DelayKeepsGeometryAndLimits) {
 
 }  // namespace
 }  // namespace swarm::spline
+
+namespace swarm::spline {
+namespace {
+
+BSpline wiggly() {
+  return BSpline(
+      3,
+      {Vec3(0, 0, 0), Vec3(1, 2, 0), Vec3(3, -1, 1), Vec3(4, 0, 2), Vec3(6, 3, 1), Vec3(7, 1, 0)},
+      {0, 0, 0, 0, 1.0, 2.5, 4, 4, 4, 4});
+}
+
+TEST(BSplineSplit, KnotInsertionKeepsTheCurve) {
+  const BSpline c = wiggly();
+  for (double u : {0.5, 1.0, 3.9}) {
+    const BSpline d = c.withKnotInserted(u, 2);
+    EXPECT_EQ(d.controlPoints().size(), c.controlPoints().size() + 2);
+    for (double t = 0.0; t <= 4.0; t += 0.01) {
+      EXPECT_LT((d.eval(t) - c.eval(t)).norm(), 1e-12) << u << " " << t;
+      EXPECT_LT((d.derivative(t, 1) - c.derivative(t, 1)).norm(), 1e-9);
+    }
+  }
+}
+
+TEST(BSplineSplit, HeadAndTailCoverTheCurveAndJoinBack) {
+  const BSpline c = wiggly();
+  for (double u : {0.3, 1.0, 2.5, 3.7}) {
+    const BSpline head = c.headUntil(u);
+    const BSpline tail = c.tailFrom(u);
+    EXPECT_DOUBLE_EQ(head.tBegin(), 0.0);
+    EXPECT_DOUBLE_EQ(head.tEnd(), u);
+    EXPECT_DOUBLE_EQ(tail.tBegin(), u);
+    EXPECT_DOUBLE_EQ(tail.tEnd(), 4.0);
+    const BSpline joined = head.joinedWith(tail);
+    for (double t = 0.0; t <= 4.0; t += 0.01) {
+      const BSpline& piece = t <= u ? head : tail;
+      EXPECT_LT((piece.eval(t) - c.eval(t)).norm(), 1e-9) << u << " " << t;
+      EXPECT_LT((joined.eval(t) - c.eval(t)).norm(), 1e-9);
+      for (int k = 1; k <= 2; ++k) {
+        EXPECT_LT((joined.derivative(t, k) - c.derivative(t, k)).norm(), 1e-6) << k << " " << t;
+      }
+    }
+  }
+}
+
+TEST(BSplineSplit, JoinRejectsATailThatStartsElsewhere) {
+  const BSpline c = wiggly();
+  const BSpline head = c.headUntil(2.0);
+  EXPECT_THROW((void)head.joinedWith(c.tailFrom(2.5)), std::invalid_argument);
+  EXPECT_THROW((void)c.headUntil(4.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace swarm::spline

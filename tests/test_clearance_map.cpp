@@ -78,3 +78,19 @@ TEST(ClearanceMap, EmptyMapIsFreeEverywhere) {
 
 }  // namespace
 }  // namespace swarm::env
+
+namespace swarm::env {
+namespace {
+
+TEST(ClearanceMapMove, AMovedMapStillAnswers) {
+  ClearanceMap a({Sphere{Vec3(0, 0, 0), 1.0}}, 0.1);
+  const double before = a.clearance(Vec3(3, 0, 0));
+  ClearanceMap b = std::move(a);
+  EXPECT_DOUBLE_EQ(b.clearance(Vec3(3, 0, 0)), before);
+  ClearanceMap c({Box{Vec3(10, 10, 10), Vec3(11, 11, 11)}}, 0.1);
+  c = ClearanceMap({Sphere{Vec3(0, 0, 0), 1.0}}, 0.1);
+  EXPECT_DOUBLE_EQ(c.clearance(Vec3(3, 0, 0)), before);
+}
+
+}  // namespace
+}  // namespace swarm::env

@@ -72,10 +72,6 @@ bool curveFree(const spline::BSpline& curve, const std::vector<double>& times,
   }
 }
 
-namespace {
-
-/// The waypoint times of a spline built by interpolateWaypoints: its knots without the pseudo
-/// knots and the clamped repetitions.
 std::vector<double> waypointTimes(const spline::BSpline& s) {
   const auto& U = s.knots();
   std::vector<double> t{U.front()};
@@ -83,8 +79,6 @@ std::vector<double> waypointTimes(const spline::BSpline& s) {
   t.push_back(U.back());
   return t;
 }
-
-}  // namespace
 
 std::optional<spline::BSpline> fitSafeSpline(std::vector<Vec3>& waypoints, const World& world,
                                              const PlanOptions& options) {

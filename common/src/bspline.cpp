@@ -113,6 +113,79 @@ BSpline BSpline::shiftedInTime(double delta_s) const {
   return BSpline(degree_, control_points_, std::move(k));
 }
 
+BSpline BSpline::withKnotInserted(double t, int times) const {
+  if (!(t >= tBegin() && t <= tEnd()) || times < 0) {
+    throw std::invalid_argument("BSpline::withKnotInserted: knot outside the domain");
+  }
+  std::vector<Vec3> P = control_points_;
+  std::vector<double> U = knots_;
+  const int p = degree_;
+  for (int r = 0; r < times; ++r) {
+    // Span k with U[k] <= t < U[k+1], clamped into the domain's last span at tEnd.
+    std::size_t k = static_cast<std::size_t>(std::upper_bound(U.begin(), U.end(), t) - U.begin());
+    k = std::min(k, U.size() - 1 - static_cast<std::size_t>(p)) - 1;
+    std::vector<Vec3> Q(P.size() + 1);
+    for (std::size_t i = 0; i < Q.size(); ++i) {
+      if (i + p <= k) {
+        Q[i] = P[i];
+      } else if (i > k) {
+        Q[i] = P[i - 1];
+      } else {
+        const double a = (t - U[i]) / (U[i + p] - U[i]);
+        Q[i] = (1.0 - a) * P[i - 1] + a * P[i];
+      }
+    }
+    U.insert(U.begin() + static_cast<long>(k) + 1, t);
+    P = std::move(Q);
+  }
+  return BSpline(degree_, std::move(P), std::move(U));
+}
+
+BSpline BSpline::headUntil(double t) const {
+  if (!(t > tBegin() && t < tEnd())) {
+    throw std::invalid_argument("BSpline::headUntil: split time not inside the domain");
+  }
+  const long have = std::count(knots_.begin(), knots_.end(), t);
+  const BSpline full = withKnotInserted(t, std::max(0, degree_ - static_cast<int>(have)));
+  const std::vector<double>& U = full.knots();
+  // First index of t: the control point before it is C(t).
+  const std::size_t j =
+      static_cast<std::size_t>(std::lower_bound(U.begin(), U.end(), t) - U.begin());
+  std::vector<double> knots(U.begin(), U.begin() + static_cast<long>(j) + degree_);
+  knots.push_back(t);
+  std::vector<Vec3> ctrl(full.controlPoints().begin(),
+                         full.controlPoints().begin() + static_cast<long>(j));
+  return BSpline(degree_, std::move(ctrl), std::move(knots));
+}
+
+BSpline BSpline::tailFrom(double t) const {
+  if (!(t > tBegin() && t < tEnd())) {
+    throw std::invalid_argument("BSpline::tailFrom: split time not inside the domain");
+  }
+  const long have = std::count(knots_.begin(), knots_.end(), t);
+  const BSpline full = withKnotInserted(t, std::max(0, degree_ - static_cast<int>(have)));
+  const std::vector<double>& U = full.knots();
+  const std::size_t j =
+      static_cast<std::size_t>(std::lower_bound(U.begin(), U.end(), t) - U.begin());
+  std::vector<double> knots{t};
+  knots.insert(knots.end(), U.begin() + static_cast<long>(j), U.end());
+  std::vector<Vec3> ctrl(full.controlPoints().begin() + static_cast<long>(j) - 1,
+                         full.controlPoints().end());
+  return BSpline(degree_, std::move(ctrl), std::move(knots));
+}
+
+BSpline BSpline::joinedWith(const BSpline& tail) const {
+  if (tail.degree_ != degree_ || std::abs(tail.tBegin() - tEnd()) > 1e-9 ||
+      (tail.control_points_.front() - control_points_.back()).norm() > 1e-6) {
+    throw std::invalid_argument("BSpline::joinedWith: tail does not start where this curve ends");
+  }
+  std::vector<double> knots(knots_.begin(), knots_.end() - 1);
+  knots.insert(knots.end(), tail.knots_.begin() + degree_ + 1, tail.knots_.end());
+  std::vector<Vec3> ctrl = control_points_;
+  ctrl.insert(ctrl.end(), tail.control_points_.begin() + 1, tail.control_points_.end());
+  return BSpline(degree_, std::move(ctrl), std::move(knots));
+}
+
 std::vector<std::vector<double>> basisFunctionDerivatives(const std::vector<double>& U, int p,
                                                           std::size_t span, double t,
                                                           int n_derivs) {

@@ -26,24 +26,34 @@ std::optional<std::pair<Vec3, Vec3>> solidBounds(const Shape& s) {
 
 }  // namespace
 
+/// Owns the points its adaptor refers to and lives on the heap, so moving the map (a new
+/// static obstacle replaces World's map) never leaves the index pointing at a moved-from vector.
 struct ClearanceMap::Tree {
-  explicit Tree(const std::vector<Vec3>& pts)
-      : adaptor{pts},
+  explicit Tree(std::vector<Vec3> p)
+      : pts(std::move(p)),
+        adaptor{pts},
         index(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(detail::kKdLeafSize)) {
     index.buildIndex();
   }
+  std::vector<Vec3> pts;
   detail::PointsAdaptor adaptor;
   detail::KdTree index;
 };
 
 ClearanceMap::ClearanceMap(std::vector<Shape> shapes, double point_spacing_m)
     : shapes_(std::move(shapes)), margin_m_(point_spacing_m * std::sqrt(2.0) / 2.0) {
+  std::vector<Vec3> points;
   for (std::size_t i = 0; i < shapes_.size(); ++i) {
     std::vector<Vec3> pts = surfacePoints(shapes_[i], point_spacing_m);
-    points_.insert(points_.end(), pts.begin(), pts.end());
+    points.insert(points.end(), pts.begin(), pts.end());
     if (const auto b = solidBounds(shapes_[i])) solids_.push_back({b->first, b->second, i});
   }
-  if (!points_.empty()) tree_ = std::make_unique<Tree>(points_);
+  if (!points.empty()) tree_ = std::make_unique<Tree>(std::move(points));
+}
+
+const std::vector<Vec3>& ClearanceMap::points() const {
+  static const std::vector<Vec3> kNone;
+  return tree_ ? tree_->pts : kNone;
 }
 
 ClearanceMap::~ClearanceMap() = default;

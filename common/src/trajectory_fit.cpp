@@ -129,11 +129,19 @@ BSpline interpolateWaypoints(const std::vector<Vec3>& Q, const std::vector<doubl
 std::optional<BSpline> fitTimedSpline(const std::vector<Vec3>& waypoints, const FitOptions& o,
                                       double t0, const EndState& start, const EndState& end) {
   if (waypoints.size() < 2) return std::nullopt;
-  std::vector<double> h(waypoints.size() - 1);
+  return fitTimedSplineWithDurations(waypoints, std::vector<double>(waypoints.size() - 1, 0.0), o,
+                                     t0, start, end);
+}
+
+std::optional<BSpline> fitTimedSplineWithDurations(const std::vector<Vec3>& waypoints,
+                                                   std::vector<double> h, const FitOptions& o,
+                                                   double t0, const EndState& start,
+                                                   const EndState& end) {
+  if (waypoints.size() < 2 || h.size() + 1 != waypoints.size()) return std::nullopt;
   for (std::size_t i = 0; i < h.size(); ++i) {
     const double len = (waypoints[i + 1] - waypoints[i]).norm();
-    if (!(len > 1e-9)) return std::nullopt;
-    h[i] = len / o.v_max_mps;
+    if (!(len > 1e-9) || !std::isfinite(h[i])) return std::nullopt;
+    h[i] = std::max(h[i], len / o.v_max_mps);
   }
   auto timesOf = [&](const std::vector<double>& hs) {
     std::vector<double> t(hs.size() + 1, t0);
@@ -154,7 +162,18 @@ std::optional<BSpline> fitTimedSpline(const std::vector<Vec3>& waypoints, const 
     s = solver.solve(waypoints, times, start, end);
   }
   intervalViolations(s, times, o, worst);
-  if (worst > 1.0) s = s.scaledInTime(t0, worst * (1.0 + 1e-9));
+  const bool at_rest = start.velocity_mps.isZero(0.0) && start.acceleration_mps2.isZero(0.0);
+  if (at_rest) {
+    if (worst > 1.0) s = s.scaledInTime(t0, worst * (1.0 + 1e-9));
+    return s;
+  }
+  for (int it = 0; worst > 1.0; ++it) {
+    if (it == o.max_timing_iterations) return std::nullopt;
+    for (double& hi : h) hi *= std::sqrt(worst) * (1.0 + 1e-6);
+    times = timesOf(h);
+    s = solver.solve(waypoints, times, start, end);
+    intervalViolations(s, times, o, worst);
+  }
   return s;
 }
 

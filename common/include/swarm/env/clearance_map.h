@@ -35,7 +35,7 @@ class ClearanceMap {
   bool segmentFree(const Vec3& a, const Vec3& b, double d_safe_m) const;
 
   /// All obstacle points (surface samples and clouds), in KD-tree order of insertion.
-  const std::vector<Vec3>& points() const { return points_; }
+  const std::vector<Vec3>& points() const;
   /// The solid shapes, for exact inside tests.
   const std::vector<Shape>& shapes() const { return shapes_; }
   /// Margin subtracted from KD-tree distances to cover the gaps between surface samples.
@@ -53,7 +53,6 @@ class ClearanceMap {
   };
   std::vector<Shape> shapes_;
   std::vector<SolidBox> solids_;
-  std::vector<Vec3> points_;
   double margin_m_ = 0.0;
   std::unique_ptr<Tree> tree_;
 };

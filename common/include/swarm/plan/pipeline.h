@@ -81,6 +81,10 @@ bool curveFree(const spline::BSpline& curve, const std::vector<double>& waypoint
                const env::ClearanceMap& map, double d_safe_m, double tolerance_m,
                std::size_t* failed_interval = nullptr);
 
+/// The waypoint times of a spline built by interpolateWaypoints: its knots without the pseudo
+/// knots and the clamped repetitions.
+std::vector<double> waypointTimes(const spline::BSpline& s);
+
 /// Fits the timed spline through waypoints and, where the curve comes closer than d_safe to an
 /// obstacle, inserts the midpoint of that polyline interval and fits again (the polyline itself
 /// is free, so the curve converges onto it). Returns nullopt when no safe curve was found.

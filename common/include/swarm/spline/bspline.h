@@ -45,6 +45,19 @@ class BSpline {
   BSpline scaledInTime(double pivot, double factor) const;
   /// Same curve, every knot moved by delta_s.
   BSpline shiftedInTime(double delta_s) const;
+  /// The same curve with knot t inserted `times` more times (Boehm's algorithm, Piegl &
+  /// Tiller A5.1 applied once per insertion); the geometry and timing do not change.
+  BSpline withKnotInserted(double t, int times) const;
+  /// The part of the curve over [tBegin, t] as a clamped spline of its own (knot t raised to
+  /// full multiplicity), for t strictly inside the domain.
+  BSpline headUntil(double t) const;
+  /// The part over [t, tEnd] as a clamped spline of its own, for t strictly inside the domain.
+  BSpline tailFrom(double t) const;
+  /// This curve followed by `tail`, which must start where and when this one ends (same degree,
+  /// tail.tBegin() == tEnd(), same point). The joint knot gets multiplicity p: the result is as
+  /// smooth at the joint as the two pieces' derivatives agree there (C² when the tail was fitted
+  /// to this curve's end velocity and acceleration).
+  BSpline joinedWith(const BSpline& tail) const;
 
  private:
   std::size_t findSpan(double t) const;

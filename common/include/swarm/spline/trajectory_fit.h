@@ -38,4 +38,15 @@ std::optional<BSpline> fitTimedSpline(const std::vector<Vec3>& waypoints, const 
                                       double t0 = 0.0, const EndState& start = {},
                                       const EndState& end = {});
 
+/// Same, starting from the interval durations `min_durations_s` (one per waypoint interval,
+/// each at least the distance/v_max bound) instead of the fastest timing: slower passages are
+/// asked for by longer durations. With a start at rest the final step is the uniform scale;
+/// with a moving start (a splice, whose velocity is fixed in m/s) a uniform scale would change
+/// that velocity, so the durations are scaled and the spline solved again instead, up to
+/// max_timing_iterations times. nullopt when no timing within the limits was found.
+std::optional<BSpline> fitTimedSplineWithDurations(const std::vector<Vec3>& waypoints,
+                                                   std::vector<double> min_durations_s,
+                                                   const FitOptions& options, double t0,
+                                                   const EndState& start, const EndState& end);
+
 }  // namespace swarm::spline

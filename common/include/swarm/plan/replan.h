@@ -1,0 +1,124 @@
+#pragma once
+/// In-flight changes of a trajectory (thesis §3.4–3.5 and §1.1): the part already flown is kept,
+/// and from a splice time onwards a new tail is fitted from the flown position, velocity and
+/// acceleration, so the published curve stays C² through the splice.
+///
+/// Time frame: every curve here has knots in simulated seconds from its start (as published),
+/// and `start_sim_s` places knot 0 on the vehicle's absolute simulated clock (the frame of the
+/// obstructions, see conflict::Obstruction).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarm/conflict/negotiation.h"
+#include "swarm/plan/pipeline.h"
+
+namespace swarm::plan {
+
+/// Position, velocity and acceleration of a curve at time t_s (its own knot frame).
+struct CurveState {
+  double t_s = 0.0;
+  Vec3 p_m = Vec3::Zero();
+  Vec3 v_mps = Vec3::Zero();
+  Vec3 a_mps2 = Vec3::Zero();
+};
+
+/// The state of `curve` at t_s (clamped into its domain; zero derivatives outside it).
+CurveState stateAt(const spline::BSpline& curve, double t_s);
+
+/// Tunables of the in-flight replanner.
+struct ReplanOptions {
+  /// Time scaling first (thesis): slow-down factors tried in order on the remaining path.
+  std::vector<double> slow_factors = {1.25, 1.5, 2.0, 3.0, 4.0, 6.0};
+  /// Lateral offsets of the kinodynamic detour, as multiples of the obstruction's required
+  /// distance.
+  std::vector<double> detour_offsets = {1.2, 1.6, 2.2, 3.0};
+  /// Spacing of the samples of the remaining curve a same-path retiming interpolates (the
+  /// geometry then differs from the old curve by far less than a centimetre).
+  double resample_spacing_m = 0.5;
+  /// Weights of the detour score Φ = α·P + β·Q + γ·V (dynamic-JPS paper's dynamic evaluation):
+  /// P relative path length, Q inverse clearance, V relative arrival delay.
+  double alpha = 1.0;
+  double beta = 0.5;
+  double gamma = 1.0;
+};
+
+/// What the new trajectory must keep clear of.
+struct Threats {
+  /// Vehicles and predicted dynamic obstacles, absolute simulated time, each with its distance.
+  std::vector<conflict::Obstruction> moving;
+};
+
+/// How a replan changed the trajectory.
+enum class ReplanKind {
+  kTimeScaled,     ///< same path, slower from the splice on
+  kDetour,         ///< kinodynamic detour around a moving obstruction
+  kRoadmapDetour,  ///< new static obstacle: detour on the updated roadmap (thesis §3.4)
+  kStop,           ///< braking to a hover on the path (nothing else was clear)
+};
+const char* toString(ReplanKind k);
+
+/// A new trajectory for the vehicle.
+struct Replan {
+  ReplanKind kind = ReplanKind::kTimeScaled;
+  spline::BSpline curve;            ///< whole trajectory: unchanged head + fitted tail
+  std::vector<Vec3> route;          ///< waypoints of the tail (first: the splice point)
+  std::vector<double> route_times;  ///< their times on `curve`
+  double splice_time_s = 0.0;       ///< knot time of the splice on `curve`
+  double factor = 1.0;              ///< slow-down factor of the tail (1: none)
+  std::string note;                 ///< what was tried, for the log
+};
+
+/// Everything a replan starts from.
+struct ReplanInput {
+  const spline::BSpline* current = nullptr;  ///< the trajectory being flown
+  double start_sim_s = 0.0;                  ///< absolute simulated time of its knot 0
+  double splice_time_s = 0.0;                ///< knot time from which it may change
+  std::vector<Vec3> route;                   ///< current waypoints (interpolated by `current`)
+  std::vector<double> route_times;           ///< their times on `current`
+  Vec3 goal_m = Vec3::Zero();
+};
+
+/// True when `curve` (from knot time from_s on) keeps every moving obstruction's distance and
+/// the static clearance; the first conflicting obstruction and time go to `why`.
+bool trajectoryClear(const spline::BSpline& curve, double start_sim_s, double from_s,
+                     const Threats& threats, const World& world, const PlanOptions& plan,
+                     std::string* why = nullptr);
+
+/// Keeps `current` up to the splice and continues it through `route` (first point = the
+/// splice point) from the splice state, with interval durations at least `min_durations_s`;
+/// densifies where the tail cuts too close to a static obstacle (as fitSafeSpline does).
+std::optional<Replan> spliceThrough(const ReplanInput& in, std::vector<Vec3> route,
+                                    std::vector<double> min_durations_s, const World& world,
+                                    const PlanOptions& plan);
+
+/// Same path, slower: the remaining curve sampled every resample_spacing_m and re-fitted with
+/// its old interval durations times a factor that ramps from 1 at the splice to `factor` over
+/// the braking distance, so the change of speed stays within a_max.
+std::optional<Replan> retimed(const ReplanInput& in, double factor, const World& world,
+                              const PlanOptions& plan, const ReplanOptions& options);
+
+/// Brakes along the path to a hover as early as the limits allow and stays there.
+std::optional<Replan> stopOnPath(const ReplanInput& in, const World& world, const PlanOptions& plan,
+                                 const ReplanOptions& options);
+
+/// Replans around moving obstructions: time scaling first (slowest factor last), then the
+/// best-scored kinodynamic detour (lateral offsets about the first conflict, each fitted within
+/// v_max and a_max from the splice state and checked against the predicted obstructions and the
+/// static map, then retimed if needed), then a stop on the path. nullopt when nothing is clear.
+std::optional<Replan> avoidMoving(const ReplanInput& in, const Threats& threats, const World& world,
+                                  const PlanOptions& plan, const ReplanOptions& options);
+
+/// Thesis §3.4–3.5 for a new static obstacle: finds the last route waypoint before the blocked
+/// part and the first after it, queries a detour between them on the (already updated)
+/// roadmap, splices it into the route and regenerates the whole tail from the splice state;
+/// falls back to a query from the splice point to the goal. The result is then kept clear of
+/// the moving obstructions by the same time scaling as avoidMoving.
+std::optional<Replan> avoidStatic(const ReplanInput& in, const Threats& threats, const World& world,
+                                  const PlanOptions& plan, const ReplanOptions& options);
+
+/// True when the route polyline after the splice (and the curve) is blocked by the map.
+bool routeBlocked(const ReplanInput& in, const World& world, const PlanOptions& plan);
+
+}  // namespace swarm::plan

@@ -1,0 +1,451 @@
+#include "swarm/plan/replan.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace swarm::plan {
+namespace {
+
+/// Waypoints closer than this to the next one are dropped (the interpolation system becomes
+/// ill-conditioned for near-coincident waypoints).
+constexpr double kMinWaypointGapM = 0.05;
+/// Time step of the arc-length sampling of a remaining curve, simulated seconds.
+constexpr double kArcSampleStepS = 0.02;
+/// Braking distance margin of the retiming ramp and of the stop on the path.
+constexpr double kBrakingMargin = 2.0;
+
+/// A constant cubic piece: hovering at p over [t0, t1].
+spline::BSpline hover(const Vec3& p, double t0, double t1) {
+  return spline::BSpline(3, std::vector<Vec3>(4, p), {t0, t0, t0, t0, t1, t1, t1, t1});
+}
+
+/// The obstruction seen only from absolute time t0 on (before t0 it would otherwise be held at
+/// its first point and meet the vehicle in the past).
+conflict::Obstruction clippedFrom(const conflict::Obstruction& o, double t0) {
+  const double rel = t0 - o.start_time_s;
+  if (rel <= o.curve.tBegin()) return o;
+  spline::BSpline c = rel < o.curve.tEnd() ? o.curve.tailFrom(rel)
+                                           : hover(o.curve.eval(o.curve.tEnd()), rel, rel + 1.0);
+  return conflict::makeObstruction(o.id, std::move(c), o.start_time_s, o.required_m);
+}
+
+/// Points of `c` from t_from to its end, about `spacing_m` apart along the arc, with their times
+/// and arc positions (the first is c(t_from) at arc 0; the last is the end point).
+struct ArcSamples {
+  std::vector<Vec3> points;
+  std::vector<double> times;
+  std::vector<double> arc_m;
+};
+
+ArcSamples sampleArc(const spline::BSpline& c, double t_from, double spacing_m) {
+  ArcSamples s;
+  Vec3 prev = c.eval(t_from);
+  s.points.push_back(prev);
+  s.times.push_back(t_from);
+  s.arc_m.push_back(0.0);
+  double arc = 0.0, since = 0.0;
+  for (double t = t_from + kArcSampleStepS; t < c.tEnd(); t += kArcSampleStepS) {
+    const Vec3 p = c.eval(t);
+    arc += (p - prev).norm();
+    since += (p - prev).norm();
+    prev = p;
+    if (since >= spacing_m) {
+      s.points.push_back(p);
+      s.times.push_back(t);
+      s.arc_m.push_back(arc);
+      since = 0.0;
+    }
+  }
+  const Vec3 end = c.eval(c.tEnd());
+  arc += (end - prev).norm();
+  if ((end - s.points.back()).norm() < kMinWaypointGapM && s.points.size() > 1) {
+    s.points.pop_back();
+    s.times.pop_back();
+    s.arc_m.pop_back();
+  }
+  s.points.push_back(end);
+  s.times.push_back(c.tEnd());
+  s.arc_m.push_back(arc);
+  return s;
+}
+
+/// Index of the first sample at or beyond arc position a.
+std::size_t atArc(const ArcSamples& s, double a) {
+  return static_cast<std::size_t>(std::lower_bound(s.arc_m.begin(), s.arc_m.end(), a) -
+                                  s.arc_m.begin());
+}
+
+/// Drops waypoints that nearly coincide with their predecessor (keeps the first and the last).
+void dropNearDuplicates(std::vector<Vec3>& w) {
+  std::vector<Vec3> out{w.front()};
+  for (std::size_t i = 1; i < w.size(); ++i) {
+    const bool last = i + 1 == w.size();
+    if ((w[i] - out.back()).norm() >= kMinWaypointGapM) {
+      out.push_back(w[i]);
+    } else if (last && out.size() > 1) {
+      out.back() = w[i];
+    }
+  }
+  w = std::move(out);
+}
+
+double polylineLength(const std::vector<Vec3>& w) {
+  double l = 0.0;
+  for (std::size_t i = 1; i < w.size(); ++i) l += (w[i] - w[i - 1]).norm();
+  return l;
+}
+
+/// The unchanged head of the trajectory up to the splice (extended by a hover when the vehicle
+/// already rests at the end of its curve).
+spline::BSpline headOf(const spline::BSpline& current, double t_s) {
+  if (t_s < current.tEnd()) return current.headUntil(t_s);
+  if (t_s == current.tEnd()) return current;
+  return current.joinedWith(hover(current.eval(current.tEnd()), current.tEnd(), t_s));
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+const char* toString(ReplanKind k) {
+  switch (k) {
+    case ReplanKind::kTimeScaled:
+      return "time-scaled";
+    case ReplanKind::kDetour:
+      return "kinodynamic detour";
+    case ReplanKind::kRoadmapDetour:
+      return "roadmap detour";
+    case ReplanKind::kStop:
+      return "stop on path";
+  }
+  return "?";
+}
+
+CurveState stateAt(const spline::BSpline& curve, double t_s) {
+  CurveState s;
+  s.t_s = t_s;
+  const double t = std::clamp(t_s, curve.tBegin(), curve.tEnd());
+  s.p_m = curve.eval(t);
+  if (t_s > curve.tBegin() && t_s < curve.tEnd()) {
+    s.v_mps = curve.derivative(t, 1);
+    s.a_mps2 = curve.derivative(t, 2);
+  }
+  return s;
+}
+
+bool trajectoryClear(const spline::BSpline& curve, double start_sim_s, double from_s,
+                     const Threats& threats, const World& world, const PlanOptions& plan,
+                     std::string* why) {
+  const spline::BSpline piece =
+      from_s <= curve.tBegin()
+          ? curve
+          : (from_s < curve.tEnd() ? curve.tailFrom(from_s)
+                                   : hover(curve.eval(curve.tEnd()), from_s, from_s + 1.0));
+  if (!curveFree(piece, {piece.tBegin(), piece.tEnd()}, world.map(), world.safetyDistance(),
+                 plan.curve_check_tolerance_m)) {
+    if (why) *why = "static obstacle";
+    return false;
+  }
+  const double t0 = start_sim_s + piece.tBegin();
+  std::vector<conflict::Obstruction> clipped;
+  clipped.reserve(threats.moving.size());
+  for (const conflict::Obstruction& o : threats.moving) clipped.push_back(clippedFrom(o, t0));
+  const auto c = conflict::firstConflict(conflict::makeTimedCurve(piece, start_sim_s), clipped);
+  if (c && why) {
+    *why = "obstruction " + std::to_string(c->with.value()) + " at t " + fmt(c->t_s - start_sim_s);
+  }
+  return !c;
+}
+
+std::optional<Replan> spliceThrough(const ReplanInput& in, std::vector<Vec3> route,
+                                    std::vector<double> min_durations_s, const World& world,
+                                    const PlanOptions& plan) {
+  const double t_s = in.splice_time_s;
+  const CurveState st = stateAt(*in.current, t_s);
+  route.front() = st.p_m;
+  if (route.size() < 2) return std::nullopt;
+  const spline::BSpline head = headOf(*in.current, t_s);
+  const spline::EndState start{st.v_mps, st.a_mps2};
+  for (int round = 0; round <= plan.max_densify_rounds; ++round) {
+    std::optional<spline::BSpline> tail =
+        spline::fitTimedSplineWithDurations(route, min_durations_s, plan.fit, t_s, start, {});
+    if (!tail) return std::nullopt;
+    const std::vector<double> times = waypointTimes(*tail);
+    std::size_t bad = 0;
+    if (curveFree(*tail, times, world.map(), world.safetyDistance(), plan.curve_check_tolerance_m,
+                  &bad)) {
+      Replan r;
+      r.curve = head.joinedWith(*tail);
+      r.route = route;
+      r.route_times = times;
+      r.splice_time_s = t_s;
+      return r;
+    }
+    // The polyline is free: halving the interval pulls the curve onto it.
+    route.insert(route.begin() + static_cast<long>(bad) + 1, (route[bad] + route[bad + 1]) / 2.0);
+    const double h = min_durations_s[bad] / 2.0;
+    min_durations_s[bad] = h;
+    min_durations_s.insert(min_durations_s.begin() + static_cast<long>(bad) + 1, h);
+  }
+  return std::nullopt;
+}
+
+std::optional<Replan> retimed(const ReplanInput& in, double factor, const World& world,
+                              const PlanOptions& plan, const ReplanOptions& options) {
+  const double t_s = in.splice_time_s;
+  if (t_s >= in.current->tEnd()) return std::nullopt;
+  const ArcSamples s = sampleArc(*in.current, t_s, options.resample_spacing_m);
+  if (s.points.size() < 2) return std::nullopt;
+  const CurveState st = stateAt(*in.current, t_s);
+  const double v2 = st.v_mps.squaredNorm();
+  const double ramp_m =
+      std::max(options.resample_spacing_m,
+               kBrakingMargin * v2 * (1.0 - 1.0 / (factor * factor)) / (2.0 * plan.fit.a_max_mps2));
+  std::vector<double> h(s.points.size() - 1);
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    const double k = 1.0 + (factor - 1.0) * std::min(1.0, s.arc_m[i + 1] / ramp_m);
+    h[i] = (s.times[i + 1] - s.times[i]) * k;
+  }
+  std::optional<Replan> r = spliceThrough(in, s.points, h, world, plan);
+  if (r) {
+    r->kind = ReplanKind::kTimeScaled;
+    r->factor = factor;
+  }
+  return r;
+}
+
+std::optional<Replan> stopOnPath(const ReplanInput& in, const World& world, const PlanOptions& plan,
+                                 const ReplanOptions& options) {
+  const double t_s = in.splice_time_s;
+  const CurveState st = stateAt(*in.current, t_s);
+  const double speed = st.v_mps.norm();
+  Replan r;
+  r.kind = ReplanKind::kStop;
+  r.splice_time_s = t_s;
+  if (speed < 1e-6 || t_s >= in.current->tEnd()) {
+    r.curve = headOf(*in.current, t_s).joinedWith(hover(st.p_m, t_s, t_s + 1.0));
+    r.route = {st.p_m};
+    r.route_times = {t_s};
+    return r;
+  }
+  const double brake_m = kBrakingMargin * speed * speed / (2.0 * plan.fit.a_max_mps2) +
+                         st.a_mps2.norm() * speed / plan.fit.a_max_mps2;
+  const ArcSamples s = sampleArc(*in.current, t_s, options.resample_spacing_m / 2.0);
+  const std::size_t last =
+      std::max<std::size_t>(1, std::min(atArc(s, brake_m), s.points.size() - 1));
+  std::vector<Vec3> route(s.points.begin(), s.points.begin() + static_cast<long>(last) + 1);
+  std::vector<double> h(last);
+  for (std::size_t i = 0; i < last; ++i) {
+    // Average speed falling linearly from the flown speed to zero over the braking distance.
+    const double frac = std::min(1.0, s.arc_m[i + 1] / std::max(brake_m, 1e-3));
+    const double v = std::max(0.1 * speed, speed * (1.0 - 0.5 * frac));
+    h[i] = (s.arc_m[i + 1] - s.arc_m[i]) / v;
+  }
+  std::optional<Replan> fit = spliceThrough(in, route, h, world, plan);
+  if (!fit) return std::nullopt;
+  fit->kind = ReplanKind::kStop;
+  return fit;
+}
+
+namespace {
+
+/// Kinodynamic detour candidates about the first conflict, best Φ first within the smallest
+/// offset that has any clear candidate.
+std::optional<Replan> bestDetour(const ReplanInput& in, const Threats& threats, const World& world,
+                                 const PlanOptions& plan, const ReplanOptions& options) {
+  const spline::BSpline& cur = *in.current;
+  const double t_s = in.splice_time_s;
+  if (t_s >= cur.tEnd()) return std::nullopt;
+  const double t0_abs = in.start_sim_s + t_s;
+  std::vector<conflict::Obstruction> clipped;
+  for (const conflict::Obstruction& o : threats.moving) clipped.push_back(clippedFrom(o, t0_abs));
+  const spline::BSpline rest = cur.tailFrom(t_s);
+  const auto first =
+      conflict::firstConflict(conflict::makeTimedCurve(rest, in.start_sim_s), clipped);
+  if (!first) return std::nullopt;
+  const conflict::Obstruction* o = nullptr;
+  for (const conflict::Obstruction& c : clipped) {
+    if (c.id == first->with) o = &c;
+  }
+  const double tc = std::clamp(first->t_s - in.start_sim_s, t_s, cur.tEnd());
+  const Vec3 qm = cur.eval(tc);
+  const Vec3 qo = o->timed().positionAt(first->t_s);
+  Vec3 tau = cur.derivative(tc, 1);
+  if (tau.norm() < 1e-6) tau = cur.eval(cur.tEnd()) - qm;
+  if (tau.norm() < 1e-6) return std::nullopt;
+  tau.normalize();
+  Vec3 n1 = (qm - qo) - tau * tau.dot(qm - qo);
+  if (n1.norm() < 1e-3) n1 = tau.cross(Vec3(Vec3::UnitZ()));
+  if (n1.norm() < 1e-3) n1 = Vec3::UnitX();
+  n1.normalize();
+  const Vec3 n2 = tau.cross(n1).normalized();
+  const ArcSamples s = sampleArc(cur, t_s, options.resample_spacing_m);
+  double sc = s.arc_m.back();
+  for (std::size_t i = 0; i < s.times.size(); ++i) {
+    if (s.times[i] >= tc) {
+      sc = s.arc_m[i];
+      break;
+    }
+  }
+  const double remaining_m = s.arc_m.back();
+  const double remaining_s = cur.tEnd() - t_s;
+  const Bounds& b = world.bounds();
+  auto inside = [&](const Vec3& p) {
+    return (p.array() >= b.min_m.array()).all() && (p.array() <= b.max_m.array()).all() &&
+           world.map().isFree(p, world.safetyDistance());
+  };
+  std::vector<double> factors{1.0};
+  factors.insert(factors.end(), options.slow_factors.begin(), options.slow_factors.end());
+  for (double off : options.detour_offsets) {
+    const double D = off * o->required_m;
+    std::optional<Replan> best;
+    double best_phi = std::numeric_limits<double>::infinity();
+    for (const Vec3& n : {n1, Vec3(-n1), n2, Vec3(-n2)}) {
+      const double L = std::max(2.0 * D, 2.0);
+      std::vector<Vec3> route{s.points.front()};
+      const std::size_t ia = atArc(s, sc - L);
+      if (ia > 0 && ia < s.points.size() && s.arc_m[ia] < sc - D) route.push_back(s.points[ia]);
+      const std::size_t i1 = std::min(atArc(s, sc - D), s.points.size() - 1);
+      const std::size_t i2 = std::min(atArc(s, sc + D), s.points.size() - 1);
+      const Vec3 b1 = s.points[i1] + n * D;
+      const Vec3 b2 = s.points[i2] + n * D;
+      if (!inside(b1) || !inside(b2)) continue;
+      route.push_back(b1);
+      route.push_back(b2);
+      const std::size_t ic = atArc(s, sc + L);
+      for (std::size_t i = ic; i < s.points.size(); i += 2) route.push_back(s.points[i]);
+      if (route.back() != s.points.back()) route.push_back(s.points.back());
+      dropNearDuplicates(route);
+      if (route.size() < 2) continue;
+      const std::optional<Replan> geo =
+          spliceThrough(in, route, std::vector<double>(route.size() - 1, 0.0), world, plan);
+      if (!geo) continue;
+      for (double f : factors) {
+        std::optional<Replan> r = geo;
+        if (f != 1.0) {
+          ReplanInput again = in;
+          again.current = &geo->curve;
+          r = retimed(again, f, world, plan, options);
+        }
+        if (!r || !trajectoryClear(r->curve, in.start_sim_s, t_s, threats, world, plan)) continue;
+        // Φ = α·P + β·Q + γ·V over the tail (dynamic-JPS paper's dynamic evaluation).
+        const spline::BSpline tail = r->curve.tailFrom(t_s);
+        double min_margin = std::numeric_limits<double>::infinity();
+        for (const conflict::Obstruction& c : clipped) {
+          const auto rep = conflict::checkSeparation(conflict::makeTimedCurve(tail, in.start_sim_s),
+                                                     c.timed(), c.required_m);
+          min_margin = std::min(min_margin, rep.min_separation_m - c.required_m);
+        }
+        const double P = polylineLength(sampleArc(tail, t_s, 0.25).points) / remaining_m;
+        const double Q = 1.0 / (std::max(min_margin, 0.0) + 0.1);
+        const double V = (r->curve.tEnd() - cur.tEnd()) / remaining_s;
+        const double phi = options.alpha * P + options.beta * Q + options.gamma * V;
+        if (phi < best_phi) {
+          best_phi = phi;
+          best = r;
+          best->kind = ReplanKind::kDetour;
+          best->factor = f;
+          best->note = "offset " + fmt(D) + " m, factor " + fmt(f) + ", phi " + fmt(phi);
+        }
+        break;
+      }
+    }
+    if (best) return best;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<Replan> avoidMoving(const ReplanInput& in, const Threats& threats, const World& world,
+                                  const PlanOptions& plan, const ReplanOptions& options) {
+  for (double f : options.slow_factors) {
+    std::optional<Replan> r = retimed(in, f, world, plan, options);
+    if (r && trajectoryClear(r->curve, in.start_sim_s, in.splice_time_s, threats, world, plan)) {
+      r->note = "slowed by " + fmt(f);
+      return r;
+    }
+  }
+  if (std::optional<Replan> d = bestDetour(in, threats, world, plan, options)) return d;
+  std::optional<Replan> stop = stopOnPath(in, world, plan, options);
+  if (stop &&
+      trajectoryClear(stop->curve, in.start_sim_s, in.splice_time_s, threats, world, plan)) {
+    stop->note = "nothing else clear";
+    return stop;
+  }
+  return std::nullopt;
+}
+
+bool routeBlocked(const ReplanInput& in, const World& world, const PlanOptions& plan) {
+  return !trajectoryClear(*in.current, in.start_sim_s, in.splice_time_s, Threats{}, world, plan);
+}
+
+std::optional<Replan> avoidStatic(const ReplanInput& in, const Threats& threats, const World& world,
+                                  const PlanOptions& plan, const ReplanOptions& options) {
+  const double t_s = in.splice_time_s;
+  const double d_safe = world.safetyDistance();
+  const env::ClearanceMap& map = world.map();
+  std::vector<Vec3> w{stateAt(*in.current, t_s).p_m};
+  for (std::size_t i = 0; i < in.route.size(); ++i) {
+    if (in.route_times[i] > t_s + 1e-6) w.push_back(in.route[i]);
+  }
+  if (w.size() < 2) w.push_back(in.goal_m);
+  // Last waypoint before and first after the blocked part of the route (thesis §3.5).
+  std::size_t first = w.size(), last = 0;
+  for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+    if (!map.segmentFree(w[i], w[i + 1], d_safe)) {
+      first = std::min(first, i);
+      last = i + 1;
+    }
+  }
+  std::vector<Vec3> route;
+  if (first < w.size()) {
+    while (first > 0 && !map.isFree(w[first], d_safe)) --first;
+    while (last + 1 < w.size() && !map.isFree(w[last], d_safe)) ++last;
+    const roadmap::QueryResult q = roadmap::queryPath(world.roadmap(), world.nodeIndex(), map,
+                                                      d_safe, w[first], w[last], plan.query);
+    if (q.status == PlanStatus::kOk) {
+      route.assign(w.begin(), w.begin() + static_cast<long>(first) + 1);
+      route.insert(route.end(), q.waypoints.begin() + 1, q.waypoints.end() - 1);
+      route.insert(route.end(), w.begin() + static_cast<long>(last), w.end());
+    }
+  } else {
+    route = w;  // the polyline is free; only the curve cut a corner: regenerate it
+  }
+  if (route.empty()) {
+    const roadmap::QueryResult q = roadmap::queryPath(world.roadmap(), world.nodeIndex(), map,
+                                                      d_safe, w.front(), in.goal_m, plan.query);
+    if (q.status != PlanStatus::kOk) return std::nullopt;
+    route = q.waypoints;
+  }
+  route = roadmap::shortenPath(route, map, d_safe);
+  dropNearDuplicates(route);
+  std::optional<Replan> r =
+      spliceThrough(in, route, std::vector<double>(route.size() - 1, 0.0), world, plan);
+  if (!r) return std::nullopt;
+  r->kind = ReplanKind::kRoadmapDetour;
+  if (trajectoryClear(r->curve, in.start_sim_s, t_s, threats, world, plan)) return r;
+  ReplanInput again = in;
+  again.current = &r->curve;
+  again.route = r->route;
+  again.route_times = r->route_times;
+  for (double f : options.slow_factors) {
+    std::optional<Replan> slow = retimed(again, f, world, plan, options);
+    if (slow && trajectoryClear(slow->curve, in.start_sim_s, t_s, threats, world, plan)) {
+      slow->kind = ReplanKind::kRoadmapDetour;
+      slow->note = "detour slowed by " + fmt(f);
+      return slow;
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace swarm::plan
