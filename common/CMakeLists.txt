@@ -15,6 +15,7 @@ add_library(swarm_common
   src/messages.cpp
   src/validate.cpp
   src/obstacle_model.cpp
+  src/obstacle_script.cpp
 )
 target_include_directories(swarm_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarm_common PUBLIC Eigen3::Eigen PRIVATE nanoflann::nanoflann yaml-cpp Threads::Threads)
