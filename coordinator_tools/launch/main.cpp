@@ -30,15 +30,33 @@ struct Options {
   double timeout_s = 0.0;
   int domain_id = -1;
   std::string transport;
+  /// DDS Security root made by scripts/make_certs (one directory per participant); empty: off.
+  std::string security_root;
   std::string log_level = "info";
   bool plain = false;
 };
 
-std::vector<std::string> networkArgs(const Options& o) {
+/// The network flags of the child that joins as `participant` ("monitor", "vehicle_<id>"): the
+/// same domain and transport for all, and each its own directory under the security root.
+std::vector<std::string> networkArgs(const Options& o, const std::string& participant) {
   std::vector<std::string> a;
   if (o.domain_id >= 0) a.insert(a.end(), {"--domain", std::to_string(o.domain_id)});
   if (!o.transport.empty()) a.insert(a.end(), {"--transport", o.transport});
+  if (!o.security_root.empty()) {
+    a.insert(a.end(), {"--security-dir", o.security_root + "/" + participant});
+  }
   return a;
+}
+
+/// Accepts a make_certs output root: a directory holding at least the monitor's directory
+/// (each vehicle's directory is checked by that vehicle, which names the missing file).
+std::string checkSecurityRoot(const std::string& root) {
+  if (!std::filesystem::is_directory(root)) return "'" + root + "' is not a directory";
+  if (!std::filesystem::is_directory(root + "/monitor")) {
+    return "'" + root + "' has no monitor/ directory (create it with scripts/make_certs " + root +
+           " --monitor)";
+  }
+  return "";
 }
 
 void printSummary(const nlohmann::json& r) {
@@ -69,7 +87,7 @@ int run(const Options& o) {
   std::filesystem::create_directories(out);
   const std::string bin = swarm::launch::executableDir();
   const double timeout = o.timeout_s > 0.0 ? o.timeout_s : scenario.runtime.timeout_s + 30.0;
-  const auto net = networkArgs(o);
+  const auto net = networkArgs(o, "monitor");
 
   std::vector<std::string> margv = {
       bin + "/swarm_monitor", "--config",    o.scenario_path, "--out",     out,
@@ -97,7 +115,8 @@ int run(const Options& o) {
     const std::string id = std::to_string(v.id.value());
     std::vector<std::string> argv = {bin + "/swarm_agent", "--config", o.scenario_path, "--id", id,
                                      "--log-level",        o.log_level};
-    argv.insert(argv.end(), net.begin(), net.end());
+    const auto vnet = networkArgs(o, "vehicle_" + id);
+    argv.insert(argv.end(), vnet.begin(), vnet.end());
     agents.push_back(std::make_unique<ChildProcess>(argv, out + "/vehicle_" + id + ".out",
                                                     out + "/vehicle_" + id + ".log", false));
   }
@@ -178,6 +197,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 232));
   app.add_option("--transport", o.transport, "default or udp")
       ->check(CLI::IsMember({"default", "udp"}));
+  app.add_option("--security-dir", o.security_root,
+                 "DDS Security: scripts/make_certs output; each process gets its own directory")
+      ->check(CLI::Validator(checkSecurityRoot, "DIR"));
   app.add_flag("--plain", o.plain, "plain progress lines even on a terminal");
   swarm::cli::addCommonFlags(app, o.log_level);
   CLI11_PARSE(app, argc, argv);

@@ -2,6 +2,7 @@
 #include <stdexcept>
 
 #include "swarm/dds/options.h"
+#include "swarm/dds/security.h"
 
 namespace swarm::dds {
 namespace {
@@ -41,6 +42,9 @@ void DdsOptions::validate() const {
   }
   if (!std::isfinite(inject_delay_ms) || inject_delay_ms < 0.0 || inject_delay_ms > 10000.0) {
     fail("inject_delay_ms", std::to_string(inject_delay_ms), "must be in [0, 10000]");
+  }
+  if (!security_dir.empty()) {
+    validateSecurityDir(security_dir);
   }
   // A killed vehicle must be reported by its writer's liveliness before its participant is
   // dropped: an unmatched writer is indistinguishable from an orderly exit.

@@ -3,6 +3,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "return_codes.h"
+#include "swarm/dds/security.h"
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -198,6 +199,9 @@ fdds::DomainParticipantQos participantQosFor(const DdsOptions& options) {
                       options.profiles_file + "'");
   }
   applyParticipantOptions(options, qos);
+  if (!options.security_dir.empty()) {
+    addSecurityProperties(options.security_dir, qos.properties());
+  }
   return qos;
 }
 

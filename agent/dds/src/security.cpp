@@ -1,0 +1,79 @@
+#include "swarm/dds/security.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+namespace swarm::dds {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Property prefixes of the builtin plugins (Fast DDS 2.9, DDS Security 1.1 section 9).
+constexpr const char* kAuthPrefix = "dds.sec.auth.builtin.PKI-DH.";
+constexpr const char* kAccessPrefix = "dds.sec.access.builtin.Access-Permissions.";
+
+[[noreturn]] void fail(const std::string& dir, const std::string& why) {
+  throw std::invalid_argument("DdsOptions.security_dir = '" + dir + "': " + why);
+}
+
+/// Fast DDS reads "file://" + path; an absolute path keeps it independent of the working dir.
+std::string fileUri(const fs::path& dir, const char* file) {
+  return "file://" + fs::absolute(dir / file).lexically_normal().string();
+}
+
+}  // namespace
+
+void validateSecurityDir(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    fail(dir, "not a directory (create one with scripts/make_certs)");
+  }
+  for (const char* file : SecurityFiles::kAll) {
+    const fs::path path = fs::path(dir) / file;
+    if (!fs::exists(path, ec)) {
+      fail(dir, std::string("missing ") + file + " (layout: scripts/make_certs)");
+    }
+    if (!fs::is_regular_file(path, ec)) {
+      fail(dir, std::string(file) + " is not a regular file");
+    }
+    if (!std::ifstream(path).good()) {
+      fail(dir, std::string(file) + " is not readable");
+    }
+  }
+}
+
+void addSecurityProperties(const std::string& dir,
+                           eprosima::fastrtps::rtps::PropertyPolicy& properties) {
+  validateSecurityDir(dir);
+  const fs::path d(dir);
+  const std::string auth = kAuthPrefix;
+  const std::string access = kAccessPrefix;
+  const std::vector<std::pair<std::string, std::string>> entries = {
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {auth + "identity_ca", fileUri(d, SecurityFiles::kIdentityCa)},
+      {auth + "identity_certificate", fileUri(d, SecurityFiles::kCertificate)},
+      {auth + "private_key", fileUri(d, SecurityFiles::kPrivateKey)},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {access + "permissions_ca", fileUri(d, SecurityFiles::kPermissionsCa)},
+      {access + "governance", fileUri(d, SecurityFiles::kGovernance)},
+      {access + "permissions", fileUri(d, SecurityFiles::kPermissions)},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+  };
+  auto& list = properties.properties();
+  for (const auto& [name, value] : entries) {
+    // Replace a value an XML profile may already have set, so the directory always wins.
+    auto it = std::find_if(list.begin(), list.end(),
+                           [&name = name](const auto& p) { return p.name() == name; });
+    if (it != list.end()) {
+      it->value() = value;
+    } else {
+      list.emplace_back(name, value);
+    }
+  }
+}
+
+}  // namespace swarm::dds

@@ -1,0 +1,170 @@
+/// swarm_intruder: a participant for the DDS Security tests. As a writer it publishes
+/// trajectories on the swarm's trajectory topic claiming an existing vehicle's id, with whatever
+/// identity it is given (none, a foreign CA's, a read-only vehicle's), and reports how many
+/// readers it ever matched. As a listener (--listen) it reports every trajectory it receives.
+/// Output: one JSON object per line on stdout. Exit codes: 0 ran for --duration-s, 2 bad
+/// arguments, 3 the participant was refused, 4 the trajectory writer (or reader) was refused.
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <ctime>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "support/synthetic.h"
+#include "swarm.h"
+#include "swarm/dds/convert.h"
+#include "swarm/dds/fast_dds_transport.h"
+#include "swarm/dds/qos.h"
+#include "swarmPubSubTypes.h"
+
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+
+/// Revisions the intruder claims start here, far above any real vehicle's, so a forged
+/// trajectory that got through would supersede the real one and is recognisable in records.
+constexpr std::uint32_t kForgedRevisionBase = 1000000;
+
+void emit(const nlohmann::json& j) { std::cout << j.dump() << std::endl; }
+
+double wallSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// Every DDS entity of the intruder; deletes them (contained entities first) on destruction.
+struct Participant {
+  fdds::DomainParticipant* participant = nullptr;
+  ~Participant() {
+    if (participant != nullptr) {
+      participant->delete_contained_entities();
+      fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+    }
+  }
+};
+
+/// Publishes forged trajectories for `duration_s`; returns the exit code.
+int publish(Participant& p, fdds::Topic* topic, const swarm::dds::DdsOptions& options,
+            std::uint32_t vehicle, double duration_s, int period_ms) {
+  fdds::Publisher* publisher = p.participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::DataWriter* writer = nullptr;
+  if (publisher != nullptr) {
+    fdds::DataWriterQos qos = publisher->get_default_datawriter_qos();
+    swarm::dds::applyTrajectoryWriterQos(options, qos);
+    writer = publisher->create_datawriter(topic, qos, nullptr);
+  }
+  emit({{"event", "writer"}, {"created", writer != nullptr}});
+  if (writer == nullptr) return 4;
+  int max_matched = 0;
+  int written = 0;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(duration_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    swarm::msg::Trajectory t = swarm::dds::testing::syntheticTrajectory(
+        vehicle, kForgedRevisionBase + static_cast<std::uint32_t>(written));
+    t.start_time_s = wallSeconds() + 1.0;
+    swarm_idl::Trajectory w = swarm::dds::toWire(t);
+    written +=
+        writer->write(&w, fdds::HANDLE_NIL) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+    fdds::PublicationMatchedStatus status;
+    writer->get_publication_matched_status(status);
+    if (status.current_count > max_matched) {
+      max_matched = status.current_count;
+      emit({{"event", "matched"}, {"current_count", status.current_count}});
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(period_ms));
+  }
+  emit({{"event", "done"}, {"max_matched", max_matched}, {"written", written}});
+  return 0;
+}
+
+/// Reports every trajectory received for `duration_s`; returns the exit code.
+int listen(Participant& p, fdds::Topic* topic, const swarm::dds::DdsOptions& options,
+           double duration_s) {
+  fdds::Subscriber* subscriber = p.participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  fdds::DataReader* reader = nullptr;
+  if (subscriber != nullptr) {
+    fdds::DataReaderQos qos = subscriber->get_default_datareader_qos();
+    swarm::dds::applyTrajectoryReaderQos(options, qos);
+    reader = subscriber->create_datareader(topic, qos, nullptr);
+  }
+  emit({{"event", "reader"}, {"created", reader != nullptr}});
+  if (reader == nullptr) return 4;
+  int received = 0;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(duration_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    swarm_idl::Trajectory w;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&w, &info) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      ++received;
+      emit({{"event", "trajectory"}, {"vehicle", w.vehicle_id()}, {"revision", w.revision()}});
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  emit({{"event", "done"}, {"received", received}});
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"swarm_intruder: forges trajectories (or listens) for the DDS Security tests"};
+  swarm::dds::DdsOptions options;
+  options.participant_name = "intruder";
+  std::uint32_t vehicle = 3;
+  double duration_s = 20.0;
+  int period_ms = 100;
+  bool listen_mode = false;
+  app.add_option("--domain", options.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--transport", options.transport, "default or udp")
+      ->check(CLI::IsMember({"default", "udp"}));
+  app.add_option("--security-dir", options.security_dir,
+                 "identity and permissions to use (scripts/make_certs); none: unsecured");
+  app.add_option("--claim-vehicle", vehicle, "vehicle id the forged trajectories claim");
+  app.add_option("--duration-s", duration_s, "seconds to keep publishing (or listening)")
+      ->check(CLI::Range(0.1, 3600.0));
+  app.add_option("--period-ms", period_ms, "pause between forged trajectories")
+      ->check(CLI::Range(1, 10000));
+  app.add_flag("--listen", listen_mode, "receive trajectories instead of forging them");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    options.validate();
+    Participant p;
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    p.participant = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id),
+                                                swarm::dds::participantQosFor(options));
+    emit({{"event", "participant"}, {"created", p.participant != nullptr}});
+    if (p.participant == nullptr) return 3;
+    fdds::TypeSupport type(new swarm_idl::TrajectoryPubSubType());
+    fdds::Topic* topic = nullptr;
+    if (type.register_type(p.participant) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      topic = p.participant->create_topic(swarm::dds::kTrajectoryTopic, type.get_type_name(),
+                                          fdds::TOPIC_QOS_DEFAULT);
+    }
+    emit({{"event", "topic"}, {"created", topic != nullptr}});
+    if (topic == nullptr) return 4;
+    return listen_mode ? listen(p, topic, options, duration_s)
+                       : publish(p, topic, options, vehicle, duration_s, period_ms);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "swarm_intruder: " << e.what() << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "swarm_intruder: " << e.what() << std::endl;
+    return 3;
+  }
+}
