@@ -11,7 +11,7 @@ packages=(
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  iproute2 docker-compose
+  iproute2 docker-compose openssl
   chromium clang clang-format-14 libclang-rt-14-dev nftables
 )
 # Node.js and npm from Debian unless a Node.js with npm is already installed (a nodesource

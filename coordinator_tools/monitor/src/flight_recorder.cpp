@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "swarm/msg/validate.h"
 
@@ -14,6 +15,25 @@ constexpr double kDenseRateHz = 50.0;
 constexpr std::size_t kDensePointBytes = 24;
 
 nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+/// A finite value, or null (a minimum over nothing is +inf).
+nlohmann::json finiteOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+/// The value, or null when absent.
+nlohmann::json orNull(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+/// Median of a non-empty sample (the upper one of the middle pair for even sizes).
+double median(std::vector<double> v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+std::string vehicleSender(VehicleId id) { return "vehicle " + std::to_string(id.value()); }
 
 const char* statusName(msg::TrajectoryStatus s) {
   switch (s) {
@@ -64,6 +84,21 @@ Vec3 positionAt(const std::vector<Sample>& s, double t) {
 
 }  // namespace
 
+void MonitorOptions::validate() const {
+  if (!(clock_offset_tolerance_s > 0.0) || !std::isfinite(clock_offset_tolerance_s)) {
+    throw std::invalid_argument("clock_offset_tolerance_s must be positive and finite (" +
+                                std::to_string(clock_offset_tolerance_s) + ")");
+  }
+  if (clock_offset_min_states < 1) {
+    throw std::invalid_argument("clock_offset_min_states must be at least 1 (" +
+                                std::to_string(clock_offset_min_states) + ")");
+  }
+  if (!(drop_log_period_s >= 0.0) || !std::isfinite(drop_log_period_s)) {
+    throw std::invalid_argument("drop_log_period_s must be >= 0 and finite (" +
+                                std::to_string(drop_log_period_s) + ")");
+  }
+}
+
 double minTrackSeparation(const std::vector<Sample>& a, const std::vector<Sample>& b,
                           double* at_time_s) {
   double best = std::numeric_limits<double>::infinity();
@@ -98,12 +133,16 @@ double minTrackSeparation(const std::vector<Sample>& a, const std::vector<Sample
 }
 
 FlightRecorder::FlightRecorder(const config::Scenario& scenario, const plan::World& world,
-                               std::ostream& out, WireSizeFn wire_size, double start_time_s)
+                               std::ostream& out, WireSizeFn wire_size, double start_time_s,
+                               const MonitorOptions& options, LogFn log)
     : scenario_(scenario),
       world_(world),
       out_(out),
       wire_size_(std::move(wire_size)),
-      start_time_s_(start_time_s) {
+      start_time_s_(start_time_s),
+      options_(options),
+      log_(std::move(log)) {
+  options_.validate();
   for (const config::VehicleSpec& v : scenario.vehicles) expected_.insert(v.id);
   nlohmann::json header;
   header["type"] = "header";
@@ -120,6 +159,17 @@ FlightRecorder::FlightRecorder(const config::Scenario& scenario, const plan::Wor
   nlohmann::json obstacles = nlohmann::json::array();
   for (const env::Shape& s : scenario.obstacles) obstacles.push_back(shapeJson(s));
   header["obstacles"] = obstacles;
+  nlohmann::json scripted = nlohmann::json::array();
+  for (const config::ScriptedObstacle& o : scenario.scripted_obstacles) {
+    scripted.push_back({{"id", o.id},
+                        {"kind", o.dynamic ? "dynamic" : "static"},
+                        {"shape", shapeJson(o.shape)},
+                        {"velocity_mps", vec(o.velocity_mps)},
+                        {"appear_at_s", o.appear_at_s},
+                        {"vanish_at_s", o.vanish_at_s}});
+  }
+  header["scripted_obstacles"] = scripted;
+  header["sensing_mode"] = scenario.sensing.mode;
   nlohmann::json vehicles = nlohmann::json::array();
   for (const config::VehicleSpec& v : scenario.vehicles) {
     vehicles.push_back({{"id", v.id.value()}, {"start", vec(v.start_m)}, {"goal", vec(v.goal_m)}});
@@ -134,31 +184,38 @@ FlightRecorder::FlightRecorder(const config::Scenario& scenario, const plan::Wor
   out_ << header.dump() << '\n';
 }
 
-double FlightRecorder::obstacleClearance(const Vec3& p) const {
-  double c = std::numeric_limits<double>::infinity();
-  for (const env::Shape& s : world_.map().shapes()) c = std::min(c, env::signedDistance(s, p));
-  return c;
+void FlightRecorder::drop(const std::string& kind, const std::string& sender,
+                          std::optional<VehicleId> vehicle, const std::string& reason,
+                          double now_s) {
+  ++dropped_;
+  ++dropped_by_kind_[kind];
+  ++dropped_by_reason_[reason];
+  ++dropped_by_sender_[sender];
+  DropLog& l = drop_log_[sender];
+  if (now_s < l.next_s) {
+    ++l.suppressed;
+    return;
+  }
+  nlohmann::json e = {
+      {"type", "event"},  {"recv_time_s", now_s}, {"what", "dropped_message"}, {"kind", kind},
+      {"sender", sender}, {"reason", reason},     {"suppressed", l.suppressed}};
+  if (vehicle) e["vehicle"] = vehicle->value();
+  out_ << e.dump() << '\n';
+  if (log_) {
+    log_("warn", "dropped " + kind + " from " + sender + ": " + reason +
+                     (l.suppressed ? " (" + std::to_string(l.suppressed) +
+                                         " more from this sender not logged)"
+                                   : ""));
+  }
+  l.suppressed = 0;
+  l.next_s = now_s + options_.drop_log_period_s;
 }
 
 void FlightRecorder::ingest(const agent::Inbox& in, double now_s) {
   undecodable_ += in.undecodable;
   for (const msg::Trajectory& t : in.trajectories) onTrajectory(t, now_s);
   for (const msg::VehicleState& s : in.states) onState(s, now_s);
-  for (const msg::Obstacle& o : in.obstacles) {
-    out_ << nlohmann::json{{"type", "obstacle"},
-                           {"recv_time_s", now_s},
-                           {"id", o.id},
-                           {"kind", o.kind == msg::ObstacleKind::kDynamic ? "dynamic" : "static"},
-                           {"shape", static_cast<int>(o.shape)},
-                           {"position", vec(o.position_m)},
-                           {"size", vec(o.size_m)},
-                           {"velocity", vec(o.velocity_mps)},
-                           {"observed_time_s", o.observed_time_s},
-                           {"lifetime_s", o.lifetime_s},
-                           {"withdrawn", o.withdrawn}}
-                .dump()
-         << '\n';
-  }
+  for (const msg::Obstacle& o : in.obstacles) onObstacle(o, now_s);
   for (VehicleId v : in.lost_vehicles) {
     auto it = vehicles_.find(v);
     if (it != vehicles_.end()) it->second.lost = true;
@@ -171,20 +228,41 @@ void FlightRecorder::ingest(const agent::Inbox& in, double now_s) {
   }
 }
 
+void FlightRecorder::onObstacle(const msg::Obstacle& o, double now_s) {
+  const std::string why = msg::validateObstacle(o);
+  if (!why.empty()) {
+    ++rejected_;
+    drop("obstacle", "obstacle " + std::to_string(o.id), std::nullopt, why, now_s);
+    return;
+  }
+  out_ << nlohmann::json{{"type", "obstacle"},
+                         {"recv_time_s", now_s},
+                         {"id", o.id},
+                         {"kind", o.kind == msg::ObstacleKind::kDynamic ? "dynamic" : "static"},
+                         {"shape", static_cast<int>(o.shape)},
+                         {"position", vec(o.position_m)},
+                         {"size", vec(o.size_m)},
+                         {"velocity", vec(o.velocity_mps)},
+                         {"observed_time_s", o.observed_time_s},
+                         {"lifetime_s", o.lifetime_s},
+                         {"withdrawn", o.withdrawn}}
+              .dump()
+       << '\n';
+}
+
 void FlightRecorder::onTrajectory(const msg::Trajectory& t, double now_s) {
   const std::string why = msg::validateTrajectory(t, now_s);
   if (!why.empty()) {
     ++rejected_;
-    out_ << nlohmann::json{{"type", "event"},
-                           {"recv_time_s", now_s},
-                           {"what", "rejected_trajectory"},
-                           {"vehicle", t.vehicle.value()},
-                           {"reason", why}}
-                .dump()
-         << '\n';
+    drop("trajectory", vehicleSender(t.vehicle), t.vehicle, why, now_s);
     return;
   }
-  if (!expected_.count(t.vehicle)) ++unknown_vehicle_;
+  if (!expected_.count(t.vehicle)) {
+    ++unknown_vehicle_;
+    drop("trajectory", vehicleSender(t.vehicle), t.vehicle, "not a scenario vehicle", now_s);
+    return;
+  }
+  epoch_.observe(t);
   ++trajectory_messages_;
   const std::size_t bytes = wire_size_(t);
   trajectory_bytes_ += bytes;
@@ -228,19 +306,36 @@ void FlightRecorder::onTrajectory(const msg::Trajectory& t, double now_s) {
 }
 
 void FlightRecorder::onState(const msg::VehicleState& s, double now_s) {
-  if (!msg::validateState(s).empty()) {
+  const std::string why = msg::validateState(s);
+  if (!why.empty()) {
     ++rejected_;
+    drop("state", vehicleSender(s.vehicle), s.vehicle, why, now_s);
+    return;
+  }
+  if (!expected_.count(s.vehicle)) {
+    ++unknown_vehicle_;
+    drop("state", vehicleSender(s.vehicle), s.vehicle, "not a scenario vehicle", now_s);
     return;
   }
   VehicleRecord& r = vehicles_[s.vehicle];
   ++r.state_messages;
   if (!r.samples.empty() && s.time_s <= r.samples.back().t_s) return;  // reordered or repeated
+  r.recv_minus_sent_s.push_back(now_s - s.time_s);
+  if (s.phase == msg::Phase::kFlying) {
+    // velocity_mps is metres per wall second (curve derivative × time scale); in simulated
+    // units v = v_wall / k and Δt = Δt_wall · k, so a = |Δv_wall| / (k² Δt_wall).
+    const double k = scenario_.runtime.time_scale;
+    const double speed = s.velocity_mps.norm() / k;
+    r.max_flown_speed_mps = std::max(r.max_flown_speed_mps.value_or(speed), speed);
+    if (r.last_state && r.last_state->phase == msg::Phase::kFlying) {
+      const double dt_wall = s.time_s - r.last_state->time_s;
+      const double a = (s.velocity_mps - r.last_state->velocity_mps).norm() / (k * k * dt_wall);
+      r.max_flown_acceleration_mps2 = std::max(r.max_flown_acceleration_mps2.value_or(a), a);
+    }
+  }
   r.samples.push_back({s.time_s, s.position_m});
   r.last_state = s;
   if (s.phase == msg::Phase::kArrived && !r.arrival_wall_s) r.arrival_wall_s = s.time_s;
-  const double c = obstacleClearance(s.position_m);
-  min_clearance_m_ = std::min(min_clearance_m_, c);
-  if (c < env::vehicleRadius(scenario_.limits)) ++obstacle_contacts_;
   for (const auto& [id, other] : vehicles_) {
     if (id == s.vehicle || !other.last_state) continue;
     // The other's latest state, carried to this sample's time with its velocity.
@@ -296,6 +391,54 @@ Progress FlightRecorder::progress(double now_s) const {
   return p;
 }
 
+FlightRecorder::Clearances FlightRecorder::clearances() const {
+  Clearances c;
+  for (const config::ScriptedObstacle& o : scenario_.scripted_obstacles) {
+    c.scripted_m[o.id] = std::numeric_limits<double>::infinity();
+  }
+  const double r_u = env::vehicleRadius(scenario_.limits);
+  const double k = scenario_.runtime.time_scale;
+  const std::optional<double> epoch = epoch_.wallTime_s();
+  for (const auto& [id, r] : vehicles_) {
+    for (const Sample& x : r.samples) {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const env::Shape& s : world_.map().shapes()) {
+        nearest = std::min(nearest, env::signedDistance(s, x.p_m));
+      }
+      c.static_m = std::min(c.static_m, nearest);
+      if (epoch) {
+        for (const config::ScriptedObstacle& o : scenario_.scripted_obstacles) {
+          const auto shape = env::scriptedShapeAt(o, *epoch, x.t_s, k);
+          if (!shape) continue;
+          const double d = env::signedDistance(*shape, x.p_m);
+          double& per = c.scripted_m[o.id];
+          per = std::min(per, d);
+          double& kind = o.dynamic ? c.dynamic_m : c.static_m;
+          kind = std::min(kind, d);
+          nearest = std::min(nearest, d);
+        }
+      }
+      c.all_m = std::min(c.all_m, nearest);
+      if (nearest < r_u) ++c.contact_samples;
+    }
+  }
+  return c;
+}
+
+std::map<VehicleId, double> FlightRecorder::clockOffsets() const {
+  std::map<VehicleId, double> offsets;
+  for (const auto& [id, r] : vehicles_) {
+    if (r.recv_minus_sent_s.size() >= options_.clock_offset_min_states) {
+      offsets[id] = median(r.recv_minus_sent_s);
+    }
+  }
+  if (offsets.empty()) return offsets;
+  double reference = std::numeric_limits<double>::infinity();
+  for (const auto& [id, m] : offsets) reference = std::min(reference, m);
+  for (auto& [id, m] : offsets) m -= reference;
+  return offsets;
+}
+
 nlohmann::json FlightRecorder::report(double now_s) const {
   nlohmann::json j;
   j["scenario"] = scenario_.name;
@@ -306,6 +449,7 @@ nlohmann::json FlightRecorder::report(double now_s) const {
   std::optional<double> first_launch, last_arrival;
   nlohmann::json per = nlohmann::json::object();
   std::uint64_t state_messages = 0;
+  const std::map<VehicleId, double> offsets = clockOffsets();
   for (const auto& [id, r] : vehicles_) {
     state_messages += r.state_messages;
     if (r.trajectory) digests.insert(r.trajectory->roadmap_digest);
@@ -325,6 +469,11 @@ nlohmann::json FlightRecorder::report(double now_s) const {
     v["timing_revisions"] = r.timing_revisions;
     v["phase"] = r.last_state ? msg::toString(r.last_state->phase) : "unknown";
     v["lost"] = r.lost;
+    v["max_flown_acceleration_mps2"] = orNull(r.max_flown_acceleration_mps2);
+    v["max_flown_speed_mps"] = orNull(r.max_flown_speed_mps);
+    const auto offset = offsets.find(id);
+    v["clock_offset_s"] =
+        orNull(offset != offsets.end() ? std::optional<double>(offset->second) : std::nullopt);
     if (r.first_trajectory && r.trajectory &&
         r.trajectory->status != msg::TrajectoryStatus::kFailed) {
       v["knots_initial"] = r.first_trajectory->knots;
@@ -360,16 +509,22 @@ nlohmann::json FlightRecorder::report(double now_s) const {
   }
   j["arrived"] = arrived;
   j["failed"] = failed;
-  j["collisions"] = contacts + static_cast<int>(obstacle_contacts_ > 0);
+  const Clearances clear = clearances();
+  j["collisions"] = contacts + static_cast<int>(clear.contact_samples > 0);
   j["vehicle_contacts"] = contacts;
-  j["obstacle_contact_samples"] = obstacle_contacts_;
+  j["obstacle_contact_samples"] = clear.contact_samples;
   j["separation_violations"] = violations;
   j["min_separation_m"] =
       std::isfinite(min_sep) ? nlohmann::json(min_sep) : nlohmann::json(nullptr);
   j["min_separation_at"] = worst;
   j["required_separation_m"] = scenario_.separation_m;
-  j["min_obstacle_clearance_m"] =
-      std::isfinite(min_clearance_m_) ? nlohmann::json(min_clearance_m_) : nlohmann::json(nullptr);
+  j["min_obstacle_clearance_m"] = finiteOrNull(clear.all_m);
+  j["min_static_obstacle_clearance_m"] = finiteOrNull(clear.static_m);
+  j["min_dynamic_obstacle_clearance_m"] = finiteOrNull(clear.dynamic_m);
+  nlohmann::json per_obstacle = nlohmann::json::object();
+  for (const auto& [id, d] : clear.scripted_m) per_obstacle[std::to_string(id)] = finiteOrNull(d);
+  j["obstacle_clearance_m"] = per_obstacle;
+  j["launch_epoch_s"] = orNull(epoch_.wallTime_s());
   j["safety_distance_m"] = world_.safetyDistance();
   j["roadmap_digests_equal"] =
       digests.size() <= 1 && (digests.empty() || *digests.begin() == world_.digest());
@@ -393,6 +548,16 @@ nlohmann::json FlightRecorder::report(double now_s) const {
   j["rejected_messages"] = rejected_;
   j["undecodable_messages"] = undecodable_;
   j["unknown_vehicle_messages"] = unknown_vehicle_;
+  j["dropped_messages"] = {{"total", dropped_},
+                           {"by_kind", dropped_by_kind_},
+                           {"by_reason", dropped_by_reason_},
+                           {"by_sender", dropped_by_sender_}};
+  nlohmann::json suspects = nlohmann::json::array();
+  for (const auto& [id, off] : offsets) {
+    if (std::abs(off) > options_.clock_offset_tolerance_s) suspects.push_back(id.value());
+  }
+  j["clock_offset_suspects"] = suspects;
+  j["clock_offset_tolerance_s"] = options_.clock_offset_tolerance_s;
   j["monitor_wall_s"] = now_s - start_time_s_;
   j["per_vehicle"] = per;
   return j;
@@ -400,6 +565,22 @@ nlohmann::json FlightRecorder::report(double now_s) const {
 
 nlohmann::json FlightRecorder::finish(double now_s) {
   nlohmann::json r = report(now_s);
+  for (const auto& id : r["clock_offset_suspects"]) {
+    const double off = r["per_vehicle"][std::to_string(id.get<std::uint32_t>())]["clock_offset_s"];
+    out_ << nlohmann::json{{"type", "event"},
+                           {"recv_time_s", now_s},
+                           {"what", "clock_offset_suspect"},
+                           {"vehicle", id},
+                           {"clock_offset_s", off},
+                           {"tolerance_s", options_.clock_offset_tolerance_s}}
+                .dump()
+         << '\n';
+    if (log_) {
+      log_("warn", "vehicle " + std::to_string(id.get<std::uint32_t>()) + ": clock offset " +
+                       std::to_string(off) + " s exceeds the tolerance of " +
+                       std::to_string(options_.clock_offset_tolerance_s) + " s");
+    }
+  }
   out_ << nlohmann::json{{"type", "summary"}, {"recv_time_s", now_s}, {"report", r}}.dump() << '\n';
   out_.flush();
   return r;

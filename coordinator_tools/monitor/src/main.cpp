@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   bool progress = false;
   bool ros2_mirror = false;
   swarm::agent::NetworkFlags net;
+  swarm::monitor::MonitorOptions referee;
   app.add_option("--config", config_path, "scenario YAML file")->required();
   app.add_option("--out", out_dir, "directory for report.json and recording.jsonl");
   app.add_option("--timeout", timeout_s,
@@ -59,6 +60,9 @@ int main(int argc, char** argv) {
   app.add_flag("--progress", progress, "print a 'progress {json}' line twice a second");
   app.add_flag("--ros2-mirror", ros2_mirror,
                "also publish paths and poses on ROS 2 topics rt/swarm/vehicle_<id>/{path,pose}");
+  app.add_option("--clock-offset-tolerance", referee.clock_offset_tolerance_s,
+                 "flag vehicles whose clock is off by more than this many seconds (default " +
+                     std::to_string(referee.clock_offset_tolerance_s) + ")");
   net.addTo(app);
   swarm::cli::addCommonFlags(app, log_level);
   CLI11_PARSE(app, argc, argv);
@@ -80,7 +84,8 @@ int main(int argc, char** argv) {
     const double start = swarm::cli::wallClockNow();
     swarm::monitor::FlightRecorder recorder(
         scenario, world, recording,
-        [](const swarm::msg::Trajectory& t) { return swarm::dds::serializedSize(t); }, start);
+        [](const swarm::msg::Trajectory& t) { return swarm::dds::serializedSize(t); }, start,
+        referee, swarm::cli::logLine);
     std::cout << "ready" << std::endl;
     swarm::cli::installStopHandlers();
     double next_progress = start, done_at = 0.0;

@@ -3,19 +3,44 @@
 /// recording and computes the run's report from the flown states (not from the plans).
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 #include <set>
+#include <string>
 
 #include "swarm/agent/transport.h"
 #include "swarm/config/scenario.h"
+#include "swarm/env/obstacle_script.h"
 #include "swarm/plan/pipeline.h"
 
 namespace swarm::monitor {
 
 /// Bytes one trajectory takes on the wire (injected: the DDS adapter knows).
 using WireSizeFn = std::function<std::size_t(const msg::Trajectory&)>;
+/// Log sink (level name, line); the monitor passes the cli log facade, tests a collector.
+using LogFn = std::function<void(const std::string& level, const std::string& line)>;
+
+/// Tunables of the referee. validate() names the first bad field.
+struct MonitorOptions {
+  /// A vehicle whose estimated clock offset exceeds this (either sign) is a suspect. The swarm
+  /// assumes synchronised clocks (NTP or PTP keep hosts within milliseconds; containers share
+  /// the host's clock), and the launch agreement leaves launch_guard_s (1 s by default) of
+  /// margin: a quarter of it is far above honest clock error plus DDS delivery jitter on a
+  /// loaded host (tens of milliseconds), yet small enough to flag an offset before it eats
+  /// into the guard.
+  double clock_offset_tolerance_s = 0.25;
+  /// States a vehicle must have sent before its offset is estimated (a median of fewer is noise).
+  std::size_t clock_offset_min_states = 5;
+  /// Wall seconds between two log/event lines about dropped messages from one sender; the
+  /// counts in the report stay exact, so a flood of bad messages cannot flood the recording.
+  double drop_log_period_s = 1.0;
+
+  /// Throws std::invalid_argument naming the first bad field and its value.
+  void validate() const;
+};
 
 /// Live figures for progress displays.
 struct Progress {
@@ -40,10 +65,27 @@ struct Sample {
 /// Recording format (one JSON object per line, documented in docs/recording-format.md):
 /// a "header" line, then "trajectory", "state", "obstacle" and "event" lines in receive order,
 /// each with "recv_time_s", and a final "summary" line holding the report.
+///
+/// The recorder is the referee: it validates every message (msg validators, scenario vehicle
+/// ids) and drops, counts and logs the bad ones with their sender; obstacle clearance is taken
+/// against the ground truth (scenario obstacles and the scripted ones played by
+/// env/obstacle_script.h from the epoch the committed trajectories give), never against what
+/// the vehicles were told.
+///
+/// Clock offset estimator: per vehicle, the median over its states of (receive time − the
+/// state's time_s), minus the smallest such median over all vehicles, so the network latency
+/// and the monitor's own clock error, common to everyone, cancel. Limits: it measures offsets
+/// RELATIVE to the vehicle whose clock is furthest ahead (if that one is wrong, every other
+/// vehicle is flagged: a lone unflagged vehicle among suspects is then the likely culprit); an
+/// offset shared by all vehicles is invisible; a vehicle behind a consistently slower link
+/// looks offset by its extra latency; the receive time is quantised by the monitor's loop
+/// period; vehicles with fewer than clock_offset_min_states states get no estimate.
 class FlightRecorder {
  public:
+  /// Writes the header line. Throws std::invalid_argument for invalid options.
   FlightRecorder(const config::Scenario& scenario, const plan::World& world, std::ostream& out,
-                 WireSizeFn wire_size, double start_time_s);
+                 WireSizeFn wire_size, double start_time_s, const MonitorOptions& options = {},
+                 LogFn log = {});
 
   /// Records and accounts for everything in `in`, received at now_s (wall clock).
   void ingest(const agent::Inbox& in, double now_s);
@@ -53,7 +95,7 @@ class FlightRecorder {
   /// The report (see docs/recording-format.md for every field); also written as the summary
   /// line by finish().
   nlohmann::json report(double now_s) const;
-  /// Writes the summary line and returns the report.
+  /// Writes an event line per clock offset suspect, then the summary line; returns the report.
   nlohmann::json finish(double now_s);
 
  private:
@@ -68,16 +110,43 @@ class FlightRecorder {
     std::optional<double> launch_wall_s;
     std::optional<double> arrival_wall_s;
     bool lost = false;
+    /// Receive time − state time_s of every accepted state (clock offset estimate).
+    std::vector<double> recv_minus_sent_s;
+    /// Largest |Δv|/Δt and |v| between/over consecutive flying states, simulated units.
+    std::optional<double> max_flown_acceleration_mps2;
+    std::optional<double> max_flown_speed_mps;
+  };
+  /// Smallest clearances of the flown states to the ground-truth obstacles.
+  struct Clearances {
+    double all_m = std::numeric_limits<double>::infinity();
+    double static_m = std::numeric_limits<double>::infinity();
+    double dynamic_m = std::numeric_limits<double>::infinity();
+    std::map<std::uint32_t, double> scripted_m;  ///< per scripted obstacle id
+    std::uint64_t contact_samples = 0;           ///< states closer than r_u to a surface
+  };
+  /// Rate limiting of the drop log, per sender.
+  struct DropLog {
+    double next_s = 0.0;
+    std::uint64_t suppressed = 0;
   };
   void onTrajectory(const msg::Trajectory& t, double now_s);
   void onState(const msg::VehicleState& s, double now_s);
-  double obstacleClearance(const Vec3& p) const;
+  void onObstacle(const msg::Obstacle& o, double now_s);
+  /// Counts, logs (rate-limited) and records one dropped message.
+  void drop(const std::string& kind, const std::string& sender, std::optional<VehicleId> vehicle,
+            const std::string& reason, double now_s);
+  Clearances clearances() const;
+  /// Estimated clock offset per vehicle with enough states (see the class comment).
+  std::map<VehicleId, double> clockOffsets() const;
 
   const config::Scenario& scenario_;
   const plan::World& world_;
   std::ostream& out_;
   WireSizeFn wire_size_;
   double start_time_s_;
+  MonitorOptions options_;
+  LogFn log_;
+  env::LaunchEpoch epoch_;
   std::map<VehicleId, VehicleRecord> vehicles_;
   std::set<VehicleId> expected_;
   std::uint64_t trajectory_messages_ = 0;
@@ -86,11 +155,14 @@ class FlightRecorder {
   std::uint64_t undecodable_ = 0;
   std::uint64_t rejected_ = 0;
   std::uint64_t unknown_vehicle_ = 0;
+  std::uint64_t dropped_ = 0;
+  std::map<std::string, std::uint64_t> dropped_by_kind_;
+  std::map<std::string, std::uint64_t> dropped_by_reason_;
+  std::map<std::string, std::uint64_t> dropped_by_sender_;
+  std::map<std::string, DropLog> drop_log_;
   std::optional<double> first_trajectory_s_;
   std::optional<double> last_timing_change_s_;
-  double min_clearance_m_ = std::numeric_limits<double>::infinity();
   double live_min_separation_m_ = std::numeric_limits<double>::infinity();
-  std::uint64_t obstacle_contacts_ = 0;
 };
 
 /// Minimum distance between two sampled tracks over the times both are known, interpolating

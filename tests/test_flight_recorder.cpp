@@ -1,0 +1,276 @@
+#include "swarm/monitor/flight_recorder.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "swarm/msg/validate.h"
+
+namespace swarm::monitor {
+namespace {
+
+/// A wall along y 0..1, four vehicles, time scale 2, and two scripted obstacles:
+/// 100, a static sphere r 0.5 at (5,5,2) from 10 simulated seconds (wall epoch + 5);
+/// 200, a dynamic sphere r 0.5 from (15,3,2) moving +y at 1 m per simulated second from 4 to
+/// 12 simulated seconds (wall epoch + 2 .. epoch + 6), so its centre is at
+/// y = 3 + 2·(t − epoch − 2) in wall time.
+constexpr const char* kScenario = R"(
+name: referee
+bounds: {min: [0, 0, 0], max: [20, 12, 5]}
+obstacles:
+  - box: {min: [0, 0, 0], max: [20, 1, 5]}
+obstacle_point_spacing_m: 0.5
+vehicle_limits: {size_m: 0.3, v_max_mps: 1.0, a_max_mps2: 1.0, reaction_time_s: 0.1}
+roadmap: {seed: 1, samples: 60, k_neighbours: 6, max_edge_length_m: 6.0}
+separation_m: 1.0
+runtime: {time_scale: 2.0}
+scripted_obstacles:
+  - {id: 100, kind: static, appear_at_s: 10.0, shape: {sphere: {center: [5, 5, 2], radius_m: 0.5}}}
+  - {id: 200, kind: dynamic, appear_at_s: 4.0, vanish_at_s: 12.0, velocity_mps: [0, 1, 0],
+     shape: {sphere: {center: [15, 3, 2], radius_m: 0.5}}}
+vehicles:
+  - {id: 1, start: [1, 5, 2], goal: [18, 5, 2]}
+  - {id: 2, start: [1, 9, 2], goal: [18, 9, 2]}
+  - {id: 3, start: [1, 11, 2], goal: [18, 11, 2]}
+  - {id: 4, start: [1, 7, 2], goal: [18, 7, 2]}
+)";
+constexpr double kEpoch = 1000.0;
+
+struct Fixture : ::testing::Test {
+  config::Scenario scenario = config::parseScenario(kScenario, "referee.yaml");
+  plan::World world{scenario};
+  std::ostringstream out;
+  std::vector<std::string> logs;
+  MonitorOptions options;
+  std::unique_ptr<FlightRecorder> rec;
+
+  void start() {
+    rec = std::make_unique<FlightRecorder>(
+        scenario, world, out, [](const msg::Trajectory&) { return std::size_t{100}; }, 990.0,
+        options,
+        [this](const std::string& level, const std::string& line) {
+          logs.push_back(level + ": " + line);
+        });
+  }
+  void SetUp() override { start(); }
+
+  msg::Trajectory committed(std::uint32_t id, double launch_s) const {
+    msg::Trajectory t;
+    t.vehicle = VehicleId(id);
+    t.revision = 1;
+    t.launch_time_s = launch_s;
+    t.start_time_s = launch_s;
+    t.time_scale = scenario.runtime.time_scale;
+    t.roadmap_digest = world.digest();
+    t.control_points.assign(4, scenario.vehicle(VehicleId(id))->start_m);
+    t.knots = {0, 0, 0, 0, 1, 1, 1, 1};
+    t.status = msg::TrajectoryStatus::kCommitted;
+    return t;
+  }
+  static msg::VehicleState state(std::uint32_t id, double t_s, const Vec3& p,
+                                 const Vec3& v = Vec3::Zero(),
+                                 msg::Phase phase = msg::Phase::kFlying) {
+    msg::VehicleState s;
+    s.vehicle = VehicleId(id);
+    s.time_s = t_s;
+    s.position_m = p;
+    s.velocity_mps = v;
+    s.phase = phase;
+    return s;
+  }
+  void feed(const msg::VehicleState& s, double recv_s) {
+    agent::Inbox in;
+    in.states.push_back(s);
+    rec->ingest(in, recv_s);
+  }
+  void feed(const msg::Trajectory& t, double recv_s) {
+    agent::Inbox in;
+    in.trajectories.push_back(t);
+    rec->ingest(in, recv_s);
+  }
+  std::vector<nlohmann::json> lines(const std::string& type) const {
+    std::vector<nlohmann::json> v;
+    std::istringstream in(out.str());
+    for (std::string l; std::getline(in, l);) {
+      auto j = nlohmann::json::parse(l);
+      if (j["type"] == type) v.push_back(j);
+    }
+    return v;
+  }
+};
+
+TEST_F(Fixture, ClearanceAgainstGroundTruthOfEveryObstacleKind) {
+  feed(committed(1, kEpoch), kEpoch);
+  // Vehicle 1 (distances hand-computed from the scenario comment):
+  feed(state(1, 1001.0, Vec3(5, 5, 2)), 1001.0);   // before 100 appears: wall 4
+  feed(state(1, 1004.0, Vec3(15, 9, 2)), 1004.0);  // 200 centre y = 7: 1.5; wall 8
+  feed(state(1, 1005.0, Vec3(5, 6, 2)), 1005.0);   // 100 just appeared: 0.5; wall 5
+  feed(state(1, 1007.0, Vec3(15, 4, 2)), 1007.0);  // 200 vanished at 1006; wall 3
+  // Vehicle 2 stays far from both.
+  feed(state(2, 1003.0, Vec3(1, 9.5, 2)), 1003.0);
+  feed(state(2, 1005.5, Vec3(1, 9.5, 2)), 1005.5);
+  const nlohmann::json r = rec->report(1010.0);
+  EXPECT_NEAR(r["min_obstacle_clearance_m"].get<double>(), 0.5, 1e-9);
+  EXPECT_NEAR(r["min_static_obstacle_clearance_m"].get<double>(), 0.5, 1e-9);
+  EXPECT_NEAR(r["min_dynamic_obstacle_clearance_m"].get<double>(), 1.5, 1e-9);
+  EXPECT_NEAR(r["obstacle_clearance_m"]["100"].get<double>(), 0.5, 1e-9);
+  EXPECT_NEAR(r["obstacle_clearance_m"]["200"].get<double>(), 1.5, 1e-9);
+  EXPECT_DOUBLE_EQ(r["launch_epoch_s"].get<double>(), kEpoch);
+  EXPECT_NEAR(r["safety_distance_m"].get<double>(), std::sqrt(3.0) * 0.15 + 0.5 + 0.1, 1e-9);
+  EXPECT_EQ(r["collisions"], 0);
+}
+
+TEST_F(Fixture, WithoutALaunchOnlyScenarioObstaclesCount) {
+  feed(state(1, 1005.0, Vec3(5, 6, 2)), 1005.0);  // where 100 would be 0.5 away
+  const nlohmann::json r = rec->report(1010.0);
+  EXPECT_NEAR(r["min_obstacle_clearance_m"].get<double>(), 5.0, 1e-9);
+  EXPECT_TRUE(r["min_dynamic_obstacle_clearance_m"].is_null());
+  EXPECT_TRUE(r["obstacle_clearance_m"]["100"].is_null());
+  EXPECT_TRUE(r["launch_epoch_s"].is_null());
+}
+
+TEST_F(Fixture, AStateInsideTheMovingObstacleIsACollision) {
+  feed(committed(1, kEpoch), kEpoch);
+  // At wall 1003 the dynamic sphere's centre is at (15,5,2).
+  feed(state(1, 1003.0, Vec3(15, 5.1, 2)), 1003.0);
+  const nlohmann::json r = rec->report(1010.0);
+  EXPECT_NEAR(r["min_dynamic_obstacle_clearance_m"].get<double>(), -0.4, 1e-9);
+  EXPECT_EQ(r["obstacle_contact_samples"], 1);
+  EXPECT_EQ(r["collisions"], 1);
+}
+
+TEST_F(Fixture, FlownAccelerationAndSpeedInSimulatedUnits) {
+  // Wall velocities at time scale 2: (2,0,0) is 1 m/s simulated.
+  feed(state(1, 1000.0, Vec3(2, 5, 2), Vec3(2, 0, 0)), 1000.0);
+  feed(state(1, 1000.5, Vec3(3, 5, 2), Vec3(2, 0, 0)), 1000.5);  // a = 0
+  // Δv_sim = 1 over Δt_sim = 1 s: 1 m/s².
+  feed(state(1, 1001.0, Vec3(4, 5, 2), Vec3(2, 2, 0)), 1001.0);
+  // A splice: Δv_sim = 1 over Δt_sim = 0.2 s: 5 m/s².
+  feed(state(1, 1001.1, Vec3(4, 5.2, 2), Vec3(0, 2, 0)), 1001.1);
+  // Holding and arrived states never pair with a flying one.
+  feed(state(1, 1001.2, Vec3(4, 5.3, 2), Vec3(40, 0, 0), msg::Phase::kHolding), 1001.2);
+  feed(state(1, 1001.3, Vec3(4, 5.3, 2), Vec3(0, 0, 0), msg::Phase::kFlying), 1001.3);
+  feed(state(1, 1001.4, Vec3(4, 5.3, 2), Vec3(0, 0, 0), msg::Phase::kArrived), 1001.4);
+  const nlohmann::json v = rec->report(1002.0)["per_vehicle"]["1"];
+  EXPECT_NEAR(v["max_flown_acceleration_mps2"].get<double>(), 5.0, 1e-9);
+  EXPECT_NEAR(v["max_flown_speed_mps"].get<double>(), std::sqrt(2.0), 1e-12);
+  feed(state(2, 1000.0, Vec3(1, 9, 2), Vec3(2, 0, 0)), 1000.0);
+  EXPECT_TRUE(rec->report(1002.0)["per_vehicle"]["2"]["max_flown_acceleration_mps2"].is_null())
+      << "one state gives no acceleration";
+}
+
+TEST_F(Fixture, DroppedMessagesCountedByKindReasonAndSender) {
+  msg::Trajectory bad = committed(1, kEpoch);
+  bad.control_points[1].x() = std::nan("");
+  const std::string bad_reason = msg::validateTrajectory(bad, kEpoch);
+  ASSERT_FALSE(bad_reason.empty());
+  msg::Trajectory stranger = committed(1, kEpoch);
+  stranger.vehicle = VehicleId(9);
+  msg::Obstacle flat;
+  flat.id = 55;
+  flat.size_m = Vec3(0, 0, 0);
+  msg::Obstacle good;
+  good.id = 56;
+  good.size_m = Vec3(1, 0, 0);
+
+  agent::Inbox in;
+  in.trajectories = {bad, stranger};
+  in.states = {state(9, 1000.0, Vec3(1, 5, 2)), state(9, 1000.1, Vec3(1, 5, 2)),
+               state(2, 1000.0, Vec3(std::nan(""), 5, 2))};
+  in.obstacles = {flat, good};
+  rec->ingest(in, kEpoch);
+  feed(state(9, 1002.0, Vec3(1, 5, 2)), kEpoch + 2.0);  // after the log period
+
+  const nlohmann::json r = rec->report(kEpoch + 3.0);
+  const nlohmann::json& d = r["dropped_messages"];
+  EXPECT_EQ(d["total"], 7);
+  EXPECT_EQ(d["by_kind"]["trajectory"], 2);
+  EXPECT_EQ(d["by_kind"]["state"], 4);
+  EXPECT_EQ(d["by_kind"]["obstacle"], 1);
+  EXPECT_EQ(d["by_reason"]["not a scenario vehicle"], 4);
+  EXPECT_EQ(d["by_reason"][bad_reason], 1);
+  EXPECT_EQ(d["by_reason"][msg::validateObstacle(flat)], 1);
+  EXPECT_EQ(d["by_sender"]["vehicle 9"], 4);
+  EXPECT_EQ(d["by_sender"]["vehicle 1"], 1);
+  EXPECT_EQ(d["by_sender"]["vehicle 2"], 1);
+  EXPECT_EQ(d["by_sender"]["obstacle 55"], 1);
+  EXPECT_EQ(r["unknown_vehicle_messages"], 4);
+  EXPECT_EQ(r["rejected_messages"], 3);
+  EXPECT_FALSE(r["per_vehicle"].contains("9")) << "an unknown vehicle is not refereed";
+  EXPECT_EQ(r["trajectory_messages"], 0);
+  EXPECT_TRUE(r["launch_epoch_s"].is_null()) << "dropped trajectories never set the epoch";
+
+  // Vehicle 9's second and third drops fell within the log period: one line, then a line
+  // that says two were not logged.
+  const auto events = lines("event");
+  ASSERT_EQ(events.size(), 5u);
+  int from9 = 0;
+  for (const auto& e : events) {
+    EXPECT_EQ(e["what"], "dropped_message");
+    from9 += e["sender"] == "vehicle 9";
+  }
+  EXPECT_EQ(from9, 2);
+  EXPECT_EQ(events.back()["sender"], "vehicle 9");
+  EXPECT_EQ(events.back()["suppressed"], 2);
+  ASSERT_EQ(logs.size(), 5u);
+  EXPECT_NE(logs.back().find("dropped state from vehicle 9: not a scenario vehicle (2 more"),
+            std::string::npos)
+      << logs.back();
+  const auto obstacles = lines("obstacle");
+  ASSERT_EQ(obstacles.size(), 1u);
+  EXPECT_EQ(obstacles[0]["id"], 56);
+}
+
+TEST_F(Fixture, ClockOffsetRelativeToTheEarliestMedian) {
+  // Receive time − send time per vehicle: 1 at 10 ms (one 2 s outlier), 2 at 30 ms, 3 at
+  // 530 ms (its clock lags by 0.5 s), 4 too few states for an estimate.
+  auto send = [&](std::uint32_t id, int n, double delay_s, double t0) {
+    for (int i = 0; i < n; ++i) {
+      const double t = t0 + 0.1 * i;
+      feed(state(id, t, Vec3(2, 2 + 2 * id, 2), Vec3::Zero(), msg::Phase::kNegotiating),
+           t + delay_s);
+    }
+  };
+  send(1, 5, 0.010, 1000.0);
+  feed(state(1, 1001.0, Vec3(2, 4, 2), Vec3::Zero(), msg::Phase::kNegotiating), 1003.0);
+  send(2, 5, 0.030, 1000.0);
+  send(3, 5, 0.530, 1000.0);
+  send(4, 4, 0.010, 1000.0);
+  const nlohmann::json r = rec->finish(1010.0);
+  EXPECT_NEAR(r["per_vehicle"]["1"]["clock_offset_s"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(r["per_vehicle"]["2"]["clock_offset_s"].get<double>(), 0.020, 1e-9);
+  EXPECT_NEAR(r["per_vehicle"]["3"]["clock_offset_s"].get<double>(), 0.520, 1e-9);
+  EXPECT_TRUE(r["per_vehicle"]["4"]["clock_offset_s"].is_null());
+  EXPECT_EQ(r["clock_offset_suspects"], nlohmann::json::array({3}));
+  EXPECT_DOUBLE_EQ(r["clock_offset_tolerance_s"].get<double>(), 0.25);
+  const auto events = lines("event");
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0]["what"], "clock_offset_suspect");
+  EXPECT_EQ(events[0]["vehicle"], 3);
+  EXPECT_NEAR(events[0]["clock_offset_s"].get<double>(), 0.52, 1e-9);
+  EXPECT_EQ(lines("summary").size(), 1u);
+}
+
+TEST_F(Fixture, ATighterToleranceFlagsMore) {
+  options.clock_offset_tolerance_s = 0.01;
+  start();
+  for (int i = 0; i < 5; ++i) {
+    feed(state(1, 1000.0 + i, Vec3(2, 4, 2)), 1000.0 + i + 0.01);
+    feed(state(2, 1000.0 + i, Vec3(2, 6, 2)), 1000.0 + i + 0.03);
+  }
+  EXPECT_EQ(rec->report(1010.0)["clock_offset_suspects"], nlohmann::json::array({2}));
+}
+
+TEST_F(Fixture, BadOptionsAreNamed) {
+  options.clock_offset_tolerance_s = -1.0;
+  try {
+    start();
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("clock_offset_tolerance_s"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace swarm::monitor
