@@ -16,3 +16,8 @@ target_link_libraries(swarm_launch PRIVATE swarm_process swarm_cli swarm_common 
 
 add_subdirectory(report)
 add_dependencies(swarm_launch swarm_report)
+
+# Replays a scenario's scripted obstacles on the domain (started by swarm_launch).
+add_executable(swarm_obstacles obstacles/main.cpp)
+target_link_libraries(swarm_obstacles PRIVATE swarm_runtime)
+add_dependencies(swarm_launch swarm_obstacles)

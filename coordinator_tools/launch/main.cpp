@@ -110,6 +110,17 @@ int run(const Options& o) {
     std::cerr << "swarm_launch: the monitor did not start; see " << out << "/monitor.log\n";
     return ExitCode::kExitInternal;
   }
+  // The obstacle injector, when the scenario broadcasts scripted obstacles; it learns the launch
+  // from the trajectories, so it only has to be up before the vehicles commit.
+  std::unique_ptr<ChildProcess> obstacles;
+  if (!scenario.scripted_obstacles.empty() && scenario.sensing.mode == "broadcast") {
+    std::vector<std::string> oargv = {bin + "/swarm_obstacles", "--config", o.scenario_path,
+                                      "--log-level", o.log_level};
+    const auto onet = networkArgs(o, "obstacles");
+    oargv.insert(oargv.end(), onet.begin(), onet.end());
+    obstacles = std::make_unique<ChildProcess>(oargv, out + "/obstacles.out",
+                                               out + "/obstacles.log", false);
+  }
   std::vector<std::unique_ptr<ChildProcess>> agents;
   for (const swarm::config::VehicleSpec& v : scenario.vehicles) {
     const std::string id = std::to_string(v.id.value());
@@ -120,8 +131,9 @@ int run(const Options& o) {
     agents.push_back(std::make_unique<ChildProcess>(argv, out + "/vehicle_" + id + ".out",
                                                     out + "/vehicle_" + id + ".log", false));
   }
-  std::cout << "swarm_launch: " << scenario.name << ": " << agents.size()
-            << " vehicle processes and the monitor started; logs in " << out << std::endl;
+  std::cout << "swarm_launch: " << scenario.name << ": " << agents.size() << " vehicle processes"
+            << (obstacles ? ", the obstacle injector" : "") << " and the monitor started; logs in "
+            << out << std::endl;
   swarm::launch::ProgressView view(!o.plain && ::isatty(STDOUT_FILENO), 2.0);
   swarm::cli::installStopHandlers();
   std::optional<int> monitor_status;
@@ -154,6 +166,15 @@ int run(const Options& o) {
       std::cerr << "swarm_launch: vehicle " << scenario.vehicles[i].id.value() << " exited with "
                 << status << "; see " << out << "/vehicle_" << scenario.vehicles[i].id.value()
                 << ".log\n";
+    }
+  }
+  if (obstacles) {
+    const std::optional<int> s = obstacles->poll();
+    const int status = s ? *s : obstacles->terminate(2.0);
+    if (status != 0) {
+      ++failed_agents;
+      std::cerr << "swarm_launch: swarm_obstacles exited with " << status << "; see " << out
+                << "/obstacles.log\n";
     }
   }
   std::ifstream report_file(out + "/report.json");
