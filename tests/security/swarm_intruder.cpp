@@ -69,8 +69,8 @@ int publish(Participant& p, fdds::Topic* topic, const swarm::dds::DdsOptions& op
   if (writer == nullptr) return 4;
   int max_matched = 0;
   int written = 0;
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(duration_s);
+  const auto start = std::chrono::steady_clock::now();
+  const auto deadline = start + std::chrono::duration<double>(duration_s);
   while (std::chrono::steady_clock::now() < deadline) {
     swarm::msg::Trajectory t = swarm::dds::testing::syntheticTrajectory(
         vehicle, kForgedRevisionBase + static_cast<std::uint32_t>(written));
@@ -82,7 +82,10 @@ int publish(Participant& p, fdds::Topic* topic, const swarm::dds::DdsOptions& op
     writer->get_publication_matched_status(status);
     if (status.current_count > max_matched) {
       max_matched = status.current_count;
-      emit({{"event", "matched"}, {"current_count", status.current_count}});
+      // Seconds from the writer's creation: discovery plus, when secured, the handshake.
+      const double since_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      emit({{"event", "matched"}, {"current_count", status.current_count}, {"after_s", since_s}});
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(period_ms));
   }

@@ -137,13 +137,22 @@ void expectAllArrivedSafely(const nlohmann::json& r) {
   EXPECT_EQ(r["undecodable_messages"], 0);
 }
 
+/// The secured swarm completes while an unsecured eavesdropper on its domain, subscribed to
+/// the trajectory topic for the whole flight, receives nothing.
 TEST_F(Security, SecuredCorridor5SwarmCompletes) {
   const std::string dir = freshDir("corridor5_secured");
-  auto p = launch(dir, 60);
+  const int domain = 60;
+  auto p = launch(dir, domain);
+  auto eavesdropper = intruder(dir, "eavesdropper", domain,
+                               {"--listen", "--duration-s", std::to_string(kIntruderSeconds)});
   ASSERT_EQ(waitFor(*p, 300), 0) << readFile(dir + "/launch.err");
+  EXPECT_EQ(waitFor(*eavesdropper, kIntruderSeconds + 60), 0)
+      << readFile(dir + "/eavesdropper.err");
   const nlohmann::json r = nlohmann::json::parse(readFile(dir + "/report.json"));
   expectAllArrivedSafely(r);
   EXPECT_GT(r["trajectory_messages"].get<int>(), 0);
+  EXPECT_EQ(lastEvent(dir + "/eavesdropper.out", "reader")["created"], true);
+  EXPECT_EQ(lastEvent(dir + "/eavesdropper.out", "done")["received"], 0);
   // Fast DDS logs security errors (a failed handshake, a refused endpoint) on stdout.
   for (int id = 1; id <= 5; ++id) {
     const std::string out = readFile(dir + "/vehicle_" + std::to_string(id) + ".out");
@@ -168,9 +177,8 @@ TEST_F(Security, ValidIdentityMatchesAndDelivers) {
 }
 
 /// A participant with no certificate, or with a certificate of another CA, publishes forged
-/// trajectories of vehicle 3 during the secured swarm's whole negotiation and flight: it never
-/// matches a reader, an unsecured eavesdropper receives nothing, and the swarm's report shows
-/// no trace of it.
+/// trajectories of vehicle 3 during the secured swarm's whole negotiation and flight: neither
+/// ever matches a reader, and the swarm's report and recording show no trace of them.
 TEST_F(Security, IntrudersCannotInjectTrajectories) {
   const std::string dir = freshDir("intruders");
   const int domain = 62;
@@ -179,11 +187,8 @@ TEST_F(Security, IntrudersCannotInjectTrajectories) {
   auto unsecured = intruder(dir, "unsecured", domain, {"--duration-s", seconds});
   auto foreign_ca = intruder(dir, "foreign", domain,
                              {"--security-dir", foreign() + "/vehicle_3", "--duration-s", seconds});
-  auto eavesdropper = intruder(dir, "eavesdropper", domain, {"--listen", "--duration-s", seconds});
   const std::vector<std::pair<std::string, ChildProcess*>> intruders = {
-      {"unsecured", unsecured.get()},
-      {"foreign", foreign_ca.get()},
-      {"eavesdropper", eavesdropper.get()}};
+      {"unsecured", unsecured.get()}, {"foreign", foreign_ca.get()}};
   for (const auto& [name, process] : intruders) {
     EXPECT_EQ(waitFor(*process, kIntruderSeconds + 60), 0) << readFile(dir + "/" + name + ".err");
   }
@@ -195,7 +200,6 @@ TEST_F(Security, IntrudersCannotInjectTrajectories) {
     EXPECT_GT(done["written"].get<int>(), 0) << name << " must really have tried";
     EXPECT_EQ(done["max_matched"], 0) << name << " matched a reader of the secured swarm";
   }
-  EXPECT_EQ(lastEvent(dir + "/eavesdropper.out", "done")["received"], 0);
 
   const nlohmann::json r = nlohmann::json::parse(readFile(dir + "/report.json"));
   expectAllArrivedSafely(r);
