@@ -35,7 +35,7 @@ int planOnly(const swarm::config::Scenario& scenario, swarm::VehicleId id) {
 int fly(const swarm::config::Scenario& scenario, swarm::VehicleId id,
         const swarm::agent::NetworkFlags& net) {
   const double boot = swarm::cli::wallClockNow();  // the timeout counts from here
-  const swarm::plan::World world(scenario);
+  swarm::plan::World world(scenario);
   const std::string name = "vehicle_" + std::to_string(id.value());
   auto transport =
       swarm::dds::makeFastDdsTransport(swarm::agent::ddsOptionsFor(scenario, net, name));

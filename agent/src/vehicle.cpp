@@ -4,6 +4,10 @@
 #include <cmath>
 #include <sstream>
 
+#include "swarm/env/obstacle_model.h"
+#include "swarm/env/safety.h"
+#include "swarm/msg/validate.h"
+
 namespace swarm::agent {
 namespace {
 
@@ -18,6 +22,17 @@ constexpr double kSilentPeerStepS = 0.5;
 constexpr double kLateLaunchS = 0.1;
 /// A mismatched peer is kept at this multiple of the separation (unknown obstacle).
 constexpr double kDistrustSeparationFactor = 1.25;
+/// A digest mismatch lasting longer than this is reported (shorter ones are peers applying a
+/// new static obstacle a moment before or after this vehicle), wall seconds.
+constexpr double kDigestGraceS = 2.0;
+/// Longest linear prediction of a dynamic obstacle, simulated seconds: beyond it the obstacle
+/// is assumed to stay where the prediction ends (conservative).
+constexpr double kPredictionHorizonS = 60.0;
+/// Obstructions that are obstacles carry this bit in their id, so they are never taken for a
+/// vehicle.
+constexpr std::uint32_t kObstacleIdBit = 0x80000000u;
+/// The curve ends this close to the goal when the vehicle has arrived (not parked short of it).
+constexpr double kAtGoalM = 0.05;
 
 /// A cubic spline that stays at p: what failed and holding vehicles publish.
 spline::BSpline standingStill(const Vec3& p) {
@@ -33,7 +48,7 @@ std::string fmt(double v) {
 
 }  // namespace
 
-Vehicle::Vehicle(const config::Scenario& scenario, VehicleId id, const plan::World& world,
+Vehicle::Vehicle(const config::Scenario& scenario, VehicleId id, plan::World& world,
                  Transport& transport, double boot_time_s, LogFn log)
     : scenario_(scenario),
       id_(id),
@@ -48,6 +63,17 @@ void Vehicle::step(double now_s) {
   if (finished_) return;
   if (phase_ == msg::Phase::kPlanning) plan(now_s);
   ingest(now_s);
+  for (const auto& [pid, peer] : peers_.peers()) {
+    if (!peer.digest_mismatch) {
+      reported_mismatch_.erase(pid);
+    } else if (now_s - peer.mismatch_since_s > kDigestGraceS &&
+               reported_mismatch_.insert(pid).second) {
+      log_("error", "ROADMAP DIGEST MISMATCH: vehicle " + std::to_string(pid.value()) + " has " +
+                        peer.trajectory.roadmap_digest + ", this vehicle " + world_.digest() +
+                        " (different seed, config or version): treating it as an unknown "
+                        "obstacle");
+    }
+  }
   if (phase_ == msg::Phase::kNegotiating) {
     negotiate(now_s);
     tryLaunch(now_s);
@@ -69,6 +95,7 @@ void Vehicle::plan(double now_s) {
     return;
   }
   base_ = std::move(p.spline);
+  base_route_ = std::move(p.waypoints);
   // The launch window counts from readiness, not start-up: building the world can take long
   // when many vehicles share a machine, and the others must still be waited for.
   ready_time_s_ = now_s;
@@ -87,8 +114,6 @@ void Vehicle::ingest(double now_s) {
   Inbox in = transport_.poll();
   peers_.countUndecodable(in.undecodable);
   for (const msg::Trajectory& t : in.trajectories) {
-    const bool was_mismatched =
-        peers_.peers().count(t.vehicle) && peers_.peers().at(t.vehicle).digest_mismatch;
     std::string why;
     if (!peers_.offer(t, now_s, why)) {
       if (!why.empty()) {
@@ -98,15 +123,10 @@ void Vehicle::ingest(double now_s) {
       continue;
     }
     dirty_ = true;
+    flight_dirty_ = true;
     log_("debug", "trajectory of vehicle " + std::to_string(t.vehicle.value()) + " revision " +
                       std::to_string(t.revision) + ", launch " + fmt(t.launch_time_s));
     const Peer& peer = peers_.peers().at(t.vehicle);
-    if (peer.digest_mismatch && !was_mismatched) {
-      log_("error", "ROADMAP DIGEST MISMATCH: vehicle " + std::to_string(t.vehicle.value()) +
-                        " has " + t.roadmap_digest + ", this vehicle " + world_.digest() +
-                        " (different seed, config or version): treating it as an unknown "
-                        "obstacle");
-    }
     const double guard = scenario_.runtime.launch_guard_s;
     if (phase_ == msg::Phase::kNegotiating && t.status == msg::TrajectoryStatus::kNegotiating &&
         !peer.digest_mismatch && t.launch_time_s > launch_time_s_ &&
@@ -123,9 +143,11 @@ void Vehicle::ingest(double now_s) {
       log_("warn", "dropped state from vehicle " + std::to_string(s.vehicle.value()) + ": " + why);
     }
   }
+  ingestObstacles(in.obstacles, now_s);
   for (VehicleId lost : in.lost_vehicles) {
     if (peers_.markLost(lost)) {
       dirty_ = true;
+      flight_dirty_ = true;
       log_("warn", "vehicle " + std::to_string(lost.value()) +
                        " lost liveliness: keeping its last trajectory as an obstacle");
     }
@@ -161,9 +183,15 @@ std::vector<conflict::Obstruction> Vehicle::obstructionsAbove(std::size_t* rank,
     const bool distrust = peer.digest_mismatch || peer.lost;
     // On this vehicle's simulated clock, whatever time scale the peer runs.
     const double to_mine = ts / peer.trajectory.time_scale;
-    higher.push_back(conflict::makeObstruction(
-        v, peer.curve.scaledInTime(peer.curve.tBegin(), to_mine), peer.trajectory.start_time_s * ts,
-        scenario_.separation_m * (distrust ? kDistrustSeparationFactor : 1.0)));
+    const double sep = scenario_.separation_m * (distrust ? kDistrustSeparationFactor : 1.0);
+    higher.push_back(
+        conflict::makeObstruction(v, peer.curve.scaledInTime(peer.curve.tBegin(), to_mine),
+                                  peer.trajectory.start_time_s * ts, sep));
+    if (peer.lost && peer.state) {
+      // It may have stopped where it was last heard of (a crash): keep clear of that too.
+      higher.push_back(conflict::makeObstruction(v, standingStill(peer.state->position_m),
+                                                 peer.state->time_s * ts, sep));
+    }
   }
   *rank = higher.size() + 1;
   *ranked = order.size();
@@ -174,7 +202,8 @@ void Vehicle::negotiate(double now_s) {
   if (!dirty_) return;
   dirty_ = false;
   std::size_t rank = 0, ranked = 0;
-  const std::vector<conflict::Obstruction> higher = obstructionsAbove(&rank, &ranked);
+  std::vector<conflict::Obstruction> higher = obstructionsAbove(&rank, &ranked);
+  for (conflict::Obstruction& o : obstacleObstructions(now_s)) higher.push_back(std::move(o));
   const double start = launch_time_s_ * scenario_.runtime.time_scale;
   if (published_ && now_s >= launch_time_s_ - scenario_.runtime.launch_guard_s) {
     // Inside the guard the published trajectory stands, as others may already rely on it: it
@@ -240,15 +269,27 @@ void Vehicle::tryLaunch(double now_s) {
     return;
   }
   phase_ = msg::Phase::kFlying;
-  publishTrajectory(timing_.apply(*base_), msg::TrajectoryStatus::kCommitted);
+  std::vector<double> times = plan::waypointTimes(*base_);
+  for (double& t : times)
+    t = base_->tBegin() + timing_.factor * (t - base_->tBegin()) + timing_.delay_s;
+  setFlight(timing_.apply(*base_), base_route_, times);
+  next_check_s_ = now_s + scenario_.runtime.check_period_s;
+  publishTrajectory(*flight_, msg::TrajectoryStatus::kCommitted);
   log_("info", "launching: stretch " + fmt(timing_.factor) + ", delay " + fmt(timing_.delay_s) +
                    " s, revision " + std::to_string(revision_));
 }
 
 void Vehicle::fly(double now_s) {
-  const spline::BSpline curve = timing_.apply(*base_);
+  if (phase_ == msg::Phase::kFlying && (flight_dirty_ || now_s >= next_check_s_)) {
+    flight_dirty_ = false;
+    next_check_s_ = now_s + scenario_.runtime.check_period_s;
+    checkFlight(now_s);
+  }
+  const spline::BSpline& curve = *flight_;
   const double t = (now_s - launch_time_s_) * scenario_.runtime.time_scale;
-  if (phase_ == msg::Phase::kFlying && t >= curve.tEnd()) {
+  const bool at_goal =
+      (curve.eval(curve.tEnd()) - scenario_.vehicle(id_)->goal_m).norm() < kAtGoalM;
+  if (phase_ == msg::Phase::kFlying && t >= curve.tEnd() && at_goal) {
     phase_ = msg::Phase::kArrived;
     arrived_at_s_ = now_s;
     next_state_s_ = now_s;
@@ -308,12 +349,187 @@ void Vehicle::fail(const std::string& why, double now_s) {
   log_("error", "vehicle " + std::to_string(id_.value()) + " failed: " + why);
   // Others must keep away from where this vehicle now is: publish it as standing still there.
   Vec3 here = scenario_.vehicle(id_)->start_m;
-  if (base_ && before == msg::Phase::kFlying) {
-    here = timing_.apply(*base_).eval((now_s - launch_time_s_) * scenario_.runtime.time_scale);
+  if (flight_ && before == msg::Phase::kFlying) {
+    here = flight_->eval((now_s - launch_time_s_) * scenario_.runtime.time_scale);
   }
   publishTrajectory(standingStill(here), msg::TrajectoryStatus::kFailed);
   failed_at_ = here;
   next_state_s_ = 0.0;
+}
+
+void Vehicle::setFlight(spline::BSpline curve, std::vector<Vec3> route, std::vector<double> times) {
+  flight_ = std::move(curve);
+  route_ = std::move(route);
+  route_times_ = std::move(times);
+}
+
+void Vehicle::ingestObstacles(const std::vector<msg::Obstacle>& obstacles, double now_s) {
+  bool world_changed = false;
+  for (const msg::Obstacle& o : obstacles) {
+    if (const std::string why = msg::validateObstacle(o); !why.empty()) {
+      log_("warn", "dropped obstacle " + std::to_string(o.id) + ": " + why);
+      continue;
+    }
+    if (o.kind == msg::ObstacleKind::kDynamic) {
+      auto it = dynamic_.find(o.id);
+      if (it != dynamic_.end() && it->second.observed_time_s >= o.observed_time_s) continue;
+      if (it == dynamic_.end() && !o.withdrawn) {
+        log_("info", "dynamic obstacle " + std::to_string(o.id) + " seen at (" +
+                         fmt(o.position_m.x()) + ", " + fmt(o.position_m.y()) + ", " +
+                         fmt(o.position_m.z()) + ")");
+      }
+      dynamic_[o.id] = o;
+      flight_dirty_ = true;
+      dirty_ = true;
+      continue;
+    }
+    // A static obstacle is new map content: applied once, and kept even when withdrawn (the
+    // roadmap update is monotone so every vehicle ends with the same roadmap in any order).
+    if (o.withdrawn || !applied_static_.insert(o.id).second) continue;
+    world_.applyStaticObstacle(env::shapeAt(o, o.position_m));
+    peers_.addOwnDigest(world_.digest(), now_s);
+    world_changed = true;
+    log_("info", "static obstacle " + std::to_string(o.id) + " applied: roadmap digest now " +
+                     world_.digest());
+  }
+  if (!world_changed) return;
+  dirty_ = true;
+  flight_dirty_ = true;
+  if (phase_ == msg::Phase::kNegotiating && base_) {
+    const plan::PlanOptions opts = plan::planOptionsFor(scenario_);
+    if (!plan::curveFree(*base_, {base_->tBegin(), base_->tEnd()}, world_.map(),
+                         world_.safetyDistance(), opts.curve_check_tolerance_m)) {
+      replanBeforeLaunch(now_s);
+      return;
+    }
+  }
+  // Announce the new digest (same curve) so every peer can verify the roadmaps still agree.
+  if (published_) {
+    publishTrajectory(
+        spline::BSpline(published_->degree, published_->control_points, published_->knots),
+        published_->status);
+  }
+}
+
+void Vehicle::replanBeforeLaunch(double now_s) {
+  const config::VehicleSpec& spec = *scenario_.vehicle(id_);
+  plan::VehiclePlan p =
+      plan::planVehicle(world_, spec.start_m, spec.goal_m, plan::planOptionsFor(scenario_));
+  if (p.status != PlanStatus::kOk) {
+    fail(std::string("replanning around a new obstacle failed: ") + std::string(toString(p.status)),
+         now_s);
+    return;
+  }
+  base_ = std::move(p.spline);
+  base_route_ = std::move(p.waypoints);
+  base_path_ = conflict::samplePath(*base_);
+  path_length_m_ = base_path_->arc_length_m.back();
+  timing_ = {};
+  log_("info", "replanned before launch around a new obstacle: " + fmt(path_length_m_) + " m");
+  publishTrajectory(*base_, msg::TrajectoryStatus::kNegotiating);
+}
+
+std::vector<conflict::Obstruction> Vehicle::obstacleObstructions(double now_s) const {
+  const double ts = scenario_.runtime.time_scale;
+  const double d_safe = world_.safetyDistance();
+  const Bounds& b = world_.bounds();
+  std::vector<conflict::Obstruction> out;
+  for (const auto& [oid, o] : dynamic_) {
+    if (o.withdrawn) continue;
+    if (o.lifetime_s > 0.0 && now_s > o.observed_time_s + o.lifetime_s) continue;
+    const Vec3 p0 = env::boundingCentre(o, env::predictedPosition(o, now_s, ts));
+    const double r = env::boundingRadius(o);
+    // Predict until it has left the world (plus its size) or the horizon ends.
+    double horizon = kPredictionHorizonS;
+    for (int d = 0; d < 3; ++d) {
+      const double v = o.velocity_mps[d];
+      if (v > 0.0) horizon = std::min(horizon, (b.max_m[d] + r - p0[d]) / v);
+      if (v < 0.0) horizon = std::min(horizon, (b.min_m[d] - r - p0[d]) / v);
+    }
+    horizon = std::max(horizon, 1e-3);
+    if (o.lifetime_s > 0.0) {
+      horizon = std::min(horizon, std::max(1e-3, (o.observed_time_s + o.lifetime_s - now_s) * ts));
+    }
+    spline::BSpline line(1, {p0, Vec3(p0 + o.velocity_mps * horizon)}, {0, 0, horizon, horizon});
+    out.push_back(conflict::makeObstruction(VehicleId(kObstacleIdBit | oid), std::move(line),
+                                            now_s * ts, r + d_safe));
+  }
+  return out;
+}
+
+std::vector<conflict::Obstruction> Vehicle::peerObstructions(double now_s, bool all) const {
+  const double ts = scenario_.runtime.time_scale;
+  std::vector<conflict::Obstruction> out;
+  for (const auto& [pid, peer] : peers_.peers()) {
+    const msg::TrajectoryStatus st = peer.trajectory.status;
+    const bool cannot_yield =
+        peer.lost || st == msg::TrajectoryStatus::kFailed || st == msg::TrajectoryStatus::kHolding;
+    const double sep = scenario_.separation_m *
+                       (peer.digest_mismatch || peer.lost ? kDistrustSeparationFactor : 1.0);
+    const double to_mine = ts / peer.trajectory.time_scale;
+    const spline::BSpline curve = peer.curve.scaledInTime(peer.curve.tBegin(), to_mine);
+    if (st == msg::TrajectoryStatus::kNegotiating && !peer.lost) {
+      // Waiting at its start until it launches, and it will give way to flying vehicles.
+      out.push_back(conflict::makeObstruction(pid, standingStill(curve.eval(curve.tBegin())),
+                                              now_s * ts, sep));
+      continue;
+    }
+    if (cannot_yield || all || pid < id_) {
+      out.push_back(conflict::makeObstruction(pid, curve, peer.trajectory.start_time_s * ts, sep));
+    }
+    if (peer.lost && peer.state) {
+      out.push_back(
+          conflict::makeObstruction(pid, standingStill(peer.state->position_m), now_s * ts, sep));
+    }
+  }
+  return out;
+}
+
+void Vehicle::checkFlight(double now_s) {
+  const double ts = scenario_.runtime.time_scale;
+  const double t_rel = (now_s - launch_time_s_) * ts;
+  const double start_sim = launch_time_s_ * ts;
+  const plan::PlanOptions opts = plan::planOptionsFor(scenario_);
+  const std::vector<conflict::Obstruction> obstacles = obstacleObstructions(now_s);
+  plan::Threats trigger{peerObstructions(now_s, false)};
+  plan::Threats validate{peerObstructions(now_s, true)};
+  trigger.moving.insert(trigger.moving.end(), obstacles.begin(), obstacles.end());
+  validate.moving.insert(validate.moving.end(), obstacles.begin(), obstacles.end());
+  plan::ReplanInput in;
+  in.current = &*flight_;
+  in.start_sim_s = start_sim;
+  in.splice_time_s = t_rel + scenario_.runtime.replan_delay_s * ts;
+  in.route = route_;
+  in.route_times = route_times_;
+  in.goal_m = scenario_.vehicle(id_)->goal_m;
+  const bool parked =
+      t_rel >= flight_->tEnd() && (flight_->eval(flight_->tEnd()) - in.goal_m).norm() >= kAtGoalM;
+  const bool blocked = plan::routeBlocked(in, world_, opts);
+  std::string why = blocked ? "new static obstacle on the route" : "";
+  const bool clear =
+      !blocked && plan::trajectoryClear(*flight_, start_sim, t_rel, trigger, world_, opts, &why);
+  if (clear && !parked) return;
+  std::optional<plan::Replan> r;
+  if (clear) {
+    r = plan::resumeToGoal(in, validate, world_, opts, replan_options_);
+    why = "parked short of the goal";
+  } else if (blocked) {
+    r = plan::avoidStatic(in, validate, world_, opts, replan_options_);
+  } else {
+    r = plan::avoidMoving(in, validate, world_, opts, replan_options_);
+  }
+  if (!r) {
+    if (!parked)
+      log_("warn", "no clear trajectory from the splice (" + why + "); keeping the current one");
+    return;
+  }
+  setFlight(std::move(r->curve), std::move(r->route), std::move(r->route_times));
+  ++replans_;
+  publishTrajectory(*flight_, msg::TrajectoryStatus::kCommitted);
+  log_("info", std::string("replanned in flight (") + plan::toString(r->kind) +
+                   (r->note.empty() ? "" : ", " + r->note) + ") because of " + why +
+                   ": splice at " + fmt(r->splice_time_s) + " s, arrival at " +
+                   fmt(flight_->tEnd()) + " s, revision " + std::to_string(revision_ - 1));
 }
 
 VehicleSummary Vehicle::summary() const {
@@ -322,9 +538,12 @@ VehicleSummary Vehicle::summary() const {
   s.stretch_factor = timing_.factor;
   s.delay_s = timing_.delay_s;
   s.planned_duration_s = base_ ? base_->duration() : 0.0;
-  s.flown_duration_s = s.planned_duration_s * timing_.factor + timing_.delay_s;
+  s.flown_duration_s =
+      flight_ ? flight_->duration() : s.planned_duration_s * timing_.factor + timing_.delay_s;
   s.launch_time_s = launch_time_s_;
   s.relaunches = relaunches_;
+  s.replans = replans_;
+  s.static_obstacles = applied_static_.size();
   for (const auto& [id, peer] : peers_.peers()) s.mismatched_peers += peer.digest_mismatch;
   s.counters = peers_.counters();
   return s;

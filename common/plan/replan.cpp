@@ -106,6 +106,44 @@ spline::BSpline headOf(const spline::BSpline& current, double t_s) {
   return current.joinedWith(hover(current.eval(current.tEnd()), current.tEnd(), t_s));
 }
 
+/// A free route between two points with the scenario's global planner, shortened.
+std::optional<std::vector<Vec3>> globalRoute(const World& world, const Vec3& from, const Vec3& to,
+                                             const PlanOptions& plan) {
+  std::vector<Vec3> w;
+  if (world.grid()) {
+    const grid::GridPlanResult g =
+        grid::planOnGrid(world.planner(), *world.grid(), from, to, plan.grid);
+    if (g.status != PlanStatus::kOk) return std::nullopt;
+    w = g.waypoints;
+  } else {
+    const roadmap::QueryResult q =
+        roadmap::queryPath(world.roadmap(), world.nodeIndex(), world.map(), world.safetyDistance(),
+                           from, to, plan.query);
+    if (q.status != PlanStatus::kOk) return std::nullopt;
+    w = q.waypoints;
+  }
+  return roadmap::shortenPath(w, world.map(), world.safetyDistance());
+}
+
+/// Makes `r` clear of the moving obstructions by the same-path slow-downs, if it is not already.
+std::optional<Replan> clearedByTiming(Replan r, const ReplanInput& in, const Threats& threats,
+                                      const World& world, const PlanOptions& plan,
+                                      const ReplanOptions& options) {
+  if (trajectoryClear(r.curve, in.start_sim_s, in.splice_time_s, threats, world, plan)) return r;
+  ReplanInput again = in;
+  again.current = &r.curve;
+  for (double f : options.slow_factors) {
+    std::optional<Replan> slow = retimed(again, f, world, plan, options);
+    if (slow &&
+        trajectoryClear(slow->curve, in.start_sim_s, in.splice_time_s, threats, world, plan)) {
+      slow->kind = r.kind;
+      slow->note = r.note + ", slowed by " + std::to_string(f);
+      return slow;
+    }
+  }
+  return std::nullopt;
+}
+
 std::string fmt(double v) {
   std::ostringstream s;
   s.precision(4);
@@ -410,21 +448,18 @@ std::optional<Replan> avoidStatic(const ReplanInput& in, const Threats& threats,
   if (first < w.size()) {
     while (first > 0 && !map.isFree(w[first], d_safe)) --first;
     while (last + 1 < w.size() && !map.isFree(w[last], d_safe)) ++last;
-    const roadmap::QueryResult q = roadmap::queryPath(world.roadmap(), world.nodeIndex(), map,
-                                                      d_safe, w[first], w[last], plan.query);
-    if (q.status == PlanStatus::kOk) {
+    if (const auto detour = globalRoute(world, w[first], w[last], plan)) {
       route.assign(w.begin(), w.begin() + static_cast<long>(first) + 1);
-      route.insert(route.end(), q.waypoints.begin() + 1, q.waypoints.end() - 1);
+      route.insert(route.end(), detour->begin() + 1, detour->end() - 1);
       route.insert(route.end(), w.begin() + static_cast<long>(last), w.end());
     }
   } else {
     route = w;  // the polyline is free; only the curve cut a corner: regenerate it
   }
   if (route.empty()) {
-    const roadmap::QueryResult q = roadmap::queryPath(world.roadmap(), world.nodeIndex(), map,
-                                                      d_safe, w.front(), in.goal_m, plan.query);
-    if (q.status != PlanStatus::kOk) return std::nullopt;
-    route = q.waypoints;
+    const auto whole = globalRoute(world, w.front(), in.goal_m, plan);
+    if (!whole) return std::nullopt;
+    route = *whole;
   }
   route = roadmap::shortenPath(route, map, d_safe);
   dropNearDuplicates(route);
@@ -432,20 +467,27 @@ std::optional<Replan> avoidStatic(const ReplanInput& in, const Threats& threats,
       spliceThrough(in, route, std::vector<double>(route.size() - 1, 0.0), world, plan);
   if (!r) return std::nullopt;
   r->kind = ReplanKind::kRoadmapDetour;
-  if (trajectoryClear(r->curve, in.start_sim_s, t_s, threats, world, plan)) return r;
-  ReplanInput again = in;
-  again.current = &r->curve;
-  again.route = r->route;
-  again.route_times = r->route_times;
-  for (double f : options.slow_factors) {
-    std::optional<Replan> slow = retimed(again, f, world, plan, options);
-    if (slow && trajectoryClear(slow->curve, in.start_sim_s, t_s, threats, world, plan)) {
-      slow->kind = ReplanKind::kRoadmapDetour;
-      slow->note = "detour slowed by " + fmt(f);
-      return slow;
-    }
-  }
-  return std::nullopt;
+  r->note =
+      "detour between route waypoints " + std::to_string(first) + " and " + std::to_string(last);
+  return clearedByTiming(*r, in, threats, world, plan, options);
+}
+
+std::optional<Replan> resumeToGoal(const ReplanInput& in, const Threats& threats,
+                                   const World& world, const PlanOptions& plan,
+                                   const ReplanOptions& options) {
+  const Vec3 here = stateAt(*in.current, in.splice_time_s).p_m;
+  if ((here - in.goal_m).norm() < kMinWaypointGapM) return std::nullopt;
+  const auto route = globalRoute(world, here, in.goal_m, plan);
+  if (!route) return std::nullopt;
+  std::vector<Vec3> w = *route;
+  dropNearDuplicates(w);
+  if (w.size() < 2) return std::nullopt;
+  std::optional<Replan> r =
+      spliceThrough(in, w, std::vector<double>(w.size() - 1, 0.0), world, plan);
+  if (!r) return std::nullopt;
+  r->kind = ReplanKind::kRoadmapDetour;
+  r->note = "resumed towards the goal";
+  return clearedByTiming(*r, in, threats, world, plan, options);
 }
 
 }  // namespace swarm::plan

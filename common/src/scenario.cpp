@@ -282,6 +282,8 @@ Scenario parseRoot(const YAML::Node& root, const std::string& origin) {
     o.state_rate_hz = t.get<double>("state_rate_hz", o.state_rate_hz);
     o.max_delay_s = t.get<double>("max_delay_s", o.max_delay_s);
     o.timeout_s = t.get<double>("timeout_s", o.timeout_s);
+    o.replan_delay_s = t.get<double>("replan_delay_s", o.replan_delay_s);
+    o.check_period_s = t.get<double>("check_period_s", o.check_period_s);
     t.finish();
   }
   if (r.has("network")) {
@@ -366,6 +368,8 @@ void Scenario::validate() const {
   requirePositive(s, "runtime.state_rate_hz", runtime.state_rate_hz);
   requirePositive(s, "runtime.max_delay_s", runtime.max_delay_s);
   requirePositive(s, "runtime.timeout_s", runtime.timeout_s);
+  requirePositive(s, "runtime.replan_delay_s", runtime.replan_delay_s);
+  requirePositive(s, "runtime.check_period_s", runtime.check_period_s);
   const std::vector<std::string> modes = {"multicast", "initial_peers", "discovery_server"};
   if (std::find(modes.begin(), modes.end(), network.discovery) == modes.end()) {
     fail(s, "network.discovery", "must be multicast, initial_peers or discovery_server",

@@ -13,6 +13,14 @@ target_compile_definitions(test_compose PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOUR
 add_dependencies(test_compose swarm_agent swarm_monitor)
 gtest_discover_tests(test_compose PROPERTIES LABELS runtime TIMEOUT 400 DISCOVERY_TIMEOUT 60)
 
+# Issue 4 scenarios through swarm_launch (injector, vehicles, monitor); domains 55-57.
+add_executable(test_obstacle_avoidance test_obstacle_avoidance.cpp)
+target_link_libraries(test_obstacle_avoidance PRIVATE swarm_process swarm_common nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_obstacle_avoidance PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                           SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(test_obstacle_avoidance swarm_agent swarm_monitor swarm_launch swarm_obstacles)
+gtest_discover_tests(test_obstacle_avoidance PROPERTIES LABELS runtime TIMEOUT 400 DISCOVERY_TIMEOUT 60)
+
 # swarm_obstacles with the monitor and a vehicle; domains 50-54.
 add_executable(test_obstacles_runtime test_obstacles_runtime.cpp)
 target_link_libraries(test_obstacles_runtime PRIVATE swarm_process nlohmann_json::nlohmann_json GTest::gtest_main)

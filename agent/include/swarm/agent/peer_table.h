@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "swarm/conflict/negotiation.h"
@@ -19,9 +20,12 @@ struct Peer {
   spline::BSpline curve;       ///< trajectory's spline, knots in simulated seconds
   conflict::PathSamples path;  ///< geometry, recomputed only when the curve's shape changes
   std::optional<msg::VehicleState> state;
+  /// Its digest is none this vehicle has held: different seed, config or version — or a new
+  /// static obstacle it applied first (transient; the vehicle only reports a lasting one).
   bool digest_mismatch = false;
   bool lost = false;  ///< its writer lost liveliness
   double received_at_s = 0.0;
+  double mismatch_since_s = 0.0;  ///< when digest_mismatch last became true
 };
 
 /// Counts of what was received and dropped, for the summary and the monitor.
@@ -36,8 +40,9 @@ struct ReceptionCounters {
 /// Latest trajectory per peer, validated. Not thread-safe: owned by the vehicle loop.
 class PeerTable {
  public:
-  PeerTable(VehicleId self, std::string own_digest)
-      : self_(self), own_digest_(std::move(own_digest)) {}
+  PeerTable(VehicleId self, const std::string& own_digest) : self_(self) {
+    own_digests_.insert(own_digest);
+  }
 
   /// Validates and stores t if newer than what is known. Returns true when the table changed.
   /// Rejections are counted and their reason is written to `why` (for the log).
@@ -47,13 +52,16 @@ class PeerTable {
   /// Marks a peer lost; returns true when it was known and not yet lost.
   bool markLost(VehicleId id);
   void countUndecodable(std::uint64_t n) { counters_.undecodable += n; }
+  /// This vehicle's digest changed (a new static obstacle): peers holding this or any earlier
+  /// digest of this vehicle are consistent with it (some just apply the update later).
+  void addOwnDigest(const std::string& digest, double now_s);
 
   const std::map<VehicleId, Peer>& peers() const { return peers_; }
   const ReceptionCounters& counters() const { return counters_; }
 
  private:
   VehicleId self_;
-  std::string own_digest_;
+  std::set<std::string> own_digests_;
   std::map<VehicleId, Peer> peers_;
   ReceptionCounters counters_;
 };

@@ -3,13 +3,16 @@
 /// No middleware here: it talks through agent::Transport and is told the time.
 
 #include <functional>
+#include <map>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "swarm/agent/peer_table.h"
 #include "swarm/agent/transport.h"
 #include "swarm/config/scenario.h"
 #include "swarm/plan/pipeline.h"
+#include "swarm/plan/replan.h"
 
 namespace swarm::agent {
 
@@ -26,6 +29,8 @@ struct VehicleSummary {
   double launch_time_s = 0.0;       ///< wall time the flight began
   int relaunches = 0;               ///< launches moved because a conflict was still open
   std::size_t mismatched_peers = 0;
+  int replans = 0;                   ///< in-flight trajectory changes
+  std::size_t static_obstacles = 0;  ///< new static obstacles applied to the roadmap
   ReceptionCounters counters;
 };
 
@@ -38,10 +43,19 @@ struct VehicleSummary {
 /// after it, launches later in its own group and yields to the earlier group. All launch times
 /// are wall-clock UNIX seconds: hosts must run synchronised clocks (NTP/PTP); the simulated clock
 /// is wall time × time_scale. Not thread-safe: call step() from one loop.
+///
+/// In flight (issue 4), every check_period_s and whenever something new is heard, the rest of
+/// the trajectory is checked against the predicted dynamic obstacles, the static map (new
+/// obstacles update the vehicle's own World: roadmap and digest, as on every vehicle) and the
+/// peers it must give way to; a conflict is resolved from a splice replan_delay_s ahead
+/// (time scaling first, then a detour, else a stop on the path) and the whole spliced curve is
+/// republished. Flying vehicles give way to lower ids, to vehicles that cannot yield (lost,
+/// failed, holding) and to obstacles; a new curve is checked against every known trajectory.
 class Vehicle {
  public:
-  Vehicle(const config::Scenario& scenario, VehicleId id, const plan::World& world,
-          Transport& transport, double boot_time_s, LogFn log);
+  /// `world` is this vehicle's own: new static obstacles are applied to it.
+  Vehicle(const config::Scenario& scenario, VehicleId id, plan::World& world, Transport& transport,
+          double boot_time_s, LogFn log);
 
   /// One iteration: drain the inbox, re-negotiate if anything changed, advance the flight,
   /// publish what is due. now_s is the wall clock, UNIX seconds.
@@ -63,6 +77,17 @@ class Vehicle {
   std::vector<conflict::Obstruction> obstructionsAbove(std::size_t* rank, std::size_t* ranked);
   void tryLaunch(double now_s);
   void fly(double now_s);
+  /// Applies new static obstacles to the world, keeps the latest dynamic observations.
+  void ingestObstacles(const std::vector<msg::Obstacle>& obstacles, double now_s);
+  /// Predicted dynamic obstacles as obstructions on this vehicle's simulated clock.
+  std::vector<conflict::Obstruction> obstacleObstructions(double now_s) const;
+  /// Peers a flying vehicle must keep clear of: all (validate) or only those it gives way to.
+  std::vector<conflict::Obstruction> peerObstructions(double now_s, bool all) const;
+  /// The in-flight check and, on a conflict, the replan.
+  void checkFlight(double now_s);
+  /// Plans the base trajectory again from the start (a new static obstacle before launch).
+  void replanBeforeLaunch(double now_s);
+  void setFlight(spline::BSpline curve, std::vector<Vec3> route, std::vector<double> times);
   void publishTrajectory(const spline::BSpline& curve, msg::TrajectoryStatus status);
   void publishStateIfDue(double now_s, const Vec3& p, const Vec3& v, double sim_time_s);
   void fail(const std::string& why, double now_s);
@@ -70,7 +95,7 @@ class Vehicle {
 
   const config::Scenario& scenario_;
   VehicleId id_;
-  const plan::World& world_;
+  plan::World& world_;
   Transport& transport_;
   LogFn log_;
   PeerTable peers_;
@@ -94,6 +119,18 @@ class Vehicle {
   int relaunches_ = 0;
   Vec3 failed_at_ = Vec3::Zero();
   double failed_time_s_ = 0.0;
+  /// The trajectory being flown (knots from the launch), its waypoints and their times.
+  std::optional<spline::BSpline> flight_;
+  std::vector<Vec3> route_;
+  std::vector<double> route_times_;
+  std::vector<Vec3> base_route_;                    ///< waypoints of the base plan
+  std::map<std::uint32_t, msg::Obstacle> dynamic_;  ///< latest observation per obstacle id
+  std::set<std::uint32_t> applied_static_;
+  std::set<VehicleId> reported_mismatch_;
+  bool flight_dirty_ = false;
+  double next_check_s_ = 0.0;
+  int replans_ = 0;
+  plan::ReplanOptions replan_options_;
 };
 
 }  // namespace swarm::agent

@@ -55,6 +55,11 @@ struct RuntimeOptions {
   double state_rate_hz = 20.0;        ///< VehicleState publication rate, wall clock
   double max_delay_s = 120.0;         ///< largest delay a vehicle accepts before failing
   double timeout_s = 120.0;           ///< wall time after which a vehicle gives up
+  /// An in-flight change takes effect this long (wall) after it is decided and published, so
+  /// peers hear of it before it matters (the splice lies this far ahead of the vehicle).
+  double replan_delay_s = 0.4;
+  /// Period of the in-flight check against predicted obstacles and peers, wall seconds.
+  double check_period_s = 0.2;
 };
 
 /// An obstacle the scenario scripts: it appears, may move, and may vanish (replayable runs).

@@ -118,6 +118,13 @@ std::optional<Replan> avoidMoving(const ReplanInput& in, const Threats& threats,
 std::optional<Replan> avoidStatic(const ReplanInput& in, const Threats& threats, const World& world,
                                   const PlanOptions& plan, const ReplanOptions& options);
 
+/// From a rest short of the goal (after a stop on the path): a new route from there to the goal
+/// with the global planner, fitted from the splice and made clear of the moving obstructions by
+/// time scaling. nullopt when there is none (yet).
+std::optional<Replan> resumeToGoal(const ReplanInput& in, const Threats& threats,
+                                   const World& world, const PlanOptions& plan,
+                                   const ReplanOptions& options);
+
 /// True when the route polyline after the splice (and the curve) is blocked by the map.
 bool routeBlocked(const ReplanInput& in, const World& world, const PlanOptions& plan);
 
