@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "swarm/env/obstacle_model.h"
 #include "swarm/msg/validate.h"
 
 namespace swarm::monitor {
@@ -132,7 +133,7 @@ double minTrackSeparation(const std::vector<Sample>& a, const std::vector<Sample
   return best;
 }
 
-FlightRecorder::FlightRecorder(const config::Scenario& scenario, const plan::World& world,
+FlightRecorder::FlightRecorder(const config::Scenario& scenario, plan::World& world,
                                std::ostream& out, WireSizeFn wire_size, double start_time_s,
                                const MonitorOptions& options, LogFn log)
     : scenario_(scenario),
@@ -248,6 +249,10 @@ void FlightRecorder::onObstacle(const msg::Obstacle& o, double now_s) {
                          {"withdrawn", o.withdrawn}}
               .dump()
        << '\n';
+  // The same roadmap update every vehicle makes, so their digests can be checked against it.
+  if (o.kind == msg::ObstacleKind::kStatic && !o.withdrawn && applied_static_.insert(o.id).second) {
+    world_.applyStaticObstacle(env::shapeAt(o, o.position_m));
+  }
 }
 
 void FlightRecorder::onTrajectory(const msg::Trajectory& t, double now_s) {

@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
     const swarm::config::Scenario scenario = swarm::config::loadScenario(config_path);
     if (timeout_s <= 0.0) timeout_s = scenario.runtime.timeout_s + 30.0;
     std::filesystem::create_directories(out_dir);
-    const swarm::plan::World world(scenario);
+    swarm::plan::World world(scenario);
     auto transport =
         swarm::dds::makeFastDdsTransport(swarm::agent::ddsOptionsFor(scenario, net, "monitor"));
     std::unique_ptr<swarm::dds::Ros2Mirror> mirror;

@@ -83,7 +83,9 @@ struct Sample {
 class FlightRecorder {
  public:
   /// Writes the header line. Throws std::invalid_argument for invalid options.
-  FlightRecorder(const config::Scenario& scenario, const plan::World& world, std::ostream& out,
+  /// `world` is the monitor's own: static obstacles it hears of are applied to it as every
+  /// vehicle does, so the report can check the vehicles' roadmap digests against it.
+  FlightRecorder(const config::Scenario& scenario, plan::World& world, std::ostream& out,
                  WireSizeFn wire_size, double start_time_s, const MonitorOptions& options = {},
                  LogFn log = {});
 
@@ -140,7 +142,8 @@ class FlightRecorder {
   std::map<VehicleId, double> clockOffsets() const;
 
   const config::Scenario& scenario_;
-  const plan::World& world_;
+  plan::World& world_;
+  std::set<std::uint32_t> applied_static_;
   std::ostream& out_;
   WireSizeFn wire_size_;
   double start_time_s_;
