@@ -31,6 +31,8 @@ constexpr double kPredictionHorizonS = 60.0;
 /// Obstructions that are obstacles carry this bit in their id, so they are never taken for a
 /// vehicle.
 constexpr std::uint32_t kObstacleIdBit = 0x80000000u;
+/// A sensed dynamic obstacle is republished at most this often, wall seconds.
+constexpr double kSensePeriodS = 0.1;
 /// The curve ends this close to the goal when the vehicle has arrived (not parked short of it).
 constexpr double kAtGoalM = 0.05;
 
@@ -124,6 +126,7 @@ void Vehicle::ingest(double now_s) {
     }
     dirty_ = true;
     flight_dirty_ = true;
+    epoch_.observe(t);
     log_("debug", "trajectory of vehicle " + std::to_string(t.vehicle.value()) + " revision " +
                       std::to_string(t.revision) + ", launch " + fmt(t.launch_time_s));
     const Peer& peer = peers_.peers().at(t.vehicle);
@@ -144,6 +147,7 @@ void Vehicle::ingest(double now_s) {
     }
   }
   ingestObstacles(in.obstacles, now_s);
+  if (scenario_.sensing.mode == "sensed") sense(now_s);
   for (VehicleId lost : in.lost_vehicles) {
     if (peers_.markLost(lost)) {
       dirty_ = true;
@@ -275,6 +279,7 @@ void Vehicle::tryLaunch(double now_s) {
   setFlight(timing_.apply(*base_), base_route_, times);
   next_check_s_ = now_s + scenario_.runtime.check_period_s;
   publishTrajectory(*flight_, msg::TrajectoryStatus::kCommitted);
+  epoch_.observe(*published_);
   log_("info", "launching: stretch " + fmt(timing_.factor) + ", delay " + fmt(timing_.delay_s) +
                    " s, revision " + std::to_string(revision_));
 }
@@ -427,6 +432,31 @@ void Vehicle::replanBeforeLaunch(double now_s) {
   timing_ = {};
   log_("info", "replanned before launch around a new obstacle: " + fmt(path_length_m_) + " m");
   publishTrajectory(*base_, msg::TrajectoryStatus::kNegotiating);
+}
+
+void Vehicle::sense(double now_s) {
+  const std::optional<double> epoch = epoch_.wallTime_s();
+  if (!epoch) return;
+  const double ts = scenario_.runtime.time_scale;
+  Vec3 here = scenario_.vehicle(id_)->start_m;
+  if (flight_) here = flight_->eval(std::min((now_s - launch_time_s_) * ts, flight_->tEnd()));
+  std::vector<msg::Obstacle> seen;
+  for (const config::ScriptedObstacle& o : scenario_.scripted_obstacles) {
+    const std::optional<msg::Obstacle> m = env::observe(o, *epoch, now_s, ts);
+    if (!m || m->withdrawn) continue;
+    if (env::distanceAt(*m, here, now_s, ts) > scenario_.sensing.range_m) continue;
+    auto it = sensed_at_s_.find(o.id);
+    const bool due = it == sensed_at_s_.end() || (o.dynamic && now_s - it->second >= kSensePeriodS);
+    if (!due) continue;
+    if (it == sensed_at_s_.end()) {
+      log_("info", "sensed obstacle " + std::to_string(o.id) + " within " +
+                       fmt(scenario_.sensing.range_m) + " m");
+    }
+    sensed_at_s_[o.id] = now_s;
+    transport_.publishObstacle(*m);
+    seen.push_back(*m);
+  }
+  ingestObstacles(seen, now_s);
 }
 
 std::vector<conflict::Obstruction> Vehicle::obstacleObstructions(double now_s) const {

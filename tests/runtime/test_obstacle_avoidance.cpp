@@ -48,9 +48,11 @@ std::string readFile(const std::string& path) {
 }
 
 int launch(const std::string& scenario, const std::string& dir, int domain, double timeout_s) {
-  ChildProcess p({kBin + "/swarm_launch", kScenarios + scenario, "--out", dir, "--domain",
-                  std::to_string(domain), "--plain"},
-                 dir + "/launch.out", dir + "/launch.err", false);
+  const std::string path =
+      scenario.find('/') == std::string::npos ? kScenarios + scenario : scenario;
+  ChildProcess p(
+      {kBin + "/swarm_launch", path, "--out", dir, "--domain", std::to_string(domain), "--plain"},
+      dir + "/launch.out", dir + "/launch.err", false);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (std::chrono::steady_clock::now() < deadline) {
     if (auto s = p.poll()) return *s;
@@ -166,6 +168,27 @@ TEST(ObstacleAvoidance, NewStaticObstacleOnlyVehicleOneReplansDigestsStayEqual) 
         << "vehicle " << id;
   }
   EXPECT_NE(readFile(dir + "/vehicle_1.log").find("roadmap detour"), std::string::npos);
+}
+
+TEST(ObstacleAvoidance, SensedStaticObstacleIsDetectedAndSharedByTheVehicleItself) {
+  const std::string dir = freshDir("new_obstacle5_sensed");
+  std::string yaml = readFile(kScenarios + "new_obstacle5.yaml");
+  const std::string broadcast = "sensing: {mode: broadcast}";
+  ASSERT_NE(yaml.find(broadcast), std::string::npos);
+  yaml.replace(yaml.find(broadcast), broadcast.size(), "sensing: {mode: sensed, range_m: 6.0}");
+  const std::string scenario = dir + "/new_obstacle5_sensed.yaml";
+  std::ofstream(scenario) << yaml;
+  ASSERT_EQ(launch(scenario, dir, 58, 300), 0) << readFile(dir + "/launch.err");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/obstacles.log")) << "no injector in sensed mode";
+  const nlohmann::json r = nlohmann::json::parse(readFile(dir + "/report.json"));
+  const Flights f = readFlights(dir);
+  expectSafeWithSmoothSplices(r, f, 5, 1.0);
+  EXPECT_TRUE(r["roadmap_digests_equal"].get<bool>());
+  const std::string v1 = readFile(dir + "/vehicle_1.log");
+  EXPECT_NE(v1.find("sensed obstacle 100"), std::string::npos);
+  EXPECT_NE(v1.find("roadmap detour"), std::string::npos);
+  EXPECT_GT(pathDeviation(curveOf(f.committed.at(1).front()), curveOf(f.committed.at(1).back())),
+            0.3);
 }
 
 TEST(ObstacleAvoidance, CrossingDynamicObstacleIsPassedByTimeScalingAlone) {

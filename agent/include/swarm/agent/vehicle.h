@@ -11,6 +11,7 @@
 #include "swarm/agent/peer_table.h"
 #include "swarm/agent/transport.h"
 #include "swarm/config/scenario.h"
+#include "swarm/env/obstacle_script.h"
 #include "swarm/plan/pipeline.h"
 #include "swarm/plan/replan.h"
 
@@ -79,6 +80,9 @@ class Vehicle {
   void fly(double now_s);
   /// Applies new static obstacles to the world, keeps the latest dynamic observations.
   void ingestObstacles(const std::vector<msg::Obstacle>& obstacles, double now_s);
+  /// Sensed mode: the scripted obstacles within sensing range of this vehicle are detected
+  /// (their true state now) and published, so peers learn of them too.
+  void sense(double now_s);
   /// Predicted dynamic obstacles as obstructions on this vehicle's simulated clock.
   std::vector<conflict::Obstruction> obstacleObstructions(double now_s) const;
   /// Peers a flying vehicle must keep clear of: all (validate) or only those it gives way to.
@@ -131,6 +135,8 @@ class Vehicle {
   double next_check_s_ = 0.0;
   int replans_ = 0;
   plan::ReplanOptions replan_options_;
+  env::LaunchEpoch epoch_;  ///< the swarm's launch, the time base of scripted obstacles
+  std::map<std::uint32_t, double> sensed_at_s_;  ///< last publication of a sensed obstacle
 };
 
 }  // namespace swarm::agent
