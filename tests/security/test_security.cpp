@@ -12,6 +12,8 @@
 #include <sstream>
 #include <thread>
 
+#include <unistd.h>
+
 #include "process.h"
 
 namespace {
@@ -84,7 +86,8 @@ std::unique_ptr<ChildProcess> intruder(const std::string& dir, const std::string
 class Security : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = ::testing::TempDir() + "/swarm_security";
+    // ctest runs each test in its own process, possibly in parallel: one root per process.
+    root_ = ::testing::TempDir() + "/swarm_security_" + std::to_string(::getpid());
     std::filesystem::remove_all(root_);
     std::filesystem::create_directories(root_);
     const std::string script = kSource + "/scripts/make_certs";
@@ -103,8 +106,15 @@ class Security : public ::testing::Test {
         << readFile(root_ + "/make_certs_readonly.err");
   }
 
-  /// Removes shared-memory segments the killed or finished participants left behind.
-  static void TearDownTestSuite() { std::system("fastdds shm clean >/dev/null 2>&1"); }
+  /// Removes the certificates (outputs are kept only when a test failed) and the
+  /// shared-memory segments the finished participants left behind.
+  static void TearDownTestSuite() {
+    std::filesystem::remove_all(swarm());
+    std::filesystem::remove_all(foreign());
+    std::filesystem::remove_all(readonly());
+    if (!::testing::UnitTest::GetInstance()->Failed()) std::filesystem::remove_all(root_);
+    std::system("fastdds shm clean >/dev/null 2>&1");
+  }
 
   static std::string swarm() { return root_ + "/certs_swarm"; }
   static std::string foreign() { return root_ + "/certs_foreign"; }
