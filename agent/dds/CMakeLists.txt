@@ -2,12 +2,14 @@
 # Public API: swarm/dds/fast_dds_transport.h (factory), options.h, wire_size.h; convert.h and
 # qos.h are public for the adapter's tests and tools that must share the exact definitions.
 # security.h: DDS Security properties for --security-dir (issue 6).
+# delay_transport.h: ChainingTransport that delays received messages, --inject-delay-ms (issue 6).
 # ros2_mirror.h: optional mirror of the swarm's state on ROS 2-named topics (issue 7).
 add_library(swarm_dds STATIC
   src/options.cpp
   src/convert.cpp
   src/qos.cpp
   src/security.cpp
+  src/delay_transport.cpp
   src/wire_size.cpp
   src/fast_dds_transport.cpp
   src/ros2_mirror.cpp

@@ -32,18 +32,25 @@ struct Options {
   std::string transport;
   /// DDS Security root made by scripts/make_certs (one directory per participant); empty: off.
   std::string security_root;
+  /// Fault injection: every vehicle holds each received RTPS message this long; 0: off. The
+  /// monitor and the obstacle injector are not delayed, so the record of the flight is not.
+  double inject_delay_ms = 0.0;
   std::string log_level = "info";
   bool plain = false;
 };
 
 /// The network flags of the child that joins as `participant` ("monitor", "vehicle_<id>"): the
-/// same domain and transport for all, and each its own directory under the security root.
+/// same domain and transport for all, each its own directory under the security root, and the
+/// injected delay for vehicles only.
 std::vector<std::string> networkArgs(const Options& o, const std::string& participant) {
   std::vector<std::string> a;
   if (o.domain_id >= 0) a.insert(a.end(), {"--domain", std::to_string(o.domain_id)});
   if (!o.transport.empty()) a.insert(a.end(), {"--transport", o.transport});
   if (!o.security_root.empty()) {
     a.insert(a.end(), {"--security-dir", o.security_root + "/" + participant});
+  }
+  if (o.inject_delay_ms > 0.0 && participant.rfind("vehicle_", 0) == 0) {
+    a.insert(a.end(), {"--inject-delay-ms", std::to_string(o.inject_delay_ms)});
   }
   return a;
 }
@@ -221,6 +228,9 @@ int main(int argc, char** argv) {
   app.add_option("--security-dir", o.security_root,
                  "DDS Security: scripts/make_certs output; each process gets its own directory")
       ->check(CLI::Validator(checkSecurityRoot, "DIR"));
+  app.add_option("--inject-delay-ms", o.inject_delay_ms,
+                 "fault injection: every vehicle delays each received RTPS message by MS ms")
+      ->check(CLI::Range(0.0, 10000.0));
   app.add_flag("--plain", o.plain, "plain progress lines even on a terminal");
   swarm::cli::addCommonFlags(app, o.log_level);
   CLI11_PARSE(app, argc, argv);

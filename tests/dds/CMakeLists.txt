@@ -27,3 +27,5 @@ swarm_dds_test(dds_convert_test)
 swarm_dds_test(dds_transport_test)
 swarm_dds_test(dds_multiprocess_test)
 swarm_dds_test(dds_profiles_test)
+# The delaying transport of --inject-delay-ms (issue 6); domains 80-81.
+swarm_dds_test(dds_delay_test)

@@ -3,6 +3,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "return_codes.h"
+#include "swarm/dds/delay_transport.h"
 #include "swarm/dds/security.h"
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
@@ -93,7 +94,7 @@ void bestEffortState(Qos& qos) {
 
 template <typename Qos>
 void transportDependent(const DdsOptions& options, Qos& qos) {
-  if (options.transport == "udp") {
+  if (options.transport == "udp" || options.inject_delay_ms > 0.0) {
     qos.data_sharing().off();
   }
 }
@@ -199,6 +200,13 @@ fdds::DomainParticipantQos participantQosFor(const DdsOptions& options) {
                       options.profiles_file + "'");
   }
   applyParticipantOptions(options, qos);
+  if (options.inject_delay_ms > 0.0) {
+    // Only the delaying UDPv4 transport (no shared memory, data sharing off in the endpoint QoS),
+    // so no message reaches this participant without being held back.
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.clear();
+    qos.transport().user_transports.push_back(makeDelayedUdpv4Descriptor(options.inject_delay_ms));
+  }
   if (!options.security_dir.empty()) {
     addSecurityProperties(options.security_dir, qos.properties());
   }
