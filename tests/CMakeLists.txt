@@ -29,6 +29,7 @@ add_subdirectory(report)
 add_subdirectory(ros2)
 add_subdirectory(netns)
 add_subdirectory(fuzz)
+add_subdirectory(sanitize)
 add_subdirectory(security)
 
 add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
