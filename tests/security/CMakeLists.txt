@@ -11,5 +11,6 @@ target_link_libraries(test_security PRIVATE swarm_process nlohmann_json::nlohman
 target_compile_definitions(test_security PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                  SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_security swarm_agent swarm_monitor swarm_launch swarm_intruder)
-gtest_discover_tests(test_security PROPERTIES LABELS "security;runtime" TIMEOUT 600
-                                              DISCOVERY_TIMEOUT 60)
+# Both labels through the directory: a list in gtest_discover_tests' PROPERTIES loses its ";".
+set_property(DIRECTORY PROPERTY LABELS security runtime)
+gtest_discover_tests(test_security PROPERTIES TIMEOUT 600 DISCOVERY_TIMEOUT 60)
