@@ -222,7 +222,7 @@ TEST_F(Fixture, DroppedMessagesCountedByKindReasonAndSender) {
   EXPECT_EQ(obstacles[0]["id"], 56);
 }
 
-TEST_F(Fixture, ClockOffsetRelativeToTheEarliestMedian) {
+TEST_F(Fixture, ClockOffsetRelativeToTheMedianVehicle) {
   // Receive time − send time per vehicle: 1 at 10 ms (one 2 s outlier), 2 at 30 ms, 3 at
   // 530 ms (its clock lags by 0.5 s), 4 too few states for an estimate.
   auto send = [&](std::uint32_t id, int n, double delay_s, double t0) {
@@ -238,9 +238,10 @@ TEST_F(Fixture, ClockOffsetRelativeToTheEarliestMedian) {
   send(3, 5, 0.530, 1000.0);
   send(4, 4, 0.010, 1000.0);
   const nlohmann::json r = rec->finish(1010.0);
-  EXPECT_NEAR(r["per_vehicle"]["1"]["clock_offset_s"].get<double>(), 0.0, 1e-9);
-  EXPECT_NEAR(r["per_vehicle"]["2"]["clock_offset_s"].get<double>(), 0.020, 1e-9);
-  EXPECT_NEAR(r["per_vehicle"]["3"]["clock_offset_s"].get<double>(), 0.520, 1e-9);
+    // Medians 0.010, 0.030, 0.530: the reference is their median, 0.030.
+  EXPECT_NEAR(r["per_vehicle"]["1"]["clock_offset_s"].get<double>(), -0.020, 1e-9);
+  EXPECT_NEAR(r["per_vehicle"]["2"]["clock_offset_s"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(r["per_vehicle"]["3"]["clock_offset_s"].get<double>(), 0.500, 1e-9);
   EXPECT_TRUE(r["per_vehicle"]["4"]["clock_offset_s"].is_null());
   EXPECT_EQ(r["clock_offset_suspects"], nlohmann::json::array({3}));
   EXPECT_DOUBLE_EQ(r["clock_offset_tolerance_s"].get<double>(), 0.25);
@@ -248,7 +249,7 @@ TEST_F(Fixture, ClockOffsetRelativeToTheEarliestMedian) {
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0]["what"], "clock_offset_suspect");
   EXPECT_EQ(events[0]["vehicle"], 3);
-  EXPECT_NEAR(events[0]["clock_offset_s"].get<double>(), 0.52, 1e-9);
+    EXPECT_NEAR(events[0]["clock_offset_s"].get<double>(), 0.50, 1e-9);
   EXPECT_EQ(lines("summary").size(), 1u);
 }
 
@@ -257,7 +258,8 @@ TEST_F(Fixture, ATighterToleranceFlagsMore) {
   start();
   for (int i = 0; i < 5; ++i) {
     feed(state(1, 1000.0 + i, Vec3(2, 4, 2)), 1000.0 + i + 0.01);
-    feed(state(2, 1000.0 + i, Vec3(2, 6, 2)), 1000.0 + i + 0.03);
+        feed(state(2, 1000.0 + i, Vec3(2, 6, 2)), 1000.0 + i + 0.03);
+    feed(state(3, 1000.0 + i, Vec3(2, 8, 2)), 1000.0 + i + 0.01);
   }
   EXPECT_EQ(rec->report(1010.0)["clock_offset_suspects"], nlohmann::json::array({2}));
 }

@@ -2,7 +2,12 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <optional>
+#include <sstream>
 #include <thread>
 
 #include "plan_json.h"
@@ -19,6 +24,43 @@ using swarm::cli::ExitCode;
 
 /// Period of the vehicle loop, wall clock.
 constexpr std::chrono::milliseconds kLoopPeriod{5};
+/// Period of the body-state file updates, wall seconds.
+constexpr double kBodyFilePeriodS = 0.1;
+
+/// Options of a flying vehicle process beyond the network.
+struct FlyOptions {
+  std::string body_file;        ///< where the simulated body's position is kept across restarts
+  double clock_offset_s = 0.0;  ///< fault injection: this vehicle's clock runs off by this much
+};
+
+/// The body position a previous incarnation of this vehicle left, if the file holds one for it.
+/// A malformed file is bad input (named), never silently ignored.
+std::optional<swarm::Vec3> readBody(const std::string& path, swarm::VehicleId id) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  std::string word;
+  std::uint32_t who = 0;
+  double x = 0, y = 0, z = 0;
+  if (!(in >> word >> who >> x >> y >> z) || word != "vehicle" || !std::isfinite(x) ||
+      !std::isfinite(y) || !std::isfinite(z)) {
+    throw std::invalid_argument(path + ": body file: expected 'vehicle <id> <x> <y> <z>'");
+  }
+  if (who != id.value()) {
+    throw std::invalid_argument(path + ": body file: belongs to vehicle " + std::to_string(who));
+  }
+  return swarm::Vec3(x, y, z);
+}
+
+/// Replaces the body file atomically (write, then rename), so a kill never leaves half a file.
+void writeBody(const std::string& path, swarm::VehicleId id, const swarm::Vec3& p) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out.precision(17);
+    out << "vehicle " << id.value() << " " << p.x() << " " << p.y() << " " << p.z() << "\n";
+  }
+  std::rename(tmp.c_str(), path.c_str());
+}
 
 int planOnly(const swarm::config::Scenario& scenario, swarm::VehicleId id) {
   const swarm::config::VehicleSpec* spec = scenario.vehicle(id);
@@ -33,16 +75,28 @@ int planOnly(const swarm::config::Scenario& scenario, swarm::VehicleId id) {
 }
 
 int fly(const swarm::config::Scenario& scenario, swarm::VehicleId id,
-        const swarm::agent::NetworkFlags& net) {
-  const double boot = swarm::cli::wallClockNow();  // the timeout counts from here
+        const swarm::agent::NetworkFlags& net, const FlyOptions& fo) {
+  auto now = [&] { return swarm::cli::wallClockNow() + fo.clock_offset_s; };
+  const double boot = now();  // the timeout counts from here
+  const std::optional<swarm::Vec3> body =
+      fo.body_file.empty() ? std::nullopt : readBody(fo.body_file, id);
   swarm::plan::World world(scenario);
   const std::string name = "vehicle_" + std::to_string(id.value());
   auto transport =
       swarm::dds::makeFastDdsTransport(swarm::agent::ddsOptionsFor(scenario, net, name));
-  swarm::agent::Vehicle vehicle(scenario, id, world, *transport, boot, swarm::cli::logLine);
+  swarm::agent::Vehicle vehicle(scenario, id, world, *transport, boot, swarm::cli::logLine, body);
+  double next_body_s = 0.0;
   while (!vehicle.finished() && !swarm::cli::stopRequested()) {
-    vehicle.step(swarm::cli::wallClockNow());
+    const double t = now();
+    vehicle.step(t);
+    if (!fo.body_file.empty() && t >= next_body_s) {
+      writeBody(fo.body_file, id, vehicle.bodyPosition(t));
+      next_body_s = t + kBodyFilePeriodS;
+    }
     std::this_thread::sleep_for(kLoopPeriod);
+  }
+  if (!fo.body_file.empty() && vehicle.phase() == swarm::msg::Phase::kArrived) {
+    std::remove(fo.body_file.c_str());  // landed: a later start begins from the scenario again
   }
   const swarm::agent::VehicleSummary s = vehicle.summary();
   std::cout << "vehicle " << id.value() << " " << swarm::msg::toString(vehicle.phase())
@@ -69,9 +123,15 @@ int main(int argc, char** argv) {
   bool plan_only = false;
   std::string log_level;
   swarm::agent::NetworkFlags net;
+  FlyOptions fo;
   app.add_option("--config", config_path, "scenario YAML file")->required();
   app.add_option("--id", id_value, "this vehicle's id (as in the scenario)")->required();
   app.add_flag("--plan-only", plan_only, "plan, print the plan as JSON and exit");
+  app.add_option("--body-file", fo.body_file,
+                 "keep the simulated body's position in this file; a restart resumes from it");
+  app.add_option("--clock-offset-s", fo.clock_offset_s,
+                 "fault injection: run this vehicle's clock off by this many seconds")
+      ->check(CLI::Range(-3600.0, 3600.0));
   net.addTo(app);
   swarm::cli::addCommonFlags(app, log_level);
   CLI11_PARSE(app, argc, argv);
@@ -86,7 +146,7 @@ int main(int argc, char** argv) {
     }
     if (plan_only) return planOnly(scenario, id);
     swarm::cli::installStopHandlers();
-    return fly(scenario, id, net);
+    return fly(scenario, id, net, fo);
   } catch (const swarm::config::ScenarioError& e) {
     std::cerr << "swarm_agent: " << e.what() << std::endl;
     return ExitCode::kExitBadInput;

@@ -1,5 +1,8 @@
 #include "swarm/agent/peer_table.h"
 
+#include <algorithm>
+#include <vector>
+
 #include "swarm/msg/validate.h"
 
 namespace swarm::agent {
@@ -35,13 +38,16 @@ bool PeerTable::offer(const msg::Trajectory& t, double now_s, std::string& why) 
             now_s};
   if (it != peers_.end()) {
     peer.state = it->second.state;
+    peer.clock_samples_s = it->second.clock_samples_s;
+    peer.clock_offset_s = it->second.clock_offset_s;
+    peer.state_received_at_s = it->second.state_received_at_s;
     if (it->second.digest_mismatch) peer.mismatch_since_s = it->second.mismatch_since_s;
   }
   peers_.insert_or_assign(t.vehicle, std::move(peer));
   return true;
 }
 
-bool PeerTable::offerState(const msg::VehicleState& s, std::string& why) {
+bool PeerTable::offerState(const msg::VehicleState& s, double now_s, std::string& why) {
   ++counters_.states;
   why = msg::validateState(s);
   if (!why.empty()) {
@@ -49,8 +55,28 @@ bool PeerTable::offerState(const msg::VehicleState& s, std::string& why) {
     return false;
   }
   auto it = peers_.find(s.vehicle);
-  if (it != peers_.end()) it->second.state = s;
+  if (it == peers_.end()) return true;
+  Peer& p = it->second;
+  p.state = s;
+  p.state_received_at_s = now_s;
+  // Median of the latest samples: robust to a few late deliveries.
+  constexpr std::size_t kClockSamples = 41;
+  p.clock_samples_s.push_back(now_s - s.time_s);
+  if (p.clock_samples_s.size() > kClockSamples) p.clock_samples_s.pop_front();
+  std::vector<double> sorted(p.clock_samples_s.begin(), p.clock_samples_s.end());
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  p.clock_offset_s = sorted[sorted.size() / 2];
   return true;
+}
+
+std::vector<VehicleId> PeerTable::silentPeers(double now_s, double silence_s) const {
+  std::vector<VehicleId> out;
+  for (const auto& [id, p] : peers_) {
+    if (p.lost || !p.state || p.state_received_at_s == 0.0) continue;
+    if (p.state->phase == msg::Phase::kArrived || p.state->phase == msg::Phase::kFailed) continue;
+    if (now_s - p.state_received_at_s > silence_s) out.push_back(id);
+  }
+  return out;
 }
 
 void PeerTable::addOwnDigest(const std::string& digest, double now_s) {

@@ -31,6 +31,9 @@ constexpr double kPredictionHorizonS = 60.0;
 /// Obstructions that are obstacles carry this bit in their id, so they are never taken for a
 /// vehicle.
 constexpr std::uint32_t kObstacleIdBit = 0x80000000u;
+/// A peer whose states arrive more than this off this vehicle's clock (receive − send, median)
+/// has a clock offset, wall seconds; below it an offset cannot be told from delivery latency.
+constexpr double kClockToleranceS = 0.5;
 /// A sensed dynamic obstacle is republished at most this often, wall seconds.
 constexpr double kSensePeriodS = 0.1;
 /// The curve ends this close to the goal when the vehicle has arrived (not parked short of it).
@@ -51,7 +54,8 @@ std::string fmt(double v) {
 }  // namespace
 
 Vehicle::Vehicle(const config::Scenario& scenario, VehicleId id, plan::World& world,
-                 Transport& transport, double boot_time_s, LogFn log)
+                 Transport& transport, double boot_time_s, LogFn log,
+                 std::optional<Vec3> resume_from)
     : scenario_(scenario),
       id_(id),
       world_(world),
@@ -59,7 +63,8 @@ Vehicle::Vehicle(const config::Scenario& scenario, VehicleId id, plan::World& wo
       log_(std::move(log)),
       peers_(id, world.digest()),
       boot_time_s_(boot_time_s),
-      launch_time_s_(boot_time_s + scenario.runtime.negotiation_window_s) {}
+      launch_time_s_(boot_time_s + scenario.runtime.negotiation_window_s),
+      resume_from_(resume_from) {}
 
 void Vehicle::step(double now_s) {
   if (finished_) return;
@@ -90,8 +95,13 @@ void Vehicle::step(double now_s) {
 
 void Vehicle::plan(double now_s) {
   const config::VehicleSpec& spec = *scenario_.vehicle(id_);
+  const Vec3 start = resume_from_ ? *resume_from_ : spec.start_m;
+  if (resume_from_) {
+    log_("info", "resuming from the body's position (" + fmt(start.x()) + ", " + fmt(start.y()) +
+                     ", " + fmt(start.z()) + ")");
+  }
   plan::VehiclePlan p =
-      plan::planVehicle(world_, spec.start_m, spec.goal_m, plan::planOptionsFor(scenario_));
+      plan::planVehicle(world_, start, spec.goal_m, plan::planOptionsFor(scenario_));
   if (p.status != PlanStatus::kOk) {
     fail(std::string("planning failed: ") + std::string(toString(p.status)), now_s);
     return;
@@ -131,25 +141,65 @@ void Vehicle::ingest(double now_s) {
                       std::to_string(t.revision) + ", launch " + fmt(t.launch_time_s));
     const Peer& peer = peers_.peers().at(t.vehicle);
     const double guard = scenario_.runtime.launch_guard_s;
+    // A corrected clock is known only to within the tolerance: proposals that close are not
+    // later (else two vehicles with skewed clocks push each other's launch forever).
+    const double corr = clockCorrection(peer);
+    const double proposed = t.launch_time_s + corr;
+    const double deadband = corr != 0.0 ? kClockToleranceS : 0.0;
     if (phase_ == msg::Phase::kNegotiating && t.status == msg::TrajectoryStatus::kNegotiating &&
-        !peer.digest_mismatch && t.launch_time_s > launch_time_s_ &&
+        !peer.digest_mismatch && proposed > launch_time_s_ + deadband &&
         now_s < launch_time_s_ - guard &&
-        t.launch_time_s - now_s <= scenario_.runtime.negotiation_window_s + guard) {
-      launch_time_s_ = t.launch_time_s;
+        proposed - now_s <= scenario_.runtime.negotiation_window_s + guard) {
+      launch_time_s_ = proposed;
       log_("info", "adopted launch " + fmt(launch_time_s_) + " from vehicle " +
                        std::to_string(t.vehicle.value()));
     }
   }
   for (const msg::VehicleState& s : in.states) {
     std::string why;
-    if (!peers_.offerState(s, why)) {
+    if (!peers_.offerState(s, now_s, why)) {
       log_("warn", "dropped state from vehicle " + std::to_string(s.vehicle.value()) + ": " + why);
+      continue;
+    }
+    const auto it = peers_.peers().find(s.vehicle);
+    if (it == peers_.peers().end()) continue;
+    const bool off = std::abs(it->second.clock_offset_s) > kClockToleranceS;
+    if (off && reported_clock_.insert(s.vehicle).second) {
+      log_("error",
+           "CLOCK OFFSET: vehicle " + std::to_string(s.vehicle.value()) + "'s states arrive " +
+               fmt(it->second.clock_offset_s) + " s off this clock (tolerance " +
+               fmt(kClockToleranceS) +
+               " s): reading its trajectories shifted by that much, at a wider separation");
+      dirty_ = true;
+      flight_dirty_ = true;
+    } else if (!off && reported_clock_.erase(s.vehicle)) {
+      log_("info", "vehicle " + std::to_string(s.vehicle.value()) + "'s clock agrees again");
+      dirty_ = true;
+      flight_dirty_ = true;
     }
   }
   ingestObstacles(in.obstacles, now_s);
   if (scenario_.sensing.mode == "sensed") sense(now_s);
-  for (VehicleId lost : in.lost_vehicles) {
+  // A lost peer heard again (partition healed, process restarted) counts as back only once a
+  // trajectory of it arrives; both sides republish theirs so that happens at once.
+  std::vector<VehicleId> heard = in.recovered_vehicles;
+  for (const msg::VehicleState& s : in.states) heard.push_back(s.vehicle);
+  for (VehicleId back : heard) {
+    const auto it = peers_.peers().find(back);
+    if (it == peers_.peers().end() || !it->second.lost || !heard_again_.insert(back).second) {
+      continue;
+    }
+    log_("info", "vehicle " + std::to_string(back.value()) +
+                     " is heard again: republishing this trajectory for it");
+    if (published_) republish();
+  }
+  std::vector<VehicleId> lost_now = in.lost_vehicles;
+  for (VehicleId v : peers_.silentPeers(now_s, scenario_.runtime.peer_silence_s)) {
+    lost_now.push_back(v);
+  }
+  for (VehicleId lost : lost_now) {
     if (peers_.markLost(lost)) {
+      heard_again_.erase(lost);
       dirty_ = true;
       flight_dirty_ = true;
       log_("warn", "vehicle " + std::to_string(lost.value()) +
@@ -184,17 +234,18 @@ std::vector<conflict::Obstruction> Vehicle::obstructionsAbove(std::size_t* rank,
     const Peer& peer = peers_.peers().at(v);
     above_settled_ = above_settled_ &&
                      (peer.lost || peer.trajectory.status != msg::TrajectoryStatus::kNegotiating);
-    const bool distrust = peer.digest_mismatch || peer.lost;
+    const double corr = clockCorrection(peer);
+    const bool distrust = peer.digest_mismatch || peer.lost || corr != 0.0;
     // On this vehicle's simulated clock, whatever time scale the peer runs.
     const double to_mine = ts / peer.trajectory.time_scale;
     const double sep = scenario_.separation_m * (distrust ? kDistrustSeparationFactor : 1.0);
     higher.push_back(
         conflict::makeObstruction(v, peer.curve.scaledInTime(peer.curve.tBegin(), to_mine),
-                                  peer.trajectory.start_time_s * ts, sep));
+                                  (peer.trajectory.start_time_s + corr) * ts, sep));
     if (peer.lost && peer.state) {
       // It may have stopped where it was last heard of (a crash): keep clear of that too.
       higher.push_back(conflict::makeObstruction(v, standingStill(peer.state->position_m),
-                                                 peer.state->time_s * ts, sep));
+                                                 (peer.state->time_s + corr) * ts, sep));
     }
   }
   *rank = higher.size() + 1;
@@ -206,7 +257,10 @@ void Vehicle::negotiate(double now_s) {
   if (!dirty_) return;
   dirty_ = false;
   std::size_t rank = 0, ranked = 0;
-  std::vector<conflict::Obstruction> higher = obstructionsAbove(&rank, &ranked);
+  std::vector<conflict::Obstruction> higher;
+  for (const conflict::Obstruction& o : obstructionsAbove(&rank, &ranked)) {
+    higher.push_back(conflict::clippedFrom(o, now_s * scenario_.runtime.time_scale));
+  }
   for (conflict::Obstruction& o : obstacleObstructions(now_s)) higher.push_back(std::move(o));
   const double start = launch_time_s_ * scenario_.runtime.time_scale;
   if (published_ && now_s >= launch_time_s_ - scenario_.runtime.launch_guard_s) {
@@ -362,6 +416,19 @@ void Vehicle::fail(const std::string& why, double now_s) {
   next_state_s_ = 0.0;
 }
 
+double Vehicle::clockCorrection(const Peer& peer) const {
+  return std::abs(peer.clock_offset_s) > kClockToleranceS ? peer.clock_offset_s : 0.0;
+}
+
+Vec3 Vehicle::bodyPosition(double now_s) const {
+  if (phase_ == msg::Phase::kFailed) return failed_at_;
+  if (flight_) {
+    return flight_->eval(
+        std::min((now_s - launch_time_s_) * scenario_.runtime.time_scale, flight_->tEnd()));
+  }
+  return resume_from_ ? *resume_from_ : scenario_.vehicle(id_)->start_m;
+}
+
 void Vehicle::setFlight(spline::BSpline curve, std::vector<Vec3> route, std::vector<double> times) {
   flight_ = std::move(curve);
   route_ = std::move(route);
@@ -409,11 +476,13 @@ void Vehicle::ingestObstacles(const std::vector<msg::Obstacle>& obstacles, doubl
     }
   }
   // Announce the new digest (same curve) so every peer can verify the roadmaps still agree.
-  if (published_) {
-    publishTrajectory(
-        spline::BSpline(published_->degree, published_->control_points, published_->knots),
-        published_->status);
-  }
+  if (published_) republish();
+}
+
+void Vehicle::republish() {
+  publishTrajectory(
+      spline::BSpline(published_->degree, published_->control_points, published_->knots),
+      published_->status);
 }
 
 void Vehicle::replanBeforeLaunch(double now_s) {
@@ -438,8 +507,7 @@ void Vehicle::sense(double now_s) {
   const std::optional<double> epoch = epoch_.wallTime_s();
   if (!epoch) return;
   const double ts = scenario_.runtime.time_scale;
-  Vec3 here = scenario_.vehicle(id_)->start_m;
-  if (flight_) here = flight_->eval(std::min((now_s - launch_time_s_) * ts, flight_->tEnd()));
+  const Vec3 here = bodyPosition(now_s);
   std::vector<msg::Obstacle> seen;
   for (const config::ScriptedObstacle& o : scenario_.scripted_obstacles) {
     const std::optional<msg::Obstacle> m = env::observe(o, *epoch, now_s, ts);
@@ -494,8 +562,10 @@ std::vector<conflict::Obstruction> Vehicle::peerObstructions(double now_s, bool 
     const msg::TrajectoryStatus st = peer.trajectory.status;
     const bool cannot_yield =
         peer.lost || st == msg::TrajectoryStatus::kFailed || st == msg::TrajectoryStatus::kHolding;
-    const double sep = scenario_.separation_m *
-                       (peer.digest_mismatch || peer.lost ? kDistrustSeparationFactor : 1.0);
+    const double corr = clockCorrection(peer);
+    const double sep =
+        scenario_.separation_m *
+        (peer.digest_mismatch || peer.lost || corr != 0.0 ? kDistrustSeparationFactor : 1.0);
     const double to_mine = ts / peer.trajectory.time_scale;
     const spline::BSpline curve = peer.curve.scaledInTime(peer.curve.tBegin(), to_mine);
     if (st == msg::TrajectoryStatus::kNegotiating && !peer.lost) {
@@ -505,7 +575,8 @@ std::vector<conflict::Obstruction> Vehicle::peerObstructions(double now_s, bool 
       continue;
     }
     if (cannot_yield || all || pid < id_) {
-      out.push_back(conflict::makeObstruction(pid, curve, peer.trajectory.start_time_s * ts, sep));
+      out.push_back(
+          conflict::makeObstruction(pid, curve, (peer.trajectory.start_time_s + corr) * ts, sep));
     }
     if (peer.lost && peer.state) {
       out.push_back(
@@ -548,11 +619,20 @@ void Vehicle::checkFlight(double now_s) {
   } else {
     r = plan::avoidMoving(in, validate, world_, opts, replan_options_);
   }
-  if (!r) {
-    if (!parked)
+  if (!r && !parked) {
+    // Nothing is clear: brake on the path if that meets the conflict later than flying on.
+    std::optional<plan::Replan> stop = plan::stopOnPath(in, world_, opts, replan_options_);
+    const double now_conflict =
+        plan::firstConflictTime(*flight_, start_sim, in.splice_time_s, validate, world_, opts);
+    if (stop && plan::firstConflictTime(stop->curve, start_sim, in.splice_time_s, validate, world_,
+                                        opts) > now_conflict) {
+      stop->note = "nothing clear, braking";
+      r = std::move(stop);
+    } else {
       log_("warn", "no clear trajectory from the splice (" + why + "); keeping the current one");
-    return;
+    }
   }
+  if (!r) return;
   setFlight(std::move(r->curve), std::move(r->route), std::move(r->route_times));
   ++replans_;
   publishTrajectory(*flight_, msg::TrajectoryStatus::kCommitted);

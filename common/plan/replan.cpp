@@ -22,15 +22,7 @@ spline::BSpline hover(const Vec3& p, double t0, double t1) {
   return spline::BSpline(3, std::vector<Vec3>(4, p), {t0, t0, t0, t0, t1, t1, t1, t1});
 }
 
-/// The obstruction seen only from absolute time t0 on (before t0 it would otherwise be held at
-/// its first point and meet the vehicle in the past).
-conflict::Obstruction clippedFrom(const conflict::Obstruction& o, double t0) {
-  const double rel = t0 - o.start_time_s;
-  if (rel <= o.curve.tBegin()) return o;
-  spline::BSpline c = rel < o.curve.tEnd() ? o.curve.tailFrom(rel)
-                                           : hover(o.curve.eval(o.curve.tEnd()), rel, rel + 1.0);
-  return conflict::makeObstruction(o.id, std::move(c), o.start_time_s, o.required_m);
-}
+using conflict::clippedFrom;
 
 /// Points of `c` from t_from to its end, about `spacing_m` apart along the arc, with their times
 /// and arc positions (the first is c(t_from) at arc 0; the last is the end point).
@@ -201,6 +193,31 @@ bool trajectoryClear(const spline::BSpline& curve, double start_sim_s, double fr
     *why = "obstruction " + std::to_string(c->with.value()) + " at t " + fmt(c->t_s - start_sim_s);
   }
   return !c;
+}
+
+double firstConflictTime(const spline::BSpline& curve, double start_sim_s, double from_s,
+                         const Threats& threats, const World& world, const PlanOptions& plan) {
+  const spline::BSpline piece =
+      from_s <= curve.tBegin()
+          ? curve
+          : (from_s < curve.tEnd() ? curve.tailFrom(from_s)
+                                   : hover(curve.eval(curve.tEnd()), from_s, from_s + 1.0));
+  double first = std::numeric_limits<double>::infinity();
+  const double v_bound = std::max(piece.derivativeCurve().hullNormBound(), 1e-9);
+  for (double t = piece.tBegin(); t <= piece.tEnd(); t += 0.05 / v_bound + 1e-3) {
+    if (!world.map().isFree(piece.eval(t), world.safetyDistance())) {
+      first = t;
+      break;
+    }
+  }
+  const double t0 = start_sim_s + piece.tBegin();
+  std::vector<conflict::Obstruction> clipped;
+  for (const conflict::Obstruction& o : threats.moving) clipped.push_back(clippedFrom(o, t0));
+  if (const auto c =
+          conflict::firstConflict(conflict::makeTimedCurve(piece, start_sim_s), clipped)) {
+    first = std::min(first, c->t_s - start_sim_s);
+  }
+  return first;
 }
 
 std::optional<Replan> spliceThrough(const ReplanInput& in, std::vector<Vec3> route,

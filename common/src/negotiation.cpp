@@ -150,6 +150,18 @@ Obstruction makeObstruction(VehicleId id, spline::BSpline curve, double start_ti
   return Obstruction{id, std::move(curve), start_time_s, required_m, bound};
 }
 
+Obstruction clippedFrom(const Obstruction& o, double t0) {
+  const double rel = t0 - o.start_time_s;
+  if (rel <= o.curve.tBegin()) return o;
+  if (rel < o.curve.tEnd())
+    return makeObstruction(o.id, o.curve.tailFrom(rel), o.start_time_s, o.required_m);
+  const Vec3 end = o.curve.eval(o.curve.tEnd());
+  return makeObstruction(o.id,
+                         spline::BSpline(3, std::vector<Vec3>(4, end),
+                                         {rel, rel, rel, rel, rel + 1, rel + 1, rel + 1, rel + 1}),
+                         o.start_time_s, o.required_m);
+}
+
 std::optional<FirstConflict> firstConflict(const TimedCurve& mine,
                                            const std::vector<Obstruction>& higher) {
   std::optional<FirstConflict> first;

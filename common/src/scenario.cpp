@@ -284,6 +284,7 @@ Scenario parseRoot(const YAML::Node& root, const std::string& origin) {
     o.timeout_s = t.get<double>("timeout_s", o.timeout_s);
     o.replan_delay_s = t.get<double>("replan_delay_s", o.replan_delay_s);
     o.check_period_s = t.get<double>("check_period_s", o.check_period_s);
+    o.peer_silence_s = t.get<double>("peer_silence_s", o.peer_silence_s);
     t.finish();
   }
   if (r.has("network")) {
@@ -370,6 +371,10 @@ void Scenario::validate() const {
   requirePositive(s, "runtime.timeout_s", runtime.timeout_s);
   requirePositive(s, "runtime.replan_delay_s", runtime.replan_delay_s);
   requirePositive(s, "runtime.check_period_s", runtime.check_period_s);
+  if (!(runtime.peer_silence_s * runtime.state_rate_hz >= 3.0)) {
+    fail(s, "runtime.peer_silence_s", "must cover at least 3 state periods (1/state_rate_hz)",
+         str(runtime.peer_silence_s));
+  }
   const std::vector<std::string> modes = {"multicast", "initial_peers", "discovery_server"};
   if (std::find(modes.begin(), modes.end(), network.discovery) == modes.end()) {
     fail(s, "network.discovery", "must be multicast, initial_peers or discovery_server",

@@ -28,3 +28,11 @@ target_compile_definitions(test_obstacles_runtime PRIVATE SWARM_SOURCE_DIR="${PR
                                                           SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_obstacles_runtime swarm_agent swarm_monitor swarm_obstacles)
 gtest_discover_tests(test_obstacles_runtime PROPERTIES LABELS runtime TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+
+# Issue 6 faults in real processes (kill and restart, clock offset); domains 46 and 48.
+add_executable(test_faults test_faults.cpp)
+target_link_libraries(test_faults PRIVATE swarm_process nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_faults PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(test_faults swarm_agent swarm_monitor)
+gtest_discover_tests(test_faults PROPERTIES LABELS runtime TIMEOUT 400 DISCOVERY_TIMEOUT 60)

@@ -70,6 +70,7 @@ class Mailbox {
     WriterRecord& record = writers_[writer];
     record.vehicles.insert(t.vehicle);
     record.lost = false;
+    latest_writer_[t.vehicle] = writer;
     inbox_.trajectories.push_back(std::move(t));
   }
   /// Records a decoded state.
@@ -93,16 +94,20 @@ class Mailbox {
     auto it = writers_.find(writer);
     if (it != writers_.end() && !it->second.lost) {
       it->second.lost = true;
-      inbox_.lost_vehicles.insert(inbox_.lost_vehicles.end(), it->second.vehicles.begin(),
-                                  it->second.vehicles.end());
+      // A restarted vehicle publishes from a new writer: the old one's loss is not its loss.
+      for (VehicleId v : it->second.vehicles) {
+        if (latest_writer_[v] == writer) inbox_.lost_vehicles.push_back(v);
+      }
     }
   }
   /// A trajectory writer is alive again (or for the first time).
   void writerAlive(const GUID_t& writer) {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = writers_.find(writer);
-    if (it != writers_.end()) {
+    if (it != writers_.end() && it->second.lost) {
       it->second.lost = false;
+      inbox_.recovered_vehicles.insert(inbox_.recovered_vehicles.end(), it->second.vehicles.begin(),
+                                       it->second.vehicles.end());
     }
   }
   /// A writer unmatched (deleted or its participant dropped): forget it.
@@ -128,6 +133,7 @@ class Mailbox {
   std::mutex mutex_;
   agent::Inbox inbox_;
   std::map<GUID_t, WriterRecord> writers_;
+  std::map<VehicleId, GUID_t> latest_writer_;  ///< the writer of each vehicle's latest sample
 };
 
 /// Takes every available sample of IDL type Wire, decodes it and hands it to the mailbox.

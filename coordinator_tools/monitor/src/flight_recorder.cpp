@@ -280,6 +280,16 @@ void FlightRecorder::onTrajectory(const msg::Trajectory& t, double now_s) {
   if (!first_trajectory_s_) first_trajectory_s_ = now_s;
   VehicleRecord& r = vehicles_[t.vehicle];
   ++r.trajectory_messages;
+  if (r.lost) {
+    // Heard again: a restarted process or a healed partition.
+    r.lost = false;
+    out_ << nlohmann::json{{"type", "event"},
+                           {"recv_time_s", now_s},
+                           {"what", "vehicle_back"},
+                           {"vehicle", t.vehicle.value()}}
+                .dump()
+         << '\n';
+  }
   const bool timing_changed = !r.trajectory || r.trajectory->knots != t.knots ||
                               r.trajectory->launch_time_s != t.launch_time_s ||
                               r.trajectory->control_points != t.control_points;
@@ -438,8 +448,11 @@ std::map<VehicleId, double> FlightRecorder::clockOffsets() const {
     }
   }
   if (offsets.empty()) return offsets;
-  double reference = std::numeric_limits<double>::infinity();
-  for (const auto& [id, m] : offsets) reference = std::min(reference, m);
+  // The median vehicle is the reference: the majority of clocks is assumed synchronised, so a
+  // single clock ahead or behind is the one flagged.
+  std::vector<double> all;
+  for (const auto& [id, m] : offsets) all.push_back(m);
+  const double reference = median(all);
   for (auto& [id, m] : offsets) m -= reference;
   return offsets;
 }
@@ -500,10 +513,20 @@ nlohmann::json FlightRecorder::report(double now_s) const {
   double min_sep = std::numeric_limits<double>::infinity();
   int contacts = 0, violations = 0;
   nlohmann::json worst = nullptr;
+  // A suspect's states are read on the swarm's clock: sample times shifted by its offset.
+  std::map<VehicleId, std::vector<Sample>> tracks;
+  for (const auto& [id, r] : vehicles_) {
+    std::vector<Sample> t = r.samples;
+    const auto off = offsets.find(id);
+    if (off != offsets.end() && std::abs(off->second) > options_.clock_offset_tolerance_s) {
+      for (Sample& s : t) s.t_s += off->second;
+    }
+    tracks[id] = std::move(t);
+  }
   for (auto a = vehicles_.begin(); a != vehicles_.end(); ++a) {
     for (auto b = std::next(a); b != vehicles_.end(); ++b) {
       double at = 0.0;
-      const double d = minTrackSeparation(a->second.samples, b->second.samples, &at);
+      const double d = minTrackSeparation(tracks[a->first], tracks[b->first], &at);
       if (d < scenario_.separation_m) ++violations;
       if (d < 2.0 * r_u) ++contacts;
       if (d < min_sep) {

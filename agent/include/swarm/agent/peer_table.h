@@ -3,6 +3,7 @@
 /// distrusts some of them.
 
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <optional>
 #include <set>
@@ -26,6 +27,11 @@ struct Peer {
   bool lost = false;  ///< its writer lost liveliness
   double received_at_s = 0.0;
   double mismatch_since_s = 0.0;  ///< when digest_mismatch last became true
+  /// Receive time minus the state's own timestamp, latest samples: the peer's clock offset
+  /// against this vehicle's, plus the delivery latency.
+  std::deque<double> clock_samples_s;
+  double clock_offset_s = 0.0;       ///< median of clock_samples_s
+  double state_received_at_s = 0.0;  ///< when its latest state arrived (0: none yet)
 };
 
 /// Counts of what was received and dropped, for the summary and the monitor.
@@ -48,9 +54,13 @@ class PeerTable {
   /// Rejections are counted and their reason is written to `why` (for the log).
   bool offer(const msg::Trajectory& t, double now_s, std::string& why);
   /// Stores a peer's state (validated); returns false and sets `why` when rejected.
-  bool offerState(const msg::VehicleState& s, std::string& why);
+  bool offerState(const msg::VehicleState& s, double now_s, std::string& why);
   /// Marks a peer lost; returns true when it was known and not yet lost.
   bool markLost(VehicleId id);
+
+  /// Peers not yet lost whose states stopped more than silence_s ago without their last state
+  /// saying they arrived or failed (a process that ended in order says so first).
+  std::vector<VehicleId> silentPeers(double now_s, double silence_s) const;
   void countUndecodable(std::uint64_t n) { counters_.undecodable += n; }
   /// This vehicle's digest changed (a new static obstacle): peers holding this or any earlier
   /// digest of this vehicle are consistent with it (some just apply the update later).

@@ -15,6 +15,8 @@ struct Inbox {
   std::vector<msg::Obstacle> obstacles;
   /// Vehicles whose trajectory writer lost liveliness (process died or hung).
   std::vector<VehicleId> lost_vehicles;
+  /// Vehicles whose lost trajectory writer asserted liveliness again (a partition healed).
+  std::vector<VehicleId> recovered_vehicles;
   /// Samples the transport could not convert (malformed on the wire); counted, never delivered.
   std::uint64_t undecodable = 0;
 };

@@ -55,8 +55,10 @@ struct VehicleSummary {
 class Vehicle {
  public:
   /// `world` is this vehicle's own: new static obstacles are applied to it.
+  /// `resume_from`: where the simulated body is when a vehicle process restarts mid-flight
+  /// (it plans from there instead of the scenario start).
   Vehicle(const config::Scenario& scenario, VehicleId id, plan::World& world, Transport& transport,
-          double boot_time_s, LogFn log);
+          double boot_time_s, LogFn log, std::optional<Vec3> resume_from = std::nullopt);
 
   /// One iteration: drain the inbox, re-negotiate if anything changed, advance the flight,
   /// publish what is due. now_s is the wall clock, UNIX seconds.
@@ -69,6 +71,8 @@ class Vehicle {
   /// The trajectory currently published (empty before planning succeeded).
   const std::optional<msg::Trajectory>& published() const { return published_; }
   const PeerTable& peers() const { return peers_; }
+  /// Where the simulated body is at wall time now_s (start, on the trajectory, or parked).
+  Vec3 bodyPosition(double now_s) const;
 
  private:
   void plan(double now_s);
@@ -91,6 +95,11 @@ class Vehicle {
   void checkFlight(double now_s);
   /// Plans the base trajectory again from the start (a new static obstacle before launch).
   void replanBeforeLaunch(double now_s);
+  /// Offset to add to a peer's wall times to read them on this vehicle's clock: its measured
+  /// clock offset when beyond kClockToleranceS, else 0 (below it offset and latency look alike).
+  double clockCorrection(const Peer& peer) const;
+  /// Publishes the current trajectory again as a new revision (same curve and status).
+  void republish();
   void setFlight(spline::BSpline curve, std::vector<Vec3> route, std::vector<double> times);
   void publishTrajectory(const spline::BSpline& curve, msg::TrajectoryStatus status);
   void publishStateIfDue(double now_s, const Vec3& p, const Vec3& v, double sim_time_s);
@@ -137,6 +146,9 @@ class Vehicle {
   plan::ReplanOptions replan_options_;
   env::LaunchEpoch epoch_;  ///< the swarm's launch, the time base of scripted obstacles
   std::map<std::uint32_t, double> sensed_at_s_;  ///< last publication of a sensed obstacle
+  std::optional<Vec3> resume_from_;
+  std::set<VehicleId> reported_clock_;
+  std::set<VehicleId> heard_again_;  ///< lost peers heard again since their loss
 };
 
 }  // namespace swarm::agent

@@ -60,6 +60,10 @@ struct RuntimeOptions {
   double replan_delay_s = 0.4;
   /// Period of the in-flight check against predicted obstacles and peers, wall seconds.
   double check_period_s = 0.2;
+  /// A peer whose states stop this long (wall) without saying it ended is lost: its last
+  /// trajectory and its last position become obstacles. States are the heartbeat (DDS writer
+  /// liveliness also reports, but Fast DDS 2.9 can miss it with several writers per participant).
+  double peer_silence_s = 1.0;
 };
 
 /// An obstacle the scenario scripts: it appears, may move, and may vanish (replayable runs).

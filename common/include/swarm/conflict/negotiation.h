@@ -102,6 +102,11 @@ struct Obstruction {
   TimedCurve timed() const { return TimedCurve{&curve, start_time_s, speed_bound_mps}; }
 };
 
+/// The obstruction seen only from absolute time t0 on: its curve's part after t0 (or a hover at
+/// its end point once it has ended). Before its own start an obstruction holds at its first
+/// point, so without this a vehicle checked from now would meet where the other was in the past.
+Obstruction clippedFrom(const Obstruction& o, double t0);
+
 /// Builds an obstruction and its speed bound.
 Obstruction makeObstruction(VehicleId id, spline::BSpline curve, double start_time_s,
                             double required_m);

@@ -86,6 +86,11 @@ bool trajectoryClear(const spline::BSpline& curve, double start_sim_s, double fr
                      const Threats& threats, const World& world, const PlanOptions& plan,
                      std::string* why = nullptr);
 
+/// Knot time of the first conflict of `curve` (from from_s on) with the moving obstructions or
+/// the static map; +infinity when clear.
+double firstConflictTime(const spline::BSpline& curve, double start_sim_s, double from_s,
+                         const Threats& threats, const World& world, const PlanOptions& plan);
+
 /// Keeps `current` up to the splice and continues it through `route` (first point = the
 /// splice point) from the splice state, with interval durations at least `min_durations_s`;
 /// densifies where the tail cuts too close to a static obstacle (as fitSafeSpline does).

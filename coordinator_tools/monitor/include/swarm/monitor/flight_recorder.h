@@ -73,10 +73,10 @@ struct Sample {
 /// the vehicles were told.
 ///
 /// Clock offset estimator: per vehicle, the median over its states of (receive time − the
-/// state's time_s), minus the smallest such median over all vehicles, so the network latency
+/// state's time_s), minus the median of those medians over all vehicles, so the network latency
 /// and the monitor's own clock error, common to everyone, cancel. Limits: it measures offsets
-/// RELATIVE to the vehicle whose clock is furthest ahead (if that one is wrong, every other
-/// vehicle is flagged: a lone unflagged vehicle among suspects is then the likely culprit); an
+/// RELATIVE to the median vehicle (a majority of synchronised clocks is assumed, so a single
+/// clock ahead or behind is flagged alone); an
 /// offset shared by all vehicles is invisible; a vehicle behind a consistently slower link
 /// looks offset by its extra latency; the receive time is quantised by the monitor's loop
 /// period; vehicles with fewer than clock_offset_min_states states get no estimate.
