@@ -34,6 +34,10 @@ constexpr std::uint32_t kObstacleIdBit = 0x80000000u;
 /// A peer whose states arrive more than this off this vehicle's clock (receive − send, median)
 /// has a clock offset, wall seconds; below it an offset cannot be told from delivery latency.
 constexpr double kClockToleranceS = 0.5;
+/// How far ahead (simulated seconds) the path of a lost peer counts as blocked beyond now, and
+/// the spacing of its samples (metres; well inside the separation, so no gap lets anyone through).
+constexpr double kLostLookaheadS = 10.0;
+constexpr double kLostSampleSpacingM = 0.3;
 /// A sensed dynamic obstacle is republished at most this often, wall seconds.
 constexpr double kSensePeriodS = 0.1;
 /// The curve ends this close to the goal when the vehicle has arrived (not parked short of it).
@@ -208,7 +212,7 @@ void Vehicle::ingest(double now_s) {
   }
 }
 
-std::vector<conflict::Obstruction> Vehicle::obstructionsAbove(std::size_t* rank,
+std::vector<conflict::Obstruction> Vehicle::obstructionsAbove(double now_s, std::size_t* rank,
                                                               std::size_t* ranked) {
   const double ts = scenario_.runtime.time_scale;
   std::vector<conflict::RankEntry> entries{{id_, conflict::RankTier::kNegotiating, &*base_path_}};
@@ -242,10 +246,8 @@ std::vector<conflict::Obstruction> Vehicle::obstructionsAbove(std::size_t* rank,
     higher.push_back(
         conflict::makeObstruction(v, peer.curve.scaledInTime(peer.curve.tBegin(), to_mine),
                                   (peer.trajectory.start_time_s + corr) * ts, sep));
-    if (peer.lost && peer.state) {
-      // It may have stopped where it was last heard of (a crash): keep clear of that too.
-      higher.push_back(conflict::makeObstruction(v, standingStill(peer.state->position_m),
-                                                 (peer.state->time_s + corr) * ts, sep));
+    if (peer.lost) {
+      for (conflict::Obstruction& o : lostPeerRegion(peer, now_s)) higher.push_back(std::move(o));
     }
   }
   *rank = higher.size() + 1;
@@ -258,7 +260,7 @@ void Vehicle::negotiate(double now_s) {
   dirty_ = false;
   std::size_t rank = 0, ranked = 0;
   std::vector<conflict::Obstruction> higher;
-  for (const conflict::Obstruction& o : obstructionsAbove(&rank, &ranked)) {
+  for (const conflict::Obstruction& o : obstructionsAbove(now_s, &rank, &ranked)) {
     higher.push_back(conflict::clippedFrom(o, now_s * scenario_.runtime.time_scale));
   }
   for (conflict::Obstruction& o : obstacleObstructions(now_s)) higher.push_back(std::move(o));
@@ -342,7 +344,13 @@ void Vehicle::fly(double now_s) {
   if (phase_ == msg::Phase::kFlying && (flight_dirty_ || now_s >= next_check_s_)) {
     flight_dirty_ = false;
     next_check_s_ = now_s + scenario_.runtime.check_period_s;
-    checkFlight(now_s);
+    try {
+      checkFlight(now_s);
+    } catch (const std::exception& e) {
+      // A replan that cannot be computed must not end the flight: keep the current trajectory.
+      log_("error",
+           std::string("in-flight check failed, keeping the current trajectory: ") + e.what());
+    }
   }
   const spline::BSpline& curve = *flight_;
   const double t = (now_s - launch_time_s_) * scenario_.runtime.time_scale;
@@ -414,6 +422,31 @@ void Vehicle::fail(const std::string& why, double now_s) {
   publishTrajectory(standingStill(here), msg::TrajectoryStatus::kFailed);
   failed_at_ = here;
   next_state_s_ = 0.0;
+}
+
+std::vector<conflict::Obstruction> Vehicle::lostPeerRegion(const Peer& peer, double now_s) const {
+  const double ts = scenario_.runtime.time_scale;
+  const double corr = clockCorrection(peer);
+  const double sep = scenario_.separation_m * kDistrustSeparationFactor;
+  const VehicleId pid = peer.trajectory.vehicle;
+  const spline::BSpline curve =
+      peer.curve.scaledInTime(peer.curve.tBegin(), ts / peer.trajectory.time_scale);
+  const double start = (peer.trajectory.start_time_s + corr) * ts;
+  const double last_heard = peer.state ? (peer.state->time_s + corr) * ts : now_s * ts;
+  std::vector<conflict::Obstruction> out;
+  if (peer.state) {
+    out.push_back(
+        conflict::makeObstruction(pid, standingStill(peer.state->position_m), now_s * ts, sep));
+  }
+  // Unheard, it may have stopped or slowed anywhere on its path since it was last heard of: every
+  // point it could have reached by now plus the look-ahead is blocked, at all times.
+  const double from = std::clamp(last_heard - start, curve.tBegin(), curve.tEnd());
+  const double to = std::clamp(now_s * ts + kLostLookaheadS - start, from, curve.tEnd());
+  const double step = kLostSampleSpacingM / std::max(curve.derivativeCurve().hullNormBound(), 1e-3);
+  for (double t = from; t <= to; t += step) {
+    out.push_back(conflict::makeObstruction(pid, standingStill(curve.eval(t)), now_s * ts, sep));
+  }
+  return out;
 }
 
 double Vehicle::clockCorrection(const Peer& peer) const {
@@ -578,9 +611,8 @@ std::vector<conflict::Obstruction> Vehicle::peerObstructions(double now_s, bool 
       out.push_back(
           conflict::makeObstruction(pid, curve, (peer.trajectory.start_time_s + corr) * ts, sep));
     }
-    if (peer.lost && peer.state) {
-      out.push_back(
-          conflict::makeObstruction(pid, standingStill(peer.state->position_m), now_s * ts, sep));
+    if (peer.lost) {
+      for (conflict::Obstruction& o : lostPeerRegion(peer, now_s)) out.push_back(std::move(o));
     }
   }
   return out;

@@ -126,6 +126,18 @@ BSpline interpolateWaypoints(const std::vector<Vec3>& Q, const std::vector<doubl
   return solver.solve(Q, times, start, end);
 }
 
+namespace {
+
+/// Finite and strictly increasing: what the interpolation system needs of the waypoint times.
+bool increasing(const std::vector<double>& t) {
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (!std::isfinite(t[i]) || (i > 0 && !(t[i] > t[i - 1]))) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 std::optional<BSpline> fitTimedSpline(const std::vector<Vec3>& waypoints, const FitOptions& o,
                                       double t0, const EndState& start, const EndState& end) {
   if (waypoints.size() < 2) return std::nullopt;
@@ -149,6 +161,7 @@ std::optional<BSpline> fitTimedSplineWithDurations(const std::vector<Vec3>& wayp
     return t;
   };
   std::vector<double> times = timesOf(h);
+  if (!increasing(times)) return std::nullopt;
   InterpolationSolver solver;
   BSpline s = solver.solve(waypoints, times, start, end);
   double worst = 0.0;
@@ -158,10 +171,12 @@ std::optional<BSpline> fitTimedSplineWithDurations(const std::vector<Vec3>& wayp
     for (std::size_t i = 0; i < h.size(); ++i) {
       if (ratio[i] > 1.0) h[i] *= 1.0 + 0.5 * (ratio[i] - 1.0);
     }
+    if (!increasing(timesOf(h))) return std::nullopt;
     times = timesOf(h);
     s = solver.solve(waypoints, times, start, end);
   }
   intervalViolations(s, times, o, worst);
+  if (!std::isfinite(worst)) return std::nullopt;
   const bool at_rest = start.velocity_mps.isZero(0.0) && start.acceleration_mps2.isZero(0.0);
   if (at_rest) {
     if (worst > 1.0) s = s.scaledInTime(t0, worst * (1.0 + 1e-9));
@@ -170,6 +185,7 @@ std::optional<BSpline> fitTimedSplineWithDurations(const std::vector<Vec3>& wayp
   for (int it = 0; worst > 1.0; ++it) {
     if (it == o.max_timing_iterations) return std::nullopt;
     for (double& hi : h) hi *= std::sqrt(worst) * (1.0 + 1e-6);
+    if (!increasing(timesOf(h))) return std::nullopt;
     times = timesOf(h);
     s = solver.solve(waypoints, times, start, end);
     intervalViolations(s, times, o, worst);

@@ -28,3 +28,7 @@ foreach(loss 10 30 50)
   swarm_netns_test(netns_loss_${loss} ${domain} "netns;long" --mode multicast --loss ${loss}
                    --timeout 150)
 endforeach()
+
+# Partition and heal (issue 6): vehicles 1, 2 and 3, 4, 5 cannot hear each other from 7 s after
+# the start (in flight) for 4 s; nothing may collide and all must arrive after healing.
+swarm_netns_test(netns_partition 165 netns --mode multicast --partition 1,2:7:4 --timeout 120)

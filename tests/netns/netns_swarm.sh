@@ -7,11 +7,15 @@
 #
 # Usage: netns_swarm.sh --bin DIR --config FILE --out DIR [--mode MODE] [--domain D]
 #                       [--loss PERCENT] [--timeout S] [--block-multicast]
+#                       [--partition IDS:AT:FOR]
 #   MODE: multicast (default), initial_peers or discovery_server; the last two block
 #         multicast (239.255.0.0/16) with nftables in every namespace (--block-multicast
 #         does so in multicast mode too: the negative control, which must fail).
 #   --loss P: nftables in every vehicle namespace drops P % of the UDP packets it receives
 #             from the swarm subnet (numgen random); the monitor's namespace is lossless.
+#   --partition IDS:AT:FOR: AT s after the vehicles start, the vehicles IDS (comma list) and the
+#             others stop hearing each other (nftables drops UDP between the two groups in both
+#             directions) for FOR s, then the partition heals; the monitor hears everyone.
 # Exit: 0 pass, 1 fail, 2 usage, 77 skipped (not root, no `ip netns`, or no nft when needed).
 set -u -o pipefail
 
@@ -23,6 +27,7 @@ domain=60
 loss=0
 timeout_s=100
 block_multicast=0
+partition=""
 
 usage() {
   sed -n '2,15p' "$0" >&2
@@ -39,6 +44,7 @@ while [[ $# -gt 0 ]]; do
     --loss) loss="$2"; shift 2 ;;
     --timeout) timeout_s="$2"; shift 2 ;;
     --block-multicast) block_multicast=1; shift ;;
+    --partition) partition="$2"; shift 2 ;;
     *) usage ;;
   esac
 done
@@ -56,7 +62,10 @@ command -v ip > /dev/null || skip "iproute2 (ip) not installed"
 probe="swtprobe$$"
 ip netns add "$probe" 2> /dev/null || skip "ip netns unavailable"
 ip netns del "$probe"
-if [[ "$block_multicast" == 1 || "$loss" != 0 ]]; then
+if [[ -n "$partition" && ! "$partition" =~ ^[0-9]+(,[0-9]+)*:[0-9.]+:[0-9.]+$ ]]; then
+  usage
+fi
+if [[ "$block_multicast" == 1 || "$loss" != 0 || -n "$partition" ]]; then
   command -v nft > /dev/null || skip "nftables (nft) not installed"
 fi
 command -v jq > /dev/null || skip "jq not installed"
@@ -212,6 +221,56 @@ for id in "${ids[@]}"; do
   agent_pids+=($!)
 done
 
+# Sums the packets dropped by nftables table $1 over all namespaces.
+dropped() {
+  local ns total=0 n
+  for ns in "${namespaces[@]}"; do
+    for n in $(ip netns exec "$ns" nft list table inet "$1" 2> /dev/null |
+      grep -oE 'packets [0-9]+' | grep -oE '[0-9]+'); do
+      total=$((total + n))
+    done
+  done
+  echo "$total"
+}
+
+# Cuts the swarm in two for a while, then heals it (the rules live in the vehicles' own
+# namespaces and go with them; the healing deletes them explicitly).
+partition_cut() {
+  local group="${partition%%:*}" rest="${partition#*:}"
+  local at="${rest%%:*}" length="${rest#*:}" id other ns side
+  sleep "$at"
+  for id in "${ids[@]}"; do
+    side=0
+    [[ ",$group," == *",$id,"* ]] && side=1
+    ns="${prefix}v$id"
+    local drops=""
+    for other in "${ids[@]}"; do
+      local other_side=0
+      [[ ",$group," == *",$other,"* ]] && other_side=1
+            [[ $side != "$other_side" ]] &&
+        drops+="    ip saddr $net3.$((10 + other)) meta l4proto udp counter drop
+"
+    done
+    ip netns exec "$ns" nft -f - << EOF_RULES
+table inet swt_part {
+  chain in {
+    type filter hook input priority 0;
+$drops  }
+}
+EOF_RULES
+  done
+  echo "partition: $group cut off at +${at}s for ${length}s" >&2
+  sleep "$length"
+  # The proof that the cut was real: packets the rules dropped, then the healing.
+  echo "partition_dropped=$(dropped swt_part)"
+  for id in "${ids[@]}"; do ip netns exec "${prefix}v$id" nft delete table inet swt_part; done
+  echo "partition healed" >&2
+}
+if [[ -n "$partition" ]]; then
+  partition_cut > "$out_dir/partition.log" 2>&1 &
+  pids+=($!)
+fi
+
 # The monitor gives up on its own after --timeout; this bound only guards against a hang.
 deadline=$(($(date +%s) + ${timeout_s%.*} + 30))
 while kill -0 "$monitor_pid" 2> /dev/null && [[ $(date +%s) -lt $deadline ]]; do
@@ -244,18 +303,6 @@ for i in "${!agent_pids[@]}"; do
   fi
 done
 
-# Sums the packets dropped by nftables table $1 over all namespaces.
-dropped() {
-  local ns total=0 n
-  for ns in "${namespaces[@]}"; do
-    for n in $(ip netns exec "$ns" nft list table inet "$1" 2> /dev/null |
-      grep -oE 'packets [0-9]+' | grep -oE '[0-9]+'); do
-      total=$((total + n))
-    done
-  done
-  echo "$total"
-}
-
 report="$out_dir/report.json"
 if [[ ! -s "$report" ]]; then
   echo "FAIL: no report (monitor exit $monitor_rc); logs in $out_dir" >&2
@@ -264,10 +311,17 @@ fi
 summary=$(jq -c '{vehicles, arrived, collisions, separation_violations, min_separation_m,
   roadmap_digests_equal, agreement_time_s, rejected_messages, undecodable_messages}' "$report")
 echo "netns mode=$mode block_multicast=$block_multicast loss=$loss% domain=$domain wall_s=$wall_s" \
-  "multicast_dropped=$(dropped swt_mcast) loss_dropped=$(dropped swt_loss) report=$summary"
+  "multicast_dropped=$(dropped swt_mcast) loss_dropped=$(dropped swt_loss)" \
+  "partition=${partition:-none} report=$summary"
+partition_ok=1
+if [[ -n "$partition" ]]; then
+  part_dropped=$(grep -oE 'partition_dropped=[0-9]+' "$out_dir/partition.log" | grep -oE '[0-9]+$')
+  echo "partition dropped ${part_dropped:-0} packets"
+  [[ "${part_dropped:-0}" -gt 0 ]] || partition_ok=0
+fi
 if jq -e '.vehicles > 0 and .arrived == .vehicles and .collisions == 0 and
   .separation_violations == 0 and .roadmap_digests_equal == true' "$report" > /dev/null &&
-  [[ $monitor_rc -eq 0 && $agent_fail -eq 0 ]]; then
+  [[ $monitor_rc -eq 0 && $agent_fail -eq 0 && $partition_ok -eq 1 ]]; then
   echo "PASS"
   exit 0
 fi

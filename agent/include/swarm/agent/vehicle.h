@@ -79,7 +79,8 @@ class Vehicle {
   void ingest(double now_s);
   void negotiate(double now_s);
   /// Ranks the swarm and returns the trajectories of the vehicles ranked above this one.
-  std::vector<conflict::Obstruction> obstructionsAbove(std::size_t* rank, std::size_t* ranked);
+  std::vector<conflict::Obstruction> obstructionsAbove(double now_s, std::size_t* rank,
+                                                       std::size_t* ranked);
   void tryLaunch(double now_s);
   void fly(double now_s);
   /// Applies new static obstacles to the world, keeps the latest dynamic observations.
@@ -98,6 +99,9 @@ class Vehicle {
   /// Offset to add to a peer's wall times to read them on this vehicle's clock: its measured
   /// clock offset when beyond kClockToleranceS, else 0 (below it offset and latency look alike).
   double clockCorrection(const Peer& peer) const;
+  /// A lost peer (crashed or cut off): its last position and every point of its path it could
+  /// have reached since it was last heard of, up to now plus a look-ahead, blocked at all times.
+  std::vector<conflict::Obstruction> lostPeerRegion(const Peer& peer, double now_s) const;
   /// Publishes the current trajectory again as a new revision (same curve and status).
   void republish();
   void setFlight(spline::BSpline curve, std::vector<Vec3> route, std::vector<double> times);
