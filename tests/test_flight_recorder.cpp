@@ -238,7 +238,7 @@ TEST_F(Fixture, ClockOffsetRelativeToTheMedianVehicle) {
   send(3, 5, 0.530, 1000.0);
   send(4, 4, 0.010, 1000.0);
   const nlohmann::json r = rec->finish(1010.0);
-    // Medians 0.010, 0.030, 0.530: the reference is their median, 0.030.
+  // Medians 0.010, 0.030, 0.530: the reference is their median, 0.030.
   EXPECT_NEAR(r["per_vehicle"]["1"]["clock_offset_s"].get<double>(), -0.020, 1e-9);
   EXPECT_NEAR(r["per_vehicle"]["2"]["clock_offset_s"].get<double>(), 0.0, 1e-9);
   EXPECT_NEAR(r["per_vehicle"]["3"]["clock_offset_s"].get<double>(), 0.500, 1e-9);
@@ -249,7 +249,7 @@ TEST_F(Fixture, ClockOffsetRelativeToTheMedianVehicle) {
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0]["what"], "clock_offset_suspect");
   EXPECT_EQ(events[0]["vehicle"], 3);
-    EXPECT_NEAR(events[0]["clock_offset_s"].get<double>(), 0.50, 1e-9);
+  EXPECT_NEAR(events[0]["clock_offset_s"].get<double>(), 0.50, 1e-9);
   EXPECT_EQ(lines("summary").size(), 1u);
 }
 
@@ -258,7 +258,7 @@ TEST_F(Fixture, ATighterToleranceFlagsMore) {
   start();
   for (int i = 0; i < 5; ++i) {
     feed(state(1, 1000.0 + i, Vec3(2, 4, 2)), 1000.0 + i + 0.01);
-        feed(state(2, 1000.0 + i, Vec3(2, 6, 2)), 1000.0 + i + 0.03);
+    feed(state(2, 1000.0 + i, Vec3(2, 6, 2)), 1000.0 + i + 0.03);
     feed(state(3, 1000.0 + i, Vec3(2, 8, 2)), 1000.0 + i + 0.01);
   }
   EXPECT_EQ(rec->report(1010.0)["clock_offset_suspects"], nlohmann::json::array({2}));

@@ -38,6 +38,8 @@ constexpr double kClockToleranceS = 0.5;
 /// the spacing of its samples (metres; well inside the separation, so no gap lets anyone through).
 constexpr double kLostLookaheadS = 10.0;
 constexpr double kLostSampleSpacingM = 0.3;
+/// How long (simulated seconds) after a lost peer's trajectory ended its path stays blocked.
+constexpr double kLostGraceS = 10.0;
 /// A sensed dynamic obstacle is republished at most this often, wall seconds.
 constexpr double kSensePeriodS = 0.1;
 /// The curve ends this close to the goal when the vehicle has arrived (not parked short of it).
@@ -439,7 +441,11 @@ std::vector<conflict::Obstruction> Vehicle::lostPeerRegion(const Peer& peer, dou
         conflict::makeObstruction(pid, standingStill(peer.state->position_m), now_s * ts, sep));
   }
   // Unheard, it may have stopped or slowed anywhere on its path since it was last heard of: every
-  // point it could have reached by now plus the look-ahead is blocked, at all times.
+  // point it could have reached by now plus the look-ahead is blocked, at all times — until its
+  // trajectory has ended by a grace period: by then it has either arrived (it stays at its goal,
+  // the end of its trajectory) or crashed (it stays where it was last heard of), and blocking its
+  // whole path for ever would leave everyone who must cross it parked.
+  if (now_s * ts - start > curve.tEnd() + kLostGraceS) return out;
   const double from = std::clamp(last_heard - start, curve.tBegin(), curve.tEnd());
   const double to = std::clamp(now_s * ts + kLostLookaheadS - start, from, curve.tEnd());
   const double step = kLostSampleSpacingM / std::max(curve.derivativeCurve().hullNormBound(), 1e-3);

@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -165,6 +166,7 @@ TEST(Faults, KilledVehicleIsAvoidedAndRejoinsFromItsBody) {
         logTime(s.log(id), "vehicle " + std::to_string(kVictim) + " lost liveliness");
     ASSERT_TRUE(at);
     EXPECT_LE(*at - killed_at, kDetectBoundS) << "vehicle " << id;
+    std::printf("vehicle %d noticed the kill after %.3f s\n", id, *at - killed_at);
     ++noticed;
   }
   EXPECT_GE(noticed, 1);
