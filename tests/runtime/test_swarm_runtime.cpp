@@ -69,7 +69,7 @@ void expectSafeCompletion(const nlohmann::json& r, int vehicles) {
   EXPECT_EQ(r["separation_violations"], 0);
   EXPECT_GE(r["min_separation_m"].get<double>(), r["required_separation_m"].get<double>());
   EXPECT_TRUE(r["roadmap_digests_equal"].get<bool>());
-  EXPECT_GT(r["min_obstacle_clearance_m"].get<double>(), 0.0);
+  EXPECT_GE(r["min_obstacle_clearance_m"].get<double>(), r["safety_distance_m"].get<double>());
 }
 
 TEST(SwarmRuntime, Corridor5AllArriveSafelyWithRescaledKnots) {
