@@ -15,10 +15,17 @@
 #include <thread>
 
 #include "process.h"
+#include "runtime_test_util.h"
 
 namespace {
 
 using swarm::launch::ChildProcess;
+using swarm::test::readFile;
+using swarm::test::waitFor;
+
+std::string freshDir(const std::string& name) {
+  return swarm::test::freshDir("swarm_faults", name);
+}
 
 const std::string kBin = SWARM_BIN_DIR;
 const std::string kCorridor = std::string(SWARM_SOURCE_DIR) + "/configs/scenarios/corridor5.yaml";
@@ -28,30 +35,6 @@ constexpr int kVictim = 1;
 
 /// The bound on noticing a killed vehicle: the 1 s liveliness lease plus delivery.
 constexpr double kDetectBoundS = 1.5;
-
-std::string freshDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/swarm_faults_" + name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-int waitFor(ChildProcess& p, double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (auto s = p.poll()) return *s;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  ADD_FAILURE() << "process " << p.pid() << " did not finish within " << timeout_s << " s";
-  return p.terminate(2.0);
-}
 
 bool waitForLog(const std::string& path, const std::string& text, double timeout_s) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
@@ -99,7 +82,6 @@ struct Swarm {
                                  "--domain", std::to_string(domain), "--timeout", "200"},
         dir + "/monitor.out", dir + "/monitor.log", false);
   }
-  ~Swarm() { std::system(("fastdds shm clean > /dev/null 2>&1")); }
   void start(int id, std::vector<std::string> extra = {}, const std::string& suffix = "") {
     std::vector<std::string> argv{kBin + "/swarm_agent",
                                   "--config",

@@ -12,12 +12,17 @@
 #include <thread>
 
 #include "process.h"
+#include "runtime_test_util.h"
 #include "swarm/spline/bspline.h"
 
 namespace {
 
 using swarm::Vec3;
 using swarm::launch::ChildProcess;
+using swarm::test::readFile;
+using swarm::test::waitFor;
+
+std::string freshDir(const std::string& name) { return swarm::test::freshDir("swarm_avoid", name); }
 using swarm::spline::BSpline;
 
 const std::string kBin = SWARM_BIN_DIR;
@@ -32,20 +37,6 @@ constexpr double kSpliceVelocityJump = 1e-6;
 constexpr double kSpliceAccelerationJump = 1e-4;
 /// A path counts as unchanged when no point of the new curve is farther than this from it.
 constexpr double kSamePathM = 0.05;
-
-std::string freshDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/swarm_avoid_" + name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 int launch(const std::string& scenario, const std::string& dir, int domain, double timeout_s) {
   const std::string path =

@@ -13,49 +13,20 @@
 #include <thread>
 
 #include "process.h"
+#include "runtime_test_util.h"
 
 namespace {
 
 using swarm::launch::ChildProcess;
+using swarm::test::readFile;
+using swarm::test::waitFor;
+
+std::string freshDir(const std::string& name) {
+  return swarm::test::freshDir("swarm_obstacles", name);
+}
 
 const std::string kBin = SWARM_BIN_DIR;
 const std::string kHere = std::string(SWARM_SOURCE_DIR) + "/tests/runtime/";
-
-/// Removes shared-memory segments left behind once all tests are done.
-class ShmCleanEnvironment : public ::testing::Environment {
- public:
-  void TearDown() override {
-    if (std::system("fastdds shm clean >/dev/null 2>&1") != 0) {
-      std::fprintf(stderr, "fastdds shm clean failed\n");
-    }
-  }
-};
-const auto* const kShmClean = ::testing::AddGlobalTestEnvironment(new ShmCleanEnvironment);
-
-std::string freshDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/swarm_obstacles_" + name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-/// Waits for a child to exit within timeout_s; terminates it otherwise. Returns its status.
-int waitFor(ChildProcess& p, double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (auto s = p.poll()) return *s;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  ADD_FAILURE() << "process " << p.pid() << " did not finish within " << timeout_s << " s";
-  return p.terminate(2.0);
-}
 
 std::vector<nlohmann::json> recordingLines(const std::string& dir, const std::string& type) {
   std::vector<nlohmann::json> v;

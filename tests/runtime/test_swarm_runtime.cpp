@@ -11,41 +11,23 @@
 #include <thread>
 
 #include "process.h"
+#include "runtime_test_util.h"
 
 namespace {
 
 using swarm::launch::ChildProcess;
+using swarm::test::readFile;
+using swarm::test::waitFor;
+
+std::string freshDir(const std::string& name) {
+  return swarm::test::freshDir("swarm_runtime", name);
+}
 
 const std::string kBin = SWARM_BIN_DIR;
 const std::string kScenarios = std::string(SWARM_SOURCE_DIR) + "/configs/scenarios/";
 
-std::string freshDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/swarm_runtime_" + name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 nlohmann::json readReport(const std::string& dir) {
   return nlohmann::json::parse(readFile(dir + "/report.json"));
-}
-
-/// Waits for a child to exit within timeout_s; terminates it otherwise. Returns its status.
-int waitFor(ChildProcess& p, double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (auto s = p.poll()) return *s;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  ADD_FAILURE() << "process " << p.pid() << " did not finish within " << timeout_s << " s";
-  return p.terminate(2.0);
 }
 
 int launch(const std::string& scenario, const std::string& dir, int domain, double timeout_s) {

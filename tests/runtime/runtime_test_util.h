@@ -1,0 +1,58 @@
+#pragma once
+/// Helpers of the real-process runtime tests: output directories, files, waiting for children,
+/// and the shared-memory clean-up every such test binary owes the machine.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "process.h"
+
+namespace swarm::test {
+
+/// Removes Fast DDS shared-memory segments left behind once all tests of the binary are done.
+class ShmCleanEnvironment : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (std::system("fastdds shm clean >/dev/null 2>&1") != 0) {
+      std::fprintf(stderr, "fastdds shm clean failed\n");
+    }
+  }
+};
+inline const auto* const kShmClean = ::testing::AddGlobalTestEnvironment(new ShmCleanEnvironment);
+
+/// An empty directory `<temp>/<prefix>_<name>` for one test's outputs.
+inline std::string freshDir(const std::string& prefix, const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/" + prefix + "_" + name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+/// The whole file, or an empty string when it cannot be read.
+inline std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Waits for a child to exit within timeout_s; terminates it otherwise. Returns its status.
+inline int waitFor(launch::ChildProcess& p, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (auto s = p.poll()) return *s;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ADD_FAILURE() << "process " << p.pid() << " did not finish within " << timeout_s << " s";
+  return p.terminate(2.0);
+}
+
+}  // namespace swarm::test
