@@ -88,6 +88,12 @@ void PeerTable::addOwnDigest(const std::string& digest, double now_s) {
   }
 }
 
+void PeerTable::forgiveSilence(double gap_s) {
+  for (auto& [id, p] : peers_) {
+    if (p.state_received_at_s != 0.0) p.state_received_at_s += gap_s;
+  }
+}
+
 bool PeerTable::markLost(VehicleId id) {
   auto it = peers_.find(id);
   if (it == peers_.end() || it->second.lost) return false;

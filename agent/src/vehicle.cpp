@@ -38,6 +38,9 @@ constexpr double kClockToleranceS = 0.5;
 /// the spacing of its samples (metres; well inside the separation, so no gap lets anyone through).
 constexpr double kLostLookaheadS = 10.0;
 constexpr double kLostSampleSpacingM = 0.3;
+/// A gap between two steps longer than this (wall seconds; the loop runs every 5 ms) is a stall
+/// of this vehicle, not silence of its peers.
+constexpr double kLoopStallS = 0.1;
 /// How long (simulated seconds) after a lost peer's trajectory ended its path stays blocked.
 constexpr double kLostGraceS = 10.0;
 /// A sensed dynamic obstacle is republished at most this often, wall seconds.
@@ -74,6 +77,11 @@ Vehicle::Vehicle(const config::Scenario& scenario, VehicleId id, plan::World& wo
 
 void Vehicle::step(double now_s) {
   if (finished_) return;
+  // A stalled loop (a loaded machine) heard nothing meanwhile: not the peers' fault.
+  if (last_step_s_ > 0.0 && now_s - last_step_s_ > kLoopStallS) {
+    peers_.forgiveSilence(now_s - last_step_s_);
+  }
+  last_step_s_ = now_s;
   if (phase_ == msg::Phase::kPlanning) plan(now_s);
   ingest(now_s);
   for (const auto& [pid, peer] : peers_.peers()) {

@@ -61,6 +61,9 @@ class PeerTable {
   /// Peers not yet lost whose states stopped more than silence_s ago without their last state
   /// saying they arrived or failed (a process that ended in order says so first).
   std::vector<VehicleId> silentPeers(double now_s, double silence_s) const;
+  /// This vehicle was not listening for gap_s (its own loop stalled): that time does not count
+  /// as the peers' silence.
+  void forgiveSilence(double gap_s);
   void countUndecodable(std::uint64_t n) { counters_.undecodable += n; }
   /// This vehicle's digest changed (a new static obstacle): peers holding this or any earlier
   /// digest of this vehicle are consistent with it (some just apply the update later).

@@ -153,6 +153,7 @@ class Vehicle {
   std::optional<Vec3> resume_from_;
   std::set<VehicleId> reported_clock_;
   std::set<VehicleId> heard_again_;  ///< lost peers heard again since their loss
+  double last_step_s_ = 0.0;
 };
 
 }  // namespace swarm::agent
