@@ -1,4 +1,4 @@
-# The report and MCAP export (label "report"): one real corridor5 run on DDS domain 87 is the
+# The report and MCAP export (label "report"): one real corridor5 run on DDS domain 69 (outside the delay sweep's 84-99) is the
 # fixture; the page is checked in headless Chromium, the MCAP file with @mcap/core.
 set(report_test ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh)
 set(report_work ${CMAKE_CURRENT_BINARY_DIR}/work)

@@ -20,7 +20,7 @@ case "$step" in
     mkdir -p "$work"
     status=0
     timeout -k 5 100 "$bin/swarm_launch" "$src/configs/scenarios/corridor5.yaml" --out "$work/run" \
-      --domain 87 --plain --log-level warn || status=$?
+      --domain 69 --plain --log-level warn || status=$?
     fastdds shm clean >/dev/null 2>&1 || true
     need_recording
     echo "swarm_launch exit $status, $(wc -l <"$rec") recording lines"
