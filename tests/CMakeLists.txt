@@ -29,9 +29,10 @@ add_subdirectory(report)
 add_subdirectory(ros2)
 add_subdirectory(netns)
 add_subdirectory(fuzz)
-add_subdirectory(sanitize)
 add_subdirectory(security)
 add_subdirectory(delay)
+# Last: it lists the test executables of the directories above.
+add_subdirectory(sanitize)
 
 add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(format_check PROPERTIES LABELS core)

@@ -56,7 +56,11 @@ nice cmake -S "$src" -B "$sub" -G Ninja -DCMAKE_BUILD_TYPE=Release \
 rm -rf "$logs"
 mkdir -p "$logs"
 # halt_on_error/abort_on_error: the first report ends the process with an error exit.
-export ASAN_OPTIONS="log_path=$logs/asan:detect_leaks=1:detect_stack_use_after_return=1:strict_string_checks=1:check_initialization_order=1:halt_on_error=1"
+# new_delete_type_mismatch=0: Debian's libfastrtps 2.9 deletes its RTPSWriter with a sized delete
+# of the wrong size (RTPSWriter::~RTPSWriter, every DataWriter's deletion: 88 or 64 bytes
+# allocated, 56 freed; seen in every DDS test). It is inside the uninstrumented library, so the
+# check is off; every other ASan check stays on for our code and the library alike.
+export ASAN_OPTIONS="log_path=$logs/asan:detect_leaks=1:detect_stack_use_after_return=1:strict_string_checks=1:check_initialization_order=1:halt_on_error=1:new_delete_type_mismatch=0"
 export LSAN_OPTIONS="suppressions=$here/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="log_path=$logs/ubsan:print_stacktrace=1:halt_on_error=1"
 export TSAN_OPTIONS="log_path=$logs/tsan:suppressions=$here/tsan.supp:print_suppressions=0:second_deadlock_stack=1"
