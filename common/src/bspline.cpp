@@ -141,16 +141,22 @@ BSpline BSpline::withKnotInserted(double t, int times) const {
   return BSpline(degree_, std::move(P), std::move(U));
 }
 
-BSpline BSpline::headUntil(double t) const {
+BSpline BSpline::splitAt(double t, std::size_t* first) const {
   if (!(t > tBegin() && t < tEnd())) {
-    throw std::invalid_argument("BSpline::headUntil: split time not inside the domain");
+    throw std::invalid_argument("BSpline: split time not inside the domain");
   }
   const long have = std::count(knots_.begin(), knots_.end(), t);
-  const BSpline full = withKnotInserted(t, std::max(0, degree_ - static_cast<int>(have)));
-  const std::vector<double>& U = full.knots();
+  BSpline full = withKnotInserted(t, std::max(0, degree_ - static_cast<int>(have)));
   // First index of t: the control point before it is C(t).
-  const std::size_t j =
-      static_cast<std::size_t>(std::lower_bound(U.begin(), U.end(), t) - U.begin());
+  const std::vector<double>& U = full.knots();
+  *first = static_cast<std::size_t>(std::lower_bound(U.begin(), U.end(), t) - U.begin());
+  return full;
+}
+
+BSpline BSpline::headUntil(double t) const {
+  std::size_t j = 0;
+  const BSpline full = splitAt(t, &j);
+  const std::vector<double>& U = full.knots();
   std::vector<double> knots(U.begin(), U.begin() + static_cast<long>(j) + degree_);
   knots.push_back(t);
   std::vector<Vec3> ctrl(full.controlPoints().begin(),
@@ -159,14 +165,9 @@ BSpline BSpline::headUntil(double t) const {
 }
 
 BSpline BSpline::tailFrom(double t) const {
-  if (!(t > tBegin() && t < tEnd())) {
-    throw std::invalid_argument("BSpline::tailFrom: split time not inside the domain");
-  }
-  const long have = std::count(knots_.begin(), knots_.end(), t);
-  const BSpline full = withKnotInserted(t, std::max(0, degree_ - static_cast<int>(have)));
+  std::size_t j = 0;
+  const BSpline full = splitAt(t, &j);
   const std::vector<double>& U = full.knots();
-  const std::size_t j =
-      static_cast<std::size_t>(std::lower_bound(U.begin(), U.end(), t) - U.begin());
   std::vector<double> knots{t};
   knots.insert(knots.end(), U.begin() + static_cast<long>(j), U.end());
   std::vector<Vec3> ctrl(full.controlPoints().begin() + static_cast<long>(j) - 1,

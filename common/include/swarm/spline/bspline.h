@@ -61,6 +61,10 @@ class BSpline {
 
  private:
   std::size_t findSpan(double t) const;
+  /// The curve with knot t at full multiplicity (t strictly inside the domain) and, in *first,
+  /// the index of its first copy of t: the pieces before and after it share control point
+  /// first − 1 = C(t).
+  BSpline splitAt(double t, std::size_t* first) const;
   int degree_ = 0;
   std::vector<Vec3> control_points_;
   std::vector<double> knots_;
