@@ -14,11 +14,14 @@
 
 #include <unistd.h>
 
+#include "../runtime/runtime_test_util.h"
 #include "process.h"
 
 namespace {
 
 using swarm::launch::ChildProcess;
+using swarm::test::readFile;
+using swarm::test::waitFor;
 
 const std::string kBin = SWARM_BIN_DIR;
 const std::string kSource = SWARM_SOURCE_DIR;
@@ -27,13 +30,6 @@ const std::string kCorridor5 = kSource + "/configs/scenarios/corridor5.yaml";
 /// Seconds the intruders keep trying: longer than the swarm's discovery, handshakes and
 /// negotiation window, so a forged trajectory that could match would.
 constexpr double kIntruderSeconds = 30.0;
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// The JSON lines of a file (swarm_intruder's stdout, the monitor's recording).
 std::vector<nlohmann::json> jsonLines(const std::string& path) {
@@ -53,17 +49,6 @@ nlohmann::json lastEvent(const std::string& path, const std::string& event) {
     if (j.value("event", "") == event) found = j;
   }
   return found;
-}
-
-/// Waits for a child to exit within timeout_s; terminates it (by PID) otherwise.
-int waitFor(ChildProcess& p, double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (auto s = p.poll()) return *s;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  ADD_FAILURE() << "process " << p.pid() << " did not finish within " << timeout_s << " s";
-  return p.terminate(2.0);
 }
 
 /// Runs argv to completion (stdout and stderr into dir/name.out and .err); returns its status.
