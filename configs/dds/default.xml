@@ -67,6 +67,12 @@ dds_profiles_test checks they agree (tests/dds/dds_xml_check.cpp).
         </liveliness>
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="trajectory_reader">
       <topic>
@@ -169,6 +175,12 @@ dds_profiles_test checks they agree (tests/dds/dds_xml_check.cpp).
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
       </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="obstacle_reader">
       <topic>

@@ -94,6 +94,12 @@ dds_profiles_test checks they agree (tests/dds/dds_xml_check.cpp).
         </data_sharing>
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="trajectory_reader">
       <topic>
@@ -208,6 +214,12 @@ dds_profiles_test checks they agree (tests/dds/dds_xml_check.cpp).
           <kind>OFF</kind>
         </data_sharing>
       </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="obstacle_reader">
       <topic>

@@ -112,6 +112,9 @@ int main(int argc, char** argv) {
     fdds::DataWriterQos code = xml;
     apply(options, code);
     compareEntity(profile, xml, code);
+    expect(near(xml.reliable_writer_qos().times.heartbeatPeriod,
+                code.reliable_writer_qos().times.heartbeatPeriod),
+           std::string(profile) + " heartbeat period");
   };
   auto reader = [&](const char* profile, auto apply) {
     fdds::DataReaderQos xml;

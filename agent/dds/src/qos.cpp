@@ -83,6 +83,15 @@ void reliableLatched(Qos& qos) {
   qos.history().depth = 1;
 }
 
+/// A lost reliable sample is repaired only after the writer's next heartbeat, its reader's
+/// negative acknowledgement and the resend. Fast DDS's default period (3 s) makes one repair
+/// cost seconds; under 50 % loss a trajectory then needed ~24 s on average to arrive (three legs
+/// of 1/2 each per period), longer than the launch guard. Heartbeats are sent only while a
+/// sample is unacknowledged, so the short period costs nothing once the swarm has agreed.
+void fastRepair(fdds::DataWriterQos& qos) {
+  qos.reliable_writer_qos().times.heartbeatPeriod = seconds(kReliableHeartbeatPeriodS);
+}
+
 template <typename Qos>
 void bestEffortState(Qos& qos) {
   qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
@@ -149,6 +158,7 @@ void applyParticipantOptions(const DdsOptions& options, fdds::DomainParticipantQ
 
 void applyTrajectoryWriterQos(const DdsOptions& options, fdds::DataWriterQos& qos) {
   reliableLatched(qos);
+  fastRepair(qos);
   liveliness(options, qos.liveliness());
   setLimits(qos.resource_limits(), 1, kTrajectoryAllocatedSamples);
   qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
@@ -179,6 +189,7 @@ void applyStateReaderQos(const DdsOptions& options, fdds::DataReaderQos& qos) {
 
 void applyObstacleWriterQos(const DdsOptions& options, fdds::DataWriterQos& qos) {
   reliableLatched(qos);
+  fastRepair(qos);
   setLimits(qos.resource_limits(), 1, 16);
   transportDependent(options, qos);
 }

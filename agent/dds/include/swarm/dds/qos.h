@@ -26,6 +26,9 @@ inline constexpr int kStateDepth = 4;
 /// Most vehicles (and obstacles) one reader keeps instances for; sizes resource limits, as
 /// Fast DDS's default of 10 instances would silently cap the swarm.
 inline constexpr int kMaxInstances = 1024;
+/// Heartbeat period of the reliable (trajectory and obstacle) writers: how often a lost
+/// sample's repair can start (see fastRepair in qos.cpp).
+inline constexpr double kReliableHeartbeatPeriodS = 0.1;
 
 /// Applies the options to a base participant QoS (from XML or Fast DDS defaults): name,
 /// participant lease, transport and discovery (see DdsOptions for precedence). Throws
@@ -38,7 +41,8 @@ void applyParticipantOptions(const DdsOptions& options,
 /// applyParticipantOptions. Throws std::runtime_error naming the step Fast DDS refused.
 eprosima::fastdds::dds::DomainParticipantQos participantQosFor(const DdsOptions& options);
 
-/// Trajectory writer contract: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1, AUTOMATIC liveliness.
+/// Trajectory writer contract: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1, AUTOMATIC liveliness,
+/// heartbeats every kReliableHeartbeatPeriodS.
 void applyTrajectoryWriterQos(const DdsOptions& options,
                               eprosima::fastdds::dds::DataWriterQos& qos);
 /// Trajectory reader contract: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per vehicle.
@@ -48,7 +52,8 @@ void applyTrajectoryReaderQos(const DdsOptions& options,
 void applyStateWriterQos(const DdsOptions& options, eprosima::fastdds::dds::DataWriterQos& qos);
 /// State reader: BEST_EFFORT, VOLATILE, KEEP_LAST kStateDepth per vehicle.
 void applyStateReaderQos(const DdsOptions& options, eprosima::fastdds::dds::DataReaderQos& qos);
-/// Obstacle writer: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per obstacle id.
+/// Obstacle writer: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per obstacle id, heartbeats every
+/// kReliableHeartbeatPeriodS.
 void applyObstacleWriterQos(const DdsOptions& options, eprosima::fastdds::dds::DataWriterQos& qos);
 /// Obstacle reader: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per obstacle id.
 void applyObstacleReaderQos(const DdsOptions& options, eprosima::fastdds::dds::DataReaderQos& qos);
