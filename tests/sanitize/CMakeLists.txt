@@ -5,13 +5,16 @@
 # domains as the dds and runtime tests of this build, and each build already uses both cores.
 if(NOT SWARM_SANITIZE)
   set(swarm_sanitize_script ${CMAKE_CURRENT_SOURCE_DIR}/run_sanitized.sh)
-  foreach(mode asan tsan)
+  # asan_long (the 32-vehicle negotiation, 3 min under ASan) shares the ASan sub-build.
+  foreach(mode asan asan_long tsan)
+    string(REGEX REPLACE "_long$" "" build_mode ${mode})
     add_test(NAME sanitize_${mode}
              COMMAND bash ${swarm_sanitize_script} ${mode} ${PROJECT_SOURCE_DIR}
-                     ${CMAKE_BINARY_DIR}/sanitize-${mode} ${CMAKE_CXX_COMPILER})
+                     ${CMAKE_BINARY_DIR}/sanitize-${build_mode} ${CMAKE_CXX_COMPILER})
     set_tests_properties(sanitize_${mode} PROPERTIES LABELS sanitize RUN_SERIAL TRUE
                                                      TIMEOUT 1800)
   endforeach()
+  set_tests_properties(sanitize_asan_long PROPERTIES LABELS "sanitize;long")
   return()
 endif()
 

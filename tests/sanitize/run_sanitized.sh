@@ -4,9 +4,10 @@
 # reports from child processes (agents, monitors, probes): every sanitizer writes its reports to
 # files under SUB_DIR/sanitizer-logs (log_path), and any such file fails the run.
 #
-# Usage: run_sanitized.sh asan|tsan SOURCE_DIR SUB_DIR CXX_COMPILER
+# Usage: run_sanitized.sh asan|asan_long|tsan SOURCE_DIR SUB_DIR CXX_COMPILER
 #   asan: -DSWARM_SANITIZE=address,undefined; the unit tests (labels core, grid), the dds tests
-#         and the real-process corridor5 swarm run.
+#         and the real-process corridor5 swarm run, except the 32-vehicle negotiation.
+#   asan_long: the same build; only the 32-vehicle negotiation (about 3 min under ASan).
 #   tsan: -DSWARM_SANITIZE=thread; the multi-threaded parts: the roadmap's parallel edge checks,
 #         the DDS transport and its listener-thread mailbox (in one process and across dds_probe
 #         processes) and the in-process multi-vehicle negotiation.
@@ -26,8 +27,13 @@ case "$mode" in
   asan)
     sanitize="address,undefined"
     targets=swarm_sanitize_asan_targets
-    selections=("-L ^(core|grid|dds)$ -LE ^long$ -E ^format_check$"
+    selections=("-L ^(core|grid|dds)$ -LE ^long$ -E ^(format_check|.*ThirtyTwoVehicles.*)$"
       "-R ^SwarmRuntime\.Corridor5AllArriveSafelyWithRescaledKnots$")
+    ;;
+  asan_long)
+    sanitize="address,undefined"
+    targets=swarm_sanitize_asan_targets
+    selections=("-R ThirtyTwoVehicles")
     ;;
   tsan)
     sanitize="thread"
@@ -36,7 +42,7 @@ case "$mode" in
     selections=("-R ^(Roadmap\.|SwarmNegotiation\.|DdsTransport\.|DdsMultiProcess\.) -E ThirtyTwoVehicles")
     ;;
   *)
-    echo "usage: $0 asan|tsan SOURCE_DIR SUB_DIR CXX_COMPILER" >&2
+    echo "usage: $0 asan|asan_long|tsan SOURCE_DIR SUB_DIR CXX_COMPILER" >&2
     exit 2
     ;;
 esac
