@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "swarm/agent/in_memory_bus.h"
 #include "swarm/agent/vehicle.h"
@@ -198,6 +200,126 @@ TEST(SwarmNegotiation, DifferentSeedIsDetectedAndStillFliesSafely) {
         << v->failureReason() << ", relaunches " << v->summary().relaunches;
   }
   EXPECT_GE(minPairSeparation(s), s.scenario.separation_m - 1e-3);
+}
+
+/// Steps the swarm like Swarm::run and returns the closest any vehicle's body came to p.
+double closestApproachTo(Swarm& s, const Vec3& p, double t, double t_end, double dt) {
+  double closest = 1e18;
+  for (; t < t_end; t += dt) {
+    bool all = true;
+    for (auto& v : s.vehicles) {
+      v->step(t);
+      closest = std::min(closest, (v->bodyPosition(t) - p).norm());
+      all = all && v->finished();
+    }
+    if (all) break;
+  }
+  return closest;
+}
+
+bool anyContains(const std::vector<std::string>& lines, const std::string& text) {
+  return std::any_of(lines.begin(), lines.end(),
+                     [&](const std::string& l) { return l.find(text) != std::string::npos; });
+}
+
+/// A scenario vehicle that never starts (or is never discovered) may be sitting at its start:
+/// the others launch without it after the peer wait, but keep clear of that point.
+TEST(SwarmNegotiation, NeverHeardVehicleIsAvoidedAtItsStart) {
+  Swarm s(corridor());
+  const config::VehicleSpec silent = s.scenario.vehicles.back();
+  for (std::size_t i = 0; i + 1 < s.scenario.vehicles.size(); ++i)
+    s.add(s.scenario.vehicles[i], 1000.0);
+  const double closest =
+      closestApproachTo(s, silent.start_m, 1000.0, 1000.0 + s.scenario.runtime.timeout_s, 0.05);
+  for (const auto& v : s.vehicles)
+    EXPECT_EQ(v->phase(), msg::Phase::kArrived) << v->failureReason();
+  EXPECT_GE(closest, s.scenario.separation_m);
+  EXPECT_TRUE(anyContains(s.warnings, "vehicle 5 never heard"));
+}
+
+/// Steps the swarm while `deaf(receiver, sender)` drops trajectories, until all are finished
+/// or the scenario's timeout; `now` is the clock the filter reads.
+void runWithDeafness(Swarm& s, double t0, std::function<bool(VehicleId, VehicleId, double)> deaf) {
+  double now = t0;
+  s.bus.setFilter([&](const msg::Trajectory& t, VehicleId receiver) {
+    return !deaf(receiver, t.vehicle, now - t0);
+  });
+  for (const auto& v : s.scenario.vehicles) s.add(v, t0);
+  for (; now < t0 + s.scenario.runtime.timeout_s; now += 0.05) {
+    bool all = true;
+    for (auto& v : s.vehicles) {
+      v->step(now);
+      all = all && v->finished();
+    }
+    if (all) break;
+  }
+  s.bus.setFilter({});
+}
+
+void expectAllArrivedApart(const Swarm& s, const std::string& what) {
+  for (std::size_t i = 0; i < s.vehicles.size(); ++i) {
+    EXPECT_EQ(s.vehicles[i]->phase(), msg::Phase::kArrived)
+        << what << ": vehicle " << s.scenario.vehicles[i].id.value() << " "
+        << s.vehicles[i]->failureReason();
+  }
+  EXPECT_GE(minPairSeparation(s), s.scenario.separation_m - 1e-3) << what;
+}
+
+/// A late one-way handshake: for the first 12 s (longer than the launch window plus the peer
+/// wait) `deaf` receives nothing from `unheard`, which hears `deaf`. Every ordered pair of
+/// corridor5: the states' heard lists tell `unheard` that `deaf` cannot yield to it, and tell
+/// `deaf` that `unheard` is alive, so nobody flies blind; all arrive apart.
+TEST(SwarmNegotiation, LateOneWayHandshakeStaysApartForEveryPair) {
+  const config::Scenario base = corridor();
+  for (const config::VehicleSpec& deaf : base.vehicles) {
+    for (const config::VehicleSpec& unheard : base.vehicles) {
+      if (deaf.id == unheard.id) continue;
+      Swarm s(base);
+      runWithDeafness(s, 1000.0, [&](VehicleId receiver, VehicleId sender, double t) {
+        return receiver == deaf.id && sender == unheard.id && t < 12.0;
+      });
+      expectAllArrivedApart(s, "vehicle " + std::to_string(deaf.id.value()) + " deaf to vehicle " +
+                                   std::to_string(unheard.id.value()));
+    }
+  }
+}
+
+/// A late mutual handshake (seen with DDS Security: in one secured run vehicles 2 and 4 came
+/// within 0.809 m): a pair hears nothing of each other for the first 12 s while everyone else
+/// hears everyone. Neither may launch blind into the other; every pair of corridor5.
+TEST(SwarmNegotiation, LateMutualHandshakeStaysApartForEveryPair) {
+  const config::Scenario base = corridor();
+  for (std::size_t i = 0; i < base.vehicles.size(); ++i) {
+    for (std::size_t j = i + 1; j < base.vehicles.size(); ++j) {
+      const VehicleId a = base.vehicles[i].id, b = base.vehicles[j].id;
+      Swarm s(base);
+      runWithDeafness(s, 1000.0, [&](VehicleId receiver, VehicleId sender, double t) {
+        return ((receiver == a && sender == b) || (receiver == b && sender == a)) && t < 12.0;
+      });
+      expectAllArrivedApart(s, "vehicles " + std::to_string(a.value()) + " and " +
+                                   std::to_string(b.value()) + " deaf to each other");
+    }
+  }
+}
+
+/// The silent vehicle's start lies in the only passage: nobody flies through it; the vehicle
+/// that must pass there holds until it times out, and says why.
+TEST(SwarmNegotiation, NeverHeardVehicleInThePassageBlocksIt) {
+  config::Scenario scenario =
+      config::loadScenario(std::string(SWARM_SOURCE_DIR) + "/configs/scenarios/headon2.yaml");
+  scenario.runtime.timeout_s = 40.0;
+  const config::VehicleSpec silent{VehicleId(3), Vec3(15.0, 6.0, 2.5), Vec3(27.0, 6.0, 2.5)};
+  scenario.vehicles.push_back(silent);
+  Swarm s(std::move(scenario));
+  s.add(s.scenario.vehicles[0], 1000.0);
+  const double closest = closestApproachTo(s, silent.start_m, 1000.0,
+                                           1000.0 + s.scenario.runtime.timeout_s + 5.0, 0.05);
+  EXPECT_GE(closest, s.scenario.separation_m);
+  EXPECT_EQ(s.vehicles[0]->phase(), msg::Phase::kFailed);
+  EXPECT_NE(s.vehicles[0]->failureReason().find("timed out"), std::string::npos)
+      << s.vehicles[0]->failureReason();
+  EXPECT_TRUE(anyContains(s.warnings, "vehicle 3 never heard"));
+  EXPECT_TRUE(anyContains(s.warnings, "vehicle 2 never heard"));
 }
 
 }  // namespace

@@ -235,7 +235,7 @@ std::vector<conflict::Obstruction> Vehicle::obstructionsAbove(double now_s, std:
     if (peer.trajectory.status == msg::TrajectoryStatus::kCommitted)
       tier = conflict::RankTier::kCommitted;
     if (peer.lost || peer.trajectory.status == msg::TrajectoryStatus::kFailed ||
-        peer.trajectory.status == msg::TrajectoryStatus::kHolding) {
+        peer.trajectory.status == msg::TrajectoryStatus::kHolding || deafToMe(peer)) {
       tier = conflict::RankTier::kCannotYield;
     }
     entries.push_back({pid, tier, &peer.path});
@@ -274,6 +274,7 @@ void Vehicle::negotiate(double now_s) {
     higher.push_back(conflict::clippedFrom(o, now_s * scenario_.runtime.time_scale));
   }
   for (conflict::Obstruction& o : obstacleObstructions(now_s)) higher.push_back(std::move(o));
+  for (conflict::Obstruction& o : unheardStarts(now_s)) higher.push_back(std::move(o));
   const double start = launch_time_s_ * scenario_.runtime.time_scale;
   if (published_ && now_s >= launch_time_s_ - scenario_.runtime.launch_guard_s) {
     // Inside the guard the published trajectory stands, as others may already rely on it: it
@@ -319,6 +320,27 @@ void Vehicle::tryLaunch(double now_s) {
     launch_time_s_ = now_s + scenario_.runtime.launch_guard_s + kSilentPeerStepS;
     dirty_ = true;
     return;
+  }
+  if (const auto missing = heardOnlyByOthers()) {
+    // Alive (a peer holds its trajectory) but unheard here: its plan is unknown and it cannot
+    // yield to this vehicle, so flying now would be blind. Wait until it is heard.
+    if (reported_heard_by_others_.insert(missing->first).second) {
+      log_("warn", "vehicle " + std::to_string(missing->first.value()) + " is heard by vehicle " +
+                       std::to_string(missing->second.value()) +
+                       " but not by this one: not launching until it is");
+    }
+    launch_time_s_ = now_s + scenario_.runtime.launch_guard_s + kSilentPeerStepS;
+    dirty_ = true;
+    return;
+  }
+  for (const config::VehicleSpec& v : scenario_.vehicles) {
+    if (v.id == id_ || peers_.peers().count(v.id) != 0 || !reported_unheard_.insert(v.id).second) {
+      continue;
+    }
+    log_("warn", "vehicle " + std::to_string(v.id.value()) + " never heard after " +
+                     fmt(now_s - ready_time_s_) +
+                     " s: launching without it, keeping clear of its start (" + fmt(v.start_m.x()) +
+                     ", " + fmt(v.start_m.y()) + ", " + fmt(v.start_m.z()) + ")");
   }
   if (!resolved_) {
     // Holding is announced as a stationary trajectory that ranks first, so nobody flies on the
@@ -410,6 +432,9 @@ void Vehicle::publishStateIfDue(double now_s, const Vec3& p, const Vec3& v, doub
   s.velocity_mps = v;
   s.phase = phase_;
   s.revision = published_ ? published_->revision : 0;
+  for (const auto& [pid, peer] : peers_.peers()) {
+    if (!peer.lost) s.heard.push_back(pid);
+  }
   transport_.publishState(s);
 }
 
@@ -607,8 +632,9 @@ std::vector<conflict::Obstruction> Vehicle::peerObstructions(double now_s, bool 
   std::vector<conflict::Obstruction> out;
   for (const auto& [pid, peer] : peers_.peers()) {
     const msg::TrajectoryStatus st = peer.trajectory.status;
-    const bool cannot_yield =
-        peer.lost || st == msg::TrajectoryStatus::kFailed || st == msg::TrajectoryStatus::kHolding;
+    const bool deaf = deafToMe(peer);
+    const bool cannot_yield = peer.lost || st == msg::TrajectoryStatus::kFailed ||
+                              st == msg::TrajectoryStatus::kHolding || deaf;
     const double corr = clockCorrection(peer);
     const double sep =
         scenario_.separation_m *
@@ -616,9 +642,14 @@ std::vector<conflict::Obstruction> Vehicle::peerObstructions(double now_s, bool 
     const double to_mine = ts / peer.trajectory.time_scale;
     const spline::BSpline curve = peer.curve.scaledInTime(peer.curve.tBegin(), to_mine);
     if (st == msg::TrajectoryStatus::kNegotiating && !peer.lost) {
-      // Waiting at its start until it launches, and it will give way to flying vehicles.
+      // Waiting at its start until it launches, and it will give way to flying vehicles — unless
+      // it cannot hear this one: then it may fly what it published, at its launch time.
       out.push_back(conflict::makeObstruction(pid, standingStill(curve.eval(curve.tBegin())),
                                               now_s * ts, sep));
+      if (deaf) {
+        out.push_back(
+            conflict::makeObstruction(pid, curve, (peer.trajectory.start_time_s + corr) * ts, sep));
+      }
       continue;
     }
     if (cannot_yield || all || pid < id_) {
@@ -628,6 +659,35 @@ std::vector<conflict::Obstruction> Vehicle::peerObstructions(double now_s, bool 
     if (peer.lost) {
       for (conflict::Obstruction& o : lostPeerRegion(peer, now_s)) out.push_back(std::move(o));
     }
+  }
+  for (conflict::Obstruction& o : unheardStarts(now_s)) out.push_back(std::move(o));
+  return out;
+}
+
+bool Vehicle::deafToMe(const Peer& peer) const {
+  return peer.state && !peer.lost &&
+         !std::binary_search(peer.state->heard.begin(), peer.state->heard.end(), id_);
+}
+
+std::optional<std::pair<VehicleId, VehicleId>> Vehicle::heardOnlyByOthers() const {
+  for (const auto& [pid, peer] : peers_.peers()) {
+    if (peer.lost || !peer.state) continue;
+    for (VehicleId v : peer.state->heard) {
+      if (v == id_ || scenario_.vehicle(v) == nullptr) continue;
+      const auto it = peers_.peers().find(v);
+      if (it == peers_.peers().end() || it->second.lost) return std::make_pair(v, pid);
+    }
+  }
+  return std::nullopt;
+}
+
+std::vector<conflict::Obstruction> Vehicle::unheardStarts(double now_s) const {
+  const double sep = scenario_.separation_m * kDistrustSeparationFactor;
+  std::vector<conflict::Obstruction> out;
+  for (const config::VehicleSpec& v : scenario_.vehicles) {
+    if (v.id == id_ || peers_.peers().count(v.id) != 0) continue;
+    out.push_back(conflict::makeObstruction(v.id, standingStill(v.start_m),
+                                            now_s * scenario_.runtime.time_scale, sep));
   }
   return out;
 }

@@ -1,5 +1,6 @@
 #include "swarm/msg/validate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -57,6 +58,13 @@ std::string validateState(const VehicleState& s, const ValidationLimits& l) {
   if (!withinLimits(s.position_m, l)) return "position not finite or beyond limit";
   if (!s.velocity_mps.allFinite()) return "velocity not finite";
   if (static_cast<int>(s.phase) > static_cast<int>(Phase::kFailed)) return "unknown phase";
+  if (s.heard.size() > l.max_heard_vehicles) return "heard list longer than its limit";
+  for (std::size_t i = 1; i < s.heard.size(); ++i) {
+    if (!(s.heard[i - 1] < s.heard[i])) return "heard list not strictly ascending";
+  }
+  if (std::binary_search(s.heard.begin(), s.heard.end(), s.vehicle)) {
+    return "heard list names the sender";
+  }
   return "";
 }
 

@@ -261,6 +261,7 @@ TEST(DdsTransport, StatesAndObstaclesArriveAndStatesCanBeSkipped) {
   msg::VehicleState state;
   state.vehicle = VehicleId(2);
   state.phase = msg::Phase::kFlying;
+  state.heard = {VehicleId(1), VehicleId(3), VehicleId(7)};
   // Best effort: keep publishing until the state arrives (discovery may still be running).
   agent::Inbox at_b;
   const auto deadline = std::chrono::steady_clock::now() + 10s;
@@ -271,6 +272,7 @@ TEST(DdsTransport, StatesAndObstaclesArriveAndStatesCanBeSkipped) {
   }
   ASSERT_FALSE(at_b.states.empty());
   EXPECT_EQ(at_b.states[0].phase, msg::Phase::kFlying);
+  EXPECT_EQ(at_b.states[0].heard, state.heard);
   const agent::Inbox at_c = pollUntil(
       *c, [](const agent::Inbox& i) { return !i.obstacles.empty(); }, 10s);
   ASSERT_EQ(at_c.obstacles.size(), 1u);

@@ -127,6 +127,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       s.velocity_mps = consumeVec3(in);
       s.phase = static_cast<swarm::msg::Phase>(in.ConsumeIntegral<std::uint8_t>());
       s.revision = in.ConsumeIntegral<std::uint32_t>();
+      s.heard.resize(consumeCount(in));
+      for (swarm::VehicleId& v : s.heard) {
+        v = swarm::VehicleId(in.ConsumeBool() ? in.ConsumeIntegralInRange<std::uint32_t>(0, 40)
+                                              : in.ConsumeIntegral<std::uint32_t>());
+      }
       if (swarm::msg::validateState(s).empty()) static_cast<void>(swarm::msg::toString(s.phase));
       break;
     }

@@ -37,10 +37,17 @@ int launch(const std::string& scenario, const std::string& dir, int domain, doub
   return waitFor(p, timeout_s);
 }
 
-/// Vehicles whose final knot vector differs from their first (time scaling happened).
-int rescaledVehicles(const nlohmann::json& report) {
+/// Vehicles that were time-scaled, from their own closing lines ("stretch S, delay D s"): only
+/// the vehicle knows its unscaled plan (the monitor may join after the first revisions).
+int rescaledVehicles(const std::string& dir, int vehicles) {
+  const std::regex summary(R"(stretch ([0-9.e+-]+), delay ([0-9.e+-]+) s)");
   int n = 0;
-  for (const auto& [id, v] : report["per_vehicle"].items()) n += v.value("rescaled", false);
+  for (int id = 1; id <= vehicles; ++id) {
+    const std::string out = readFile(dir + "/vehicle_" + std::to_string(id) + ".out");
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(out, m, summary)) << "vehicle " << id << ": " << out;
+    if (!m.empty()) n += std::stod(m[1]) > 1.0 || std::stod(m[2]) > 0.0;
+  }
   return n;
 }
 
@@ -59,7 +66,7 @@ TEST(SwarmRuntime, Corridor5AllArriveSafelyWithRescaledKnots) {
   ASSERT_EQ(launch("corridor5.yaml", dir, 41, 300), 0) << readFile(dir + "/launch.err");
   const nlohmann::json r = readReport(dir);
   expectSafeCompletion(r, 5);
-  EXPECT_GE(rescaledVehicles(r), 1) << "the scenario must really contain conflicts";
+  EXPECT_GE(rescaledVehicles(dir, 5), 1) << "the scenario must really contain conflicts";
   // Only control points and knots on the wire: at least 50x smaller than 50 Hz positions.
   EXPECT_GE(r["dense_equivalent_bytes_mean"].get<double>(),
             50.0 * r["trajectory_bytes_mean"].get<double>());
@@ -71,7 +78,7 @@ TEST(SwarmRuntime, HeadOnTunnelOneVehicleWaits) {
   ASSERT_EQ(launch("headon2.yaml", dir, 42, 300), 0) << readFile(dir + "/launch.err");
   const nlohmann::json r = readReport(dir);
   expectSafeCompletion(r, 2);
-  EXPECT_GE(rescaledVehicles(r), 1);
+  EXPECT_GE(rescaledVehicles(dir, 2), 1);
 }
 
 TEST(SwarmRuntime, Swarm16AllArriveSafely) {
@@ -79,7 +86,7 @@ TEST(SwarmRuntime, Swarm16AllArriveSafely) {
   ASSERT_EQ(launch("swarm16.yaml", dir, 43, 500), 0) << readFile(dir + "/launch.err");
   const nlohmann::json r = readReport(dir);
   expectSafeCompletion(r, 16);
-  EXPECT_GE(rescaledVehicles(r), 1);
+  EXPECT_GE(rescaledVehicles(dir, 16), 1);
 }
 
 class GridPlannerSwarm : public ::testing::TestWithParam<std::pair<const char*, int>> {};

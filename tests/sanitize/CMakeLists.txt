@@ -5,7 +5,7 @@
 # domains as the dds and runtime tests of this build, and each build already uses both cores.
 if(NOT SWARM_SANITIZE)
   set(swarm_sanitize_script ${CMAKE_CURRENT_SOURCE_DIR}/run_sanitized.sh)
-  # asan_long (the 32-vehicle negotiation, 3 min under ASan) shares the ASan sub-build.
+  # asan_long (the 32-vehicle negotiation and the handshake sweeps) shares the ASan sub-build.
   foreach(mode asan asan_long tsan)
     string(REGEX REPLACE "_long$" "" build_mode ${mode})
     add_test(NAME sanitize_${mode}

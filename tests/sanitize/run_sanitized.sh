@@ -6,8 +6,9 @@
 #
 # Usage: run_sanitized.sh asan|asan_long|tsan SOURCE_DIR SUB_DIR CXX_COMPILER
 #   asan: -DSWARM_SANITIZE=address,undefined; the unit tests (labels core, grid), the dds tests
-#         and the real-process corridor5 swarm run, except the 32-vehicle negotiation.
-#   asan_long: the same build; only the 32-vehicle negotiation (about 3 min under ASan).
+#         and the real-process corridor5 swarm run, except the 32-vehicle negotiation and the
+#         every-pair handshake sweeps.
+#   asan_long: the same build; only those (about 6 min under ASan).
 #   tsan: -DSWARM_SANITIZE=thread; the multi-threaded parts: the roadmap's parallel edge checks,
 #         the DDS transport and its listener-thread mailbox (in one process and across dds_probe
 #         processes) and the in-process multi-vehicle negotiation.
@@ -27,19 +28,20 @@ case "$mode" in
   asan)
     sanitize="address,undefined"
     targets=swarm_sanitize_asan_targets
-    selections=("-L ^(core|grid|dds)$ -LE ^long$ -E ^(format_check|.*ThirtyTwoVehicles.*)$"
+    selections=("-L ^(core|grid|dds)$ -LE ^long$ -E ^(format_check|.*(ThirtyTwoVehicles|ForEveryPair).*)$"
       "-R ^SwarmRuntime\.Corridor5AllArriveSafelyWithRescaledKnots$")
     ;;
   asan_long)
     sanitize="address,undefined"
     targets=swarm_sanitize_asan_targets
-    selections=("-R ThirtyTwoVehicles")
+    selections=("-R (ThirtyTwoVehicles|ForEveryPair)")
     ;;
   tsan)
     sanitize="thread"
     targets=swarm_sanitize_tsan_targets
-    # The 32-vehicle negotiation (about 9 min under TSan) runs in the ASan build only.
-    selections=("-R ^(Roadmap\.|SwarmNegotiation\.|DdsTransport\.|DdsMultiProcess\.) -E ThirtyTwoVehicles")
+    # The 32-vehicle negotiation (about 9 min under TSan) and the every-pair handshake sweeps run
+    # in the ASan build only.
+    selections=("-R ^(Roadmap\.|SwarmNegotiation\.|DdsTransport\.|DdsMultiProcess\.) -E (ThirtyTwoVehicles|ForEveryPair)")
     ;;
   *)
     echo "usage: $0 asan|asan_long|tsan SOURCE_DIR SUB_DIR CXX_COMPILER" >&2

@@ -78,6 +78,10 @@ swarm_idl::VehicleState toWire(const msg::VehicleState& s) {
   w.velocity_mps(toPoint(s.velocity_mps));
   w.phase(static_cast<std::uint8_t>(s.phase));
   w.revision(s.revision);
+  std::vector<std::uint32_t> heard;
+  heard.reserve(s.heard.size());
+  for (VehicleId v : s.heard) heard.push_back(v.value());
+  w.heard_vehicles(std::move(heard));
   return w;
 }
 
@@ -149,6 +153,8 @@ Decoded<msg::VehicleState> fromWire(const swarm_idl::VehicleState& w) {
   s.velocity_mps = toVec3(w.velocity_mps());
   s.phase = static_cast<msg::Phase>(w.phase());
   s.revision = w.revision();
+  s.heard.reserve(w.heard_vehicles().size());
+  for (std::uint32_t v : w.heard_vehicles()) s.heard.push_back(VehicleId(v));
   return accept(std::move(s));
 }
 

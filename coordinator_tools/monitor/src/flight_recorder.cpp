@@ -358,6 +358,8 @@ void FlightRecorder::onState(const msg::VehicleState& s, double now_s) {
     const Vec3 there = o.position_m + o.velocity_mps * (s.time_s - o.time_s);
     live_min_separation_m_ = std::min(live_min_separation_m_, (there - s.position_m).norm());
   }
+  std::vector<std::uint32_t> heard;
+  for (VehicleId v : s.heard) heard.push_back(v.value());
   out_ << nlohmann::json{{"type", "state"},
                          {"recv_time_s", now_s},
                          {"vehicle", s.vehicle.value()},
@@ -366,7 +368,8 @@ void FlightRecorder::onState(const msg::VehicleState& s, double now_s) {
                          {"position", vec(s.position_m)},
                          {"velocity", vec(s.velocity_mps)},
                          {"phase", msg::toString(s.phase)},
-                         {"revision", s.revision}}
+                         {"revision", s.revision},
+                         {"heard", heard}}
               .dump()
        << '\n';
 }

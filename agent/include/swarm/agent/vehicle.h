@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 
 #include "swarm/agent/peer_table.h"
 #include "swarm/agent/transport.h"
@@ -102,6 +103,15 @@ class Vehicle {
   /// A lost peer (crashed or cut off): its last position and every point of its path it could
   /// have reached since it was last heard of, up to now plus a look-ahead, blocked at all times.
   std::vector<conflict::Obstruction> lostPeerRegion(const Peer& peer, double now_s) const;
+  /// The peer's latest state does not list this vehicle: it does not hold this vehicle's
+  /// trajectory, so it cannot yield to it (a late or one-way DDS handshake).
+  bool deafToMe(const Peer& peer) const;
+  /// A scenario vehicle some peer holds the trajectory of but this one does not (or has lost),
+  /// with that peer; empty when there is none.
+  std::optional<std::pair<VehicleId, VehicleId>> heardOnlyByOthers() const;
+  /// Scenario vehicles never heard of: each may be sitting at its scenario start (not started,
+  /// or started but not yet discovered), so that point is blocked, at the distrust separation.
+  std::vector<conflict::Obstruction> unheardStarts(double now_s) const;
   /// Publishes the current trajectory again as a new revision (same curve and status).
   void republish();
   void setFlight(spline::BSpline curve, std::vector<Vec3> route, std::vector<double> times);
@@ -152,7 +162,9 @@ class Vehicle {
   std::map<std::uint32_t, double> sensed_at_s_;  ///< last publication of a sensed obstacle
   std::optional<Vec3> resume_from_;
   std::set<VehicleId> reported_clock_;
-  std::set<VehicleId> heard_again_;  ///< lost peers heard again since their loss
+  std::set<VehicleId> heard_again_;               ///< lost peers heard again since their loss
+  std::set<VehicleId> reported_unheard_;          ///< silent vehicles this one launched without
+  std::set<VehicleId> reported_heard_by_others_;  ///< vehicles this one waited to hear
   double last_step_s_ = 0.0;
 };
 

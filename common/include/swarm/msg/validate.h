@@ -13,7 +13,8 @@ struct ValidationLimits {
   double max_abs_coordinate_m = 1e5;
   double max_start_offset_s = 86400.0;  ///< |start_time − receiver's now| beyond this is absurd
   double max_duration_s = 86400.0;
-  double min_knot_span_s = 1e-6;  ///< a non-zero knot span shorter than this is absurd
+  double min_knot_span_s = 1e-6;          ///< a non-zero knot span shorter than this is absurd
+  std::size_t max_heard_vehicles = 1024;  ///< a state's heard list (the IDL bound)
 };
 
 /// Why a message was rejected; empty when it is usable. Checks: finite values, degree 3,
@@ -24,7 +25,8 @@ struct ValidationLimits {
 std::string validateTrajectory(const Trajectory& t, double now_s,
                                const ValidationLimits& limits = {});
 
-/// Same for a state: finite values, known phase, coordinates within limits.
+/// Same for a state: finite values, known phase, coordinates within limits, a heard list that
+/// is strictly ascending, within its limit and without the sender.
 std::string validateState(const VehicleState& s, const ValidationLimits& limits = {});
 
 /// Same for an obstacle: finite values, positive sizes, known kind and shape.
