@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
+#include <optional>
 
 #include "swarm/agent/in_memory_bus.h"
 #include "swarm/agent/vehicle.h"
@@ -237,15 +239,21 @@ TEST(SwarmNegotiation, NeverHeardVehicleIsAvoidedAtItsStart) {
   EXPECT_TRUE(anyContains(s.warnings, "vehicle 5 never heard"));
 }
 
-/// Steps the swarm while `deaf(receiver, sender)` drops trajectories, until all are finished
-/// or the scenario's timeout; `now` is the clock the filter reads.
-void runWithDeafness(Swarm& s, double t0, std::function<bool(VehicleId, VehicleId, double)> deaf) {
-  double now = t0;
-  s.bus.setFilter([&](const msg::Trajectory& t, VehicleId receiver) {
-    return !deaf(receiver, t.vehicle, now - t0);
-  });
+/// Steps the swarm while `deaf(receiver, sender)` drops trajectories until `heal_s` after t0,
+/// when the handshakes complete (every latest trajectory is delivered again, as on a DDS match);
+/// runs until all are finished or just past the scenario's timeout.
+void runWithDeafness(Swarm& s, double t0, std::function<bool(VehicleId, VehicleId)> deaf,
+                     double heal_s = std::numeric_limits<double>::infinity()) {
+  s.bus.setFilter(
+      [&](const msg::Trajectory& t, VehicleId receiver) { return !deaf(receiver, t.vehicle); });
   for (const auto& v : s.scenario.vehicles) s.add(v, t0);
-  for (; now < t0 + s.scenario.runtime.timeout_s; now += 0.05) {
+  bool healed = false;
+  for (double now = t0; now < t0 + s.scenario.runtime.timeout_s + 1.0; now += 0.05) {
+    if (!healed && now - t0 >= heal_s) {
+      healed = true;
+      s.bus.setFilter({});
+      s.bus.replayLatest();
+    }
     bool all = true;
     for (auto& v : s.vehicles) {
       v->step(now);
@@ -275,9 +283,12 @@ TEST(SwarmNegotiation, LateOneWayHandshakeStaysApartForEveryPair) {
     for (const config::VehicleSpec& unheard : base.vehicles) {
       if (deaf.id == unheard.id) continue;
       Swarm s(base);
-      runWithDeafness(s, 1000.0, [&](VehicleId receiver, VehicleId sender, double t) {
-        return receiver == deaf.id && sender == unheard.id && t < 12.0;
-      });
+      runWithDeafness(
+          s, 1000.0,
+          [&](VehicleId receiver, VehicleId sender) {
+            return receiver == deaf.id && sender == unheard.id;
+          },
+          12.0);
       expectAllArrivedApart(s, "vehicle " + std::to_string(deaf.id.value()) + " deaf to vehicle " +
                                    std::to_string(unheard.id.value()));
     }
@@ -293,13 +304,83 @@ TEST(SwarmNegotiation, LateMutualHandshakeStaysApartForEveryPair) {
     for (std::size_t j = i + 1; j < base.vehicles.size(); ++j) {
       const VehicleId a = base.vehicles[i].id, b = base.vehicles[j].id;
       Swarm s(base);
-      runWithDeafness(s, 1000.0, [&](VehicleId receiver, VehicleId sender, double t) {
-        return ((receiver == a && sender == b) || (receiver == b && sender == a)) && t < 12.0;
-      });
+      runWithDeafness(
+          s, 1000.0,
+          [&](VehicleId receiver, VehicleId sender) {
+            return (receiver == a && sender == b) || (receiver == b && sender == a);
+          },
+          12.0);
       expectAllArrivedApart(s, "vehicles " + std::to_string(a.value()) + " and " +
                                    std::to_string(b.value()) + " deaf to each other");
     }
   }
+}
+
+/// A handshake that never completes (seen with Fast DDS 2.9 Security: one pair of a secured
+/// corridor5 run never authenticated): vehicles 2 and 3 never hear each other. Each learns from
+/// the others' heard lists that the other is alive, so neither flies blind: both hold at their
+/// starts until they time out, saying why, while the other three fly around them and arrive.
+TEST(SwarmNegotiation, NeverCompletedHandshakeHoldsThePairAndTheOthersArrive) {
+  config::Scenario scenario = corridor();
+  scenario.runtime.timeout_s = 60.0;
+  Swarm s(std::move(scenario));
+  runWithDeafness(s, 1000.0, [](VehicleId receiver, VehicleId sender) {
+    return (receiver == VehicleId(2) && sender == VehicleId(3)) ||
+           (receiver == VehicleId(3) && sender == VehicleId(2));
+  });
+  for (std::size_t i = 0; i < s.vehicles.size(); ++i) {
+    const VehicleId id = s.scenario.vehicles[i].id;
+    const bool pair = id == VehicleId(2) || id == VehicleId(3);
+    EXPECT_EQ(s.vehicles[i]->phase(), pair ? msg::Phase::kFailed : msg::Phase::kArrived)
+        << "vehicle " << id.value() << " " << s.vehicles[i]->failureReason();
+    if (pair) {
+      EXPECT_NE(s.vehicles[i]->failureReason().find("timed out"), std::string::npos);
+      EXPECT_LT(
+          (s.vehicles[i]->bodyPosition(1000.0 + 60.0) - s.scenario.vehicles[i].start_m).norm(),
+          1e-9)
+          << "vehicle " << id.value() << " must not have moved";
+    }
+  }
+  EXPECT_TRUE(anyContains(s.warnings, "vehicle 3 is heard by vehicle"));
+  EXPECT_TRUE(anyContains(s.warnings, "vehicle 2 is heard by vehicle"));
+  // The higher id of the pair rejoins every 5 s, the lower every 10 s (the bus replays, but
+  // here the deafness lasts).
+  EXPECT_GE(s.vehicles[2]->summary().rejoins, 5);
+  EXPECT_GE(s.vehicles[1]->summary().rejoins, 2);
+  EXPECT_TRUE(anyContains(s.warnings, "still unheard after"));
+  EXPECT_FALSE(anyContains(s.warnings, "lost liveliness")) << "holding, the pair keeps beating";
+  EXPECT_GE(minPairSeparation(s), s.scenario.separation_m - 1e-3);
+}
+
+/// A vehicle that arrived and left (its process exits, and its DDS history with it) can never be
+/// heard by one that joins later: the heard lists leave finished vehicles out, so the late
+/// joiner does not hold for it.
+TEST(SwarmNegotiation, LateJoinerDoesNotWaitForAVehicleThatArrivedAndLeft) {
+  Swarm s(corridor());
+  const double t0 = 1000.0;
+  for (std::size_t i = 0; i + 1 < s.scenario.vehicles.size(); ++i)
+    s.add(s.scenario.vehicles[i], t0);
+  std::optional<std::size_t> gone;  // the first to finish leaves; the late joiner comes then
+  for (double now = t0; now < t0 + s.scenario.runtime.timeout_s + 1.0; now += 0.05) {
+    for (std::size_t i = 0; !gone && i < s.vehicles.size(); ++i) {
+      if (!s.vehicles[i]->finished()) continue;
+      gone = i;
+      s.bus.leave(s.scenario.vehicles[i].id);
+      s.add(s.scenario.vehicles.back(), now);
+    }
+    bool all = true;
+    for (std::size_t i = 0; i < s.vehicles.size(); ++i) {
+      if (gone && i == *gone) continue;
+      s.vehicles[i]->step(now);
+      all = all && s.vehicles[i]->finished();
+    }
+    if (gone && all) break;
+  }
+  ASSERT_TRUE(gone);
+  ASSERT_LT(*gone + 1, s.vehicles.size() - 1) << "someone must still be flying when it left";
+  EXPECT_EQ(s.vehicles.back()->phase(), msg::Phase::kArrived) << s.vehicles.back()->failureReason();
+  const VehicleId left = s.scenario.vehicles[*gone].id;
+  EXPECT_FALSE(anyContains(s.warnings, "vehicle " + std::to_string(left.value()) + " is heard"));
 }
 
 /// The silent vehicle's start lies in the only passage: nobody flies through it; the vehicle

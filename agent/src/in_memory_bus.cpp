@@ -11,6 +11,7 @@ class InMemoryBus::Endpoint : public Transport {
   void publishState(const msg::VehicleState& s) override { bus_.deliver(id_, s); }
   void publishObstacle(const msg::Obstacle& o) override { bus_.deliver(id_, o); }
   Inbox poll() override { return std::exchange(inbox_, Inbox{}); }
+  void rejoin() override { bus_.replayLatest(); }
   Inbox& inbox() { return inbox_; }
 
  private:
@@ -36,6 +37,19 @@ Transport& InMemoryBus::connect(VehicleId vehicle) {
 void InMemoryBus::disconnect(VehicleId vehicle) {
   endpoints_.erase(vehicle);
   for (auto& [id, e] : endpoints_) e->inbox().lost_vehicles.push_back(vehicle);
+}
+
+void InMemoryBus::leave(VehicleId vehicle) {
+  endpoints_.erase(vehicle);
+  latest_.erase(vehicle);
+}
+
+void InMemoryBus::replayLatest() {
+  for (auto& [id, e] : endpoints_) {
+    for (const auto& [from, t] : latest_) {
+      if (from != id && (!filter_ || filter_(t, id))) e->inbox().trajectories.push_back(t);
+    }
+  }
 }
 
 void InMemoryBus::deliver(VehicleId from, const msg::Trajectory& t) {

@@ -102,9 +102,9 @@ int fly(const swarm::config::Scenario& scenario, swarm::VehicleId id,
   std::cout << "vehicle " << id.value() << " " << swarm::msg::toString(vehicle.phase())
             << ": stretch " << s.stretch_factor << ", delay " << s.delay_s << " s, planned "
             << s.planned_duration_s << " s, flown " << s.flown_duration_s << " s, revisions "
-            << s.revisions << ", relaunches " << s.relaunches << ", peers mismatched "
-            << s.mismatched_peers << ", rejected " << s.counters.rejected << ", undecodable "
-            << s.counters.undecodable;
+            << s.revisions << ", relaunches " << s.relaunches << ", rejoins " << s.rejoins
+            << ", peers mismatched " << s.mismatched_peers << ", rejected " << s.counters.rejected
+            << ", undecodable " << s.counters.undecodable;
   if (!vehicle.failureReason().empty()) std::cout << ", reason: " << vehicle.failureReason();
   if (swarm::cli::stopRequested()) std::cout << ", stopped by signal";
   std::cout << std::endl;

@@ -45,6 +45,9 @@ constexpr double kLoopStallS = 0.1;
 constexpr double kLostGraceS = 10.0;
 /// A sensed dynamic obstacle is republished at most this often, wall seconds.
 constexpr double kSensePeriodS = 0.1;
+/// How long (wall seconds) a vehicle holds for a peer that others hear before it rejoins the
+/// domain; well beyond a normal discovery and handshake (< 2 s even under 50 % loss).
+constexpr double kRejoinAfterS = 5.0;
 /// The curve ends this close to the goal when the vehicle has arrived (not parked short of it).
 constexpr double kAtGoalM = 0.05;
 
@@ -266,7 +269,7 @@ std::vector<conflict::Obstruction> Vehicle::obstructionsAbove(double now_s, std:
 }
 
 void Vehicle::negotiate(double now_s) {
-  if (!dirty_) return;
+  if (!dirty_ || waiting_to_hear_) return;
   dirty_ = false;
   std::size_t rank = 0, ranked = 0;
   std::vector<conflict::Obstruction> higher;
@@ -306,10 +309,9 @@ void Vehicle::negotiate(double now_s) {
 }
 
 void Vehicle::tryLaunch(double now_s) {
-  if (now_s < launch_time_s_) {
-    publishStateIfDue(now_s, base_->eval(base_->tBegin()), Vec3::Zero(), 0.0);
-    return;
-  }
+  // The heartbeat goes on while the vehicle waits at its start, whatever it waits for.
+  publishStateIfDue(now_s, base_->eval(base_->tBegin()), Vec3::Zero(), 0.0);
+  if (now_s < launch_time_s_) return;
   std::size_t known = 1;
   for (const config::VehicleSpec& v : scenario_.vehicles) known += peers_.peers().count(v.id);
   const double wait_until =
@@ -323,14 +325,37 @@ void Vehicle::tryLaunch(double now_s) {
   }
   if (const auto missing = heardOnlyByOthers()) {
     // Alive (a peer holds its trajectory) but unheard here: its plan is unknown and it cannot
-    // yield to this vehicle, so flying now would be blind. Wait until it is heard.
-    if (reported_heard_by_others_.insert(missing->first).second) {
+    // yield to this vehicle, so flying now would be blind. Hold at the start (announced, so the
+    // others avoid it and do not wait for it or follow its launch proposals) until it is heard.
+    if (!waiting_to_hear_) {
+      waiting_to_hear_ = true;
+      waiting_since_s_ = now_s;
       log_("warn", "vehicle " + std::to_string(missing->first.value()) + " is heard by vehicle " +
                        std::to_string(missing->second.value()) +
-                       " but not by this one: not launching until it is");
+                       " but not by this one: holding until it is");
+      publishTrajectory(standingStill(base_->eval(base_->tBegin())),
+                        msg::TrajectoryStatus::kHolding);
     }
-    launch_time_s_ = now_s + scenario_.runtime.launch_guard_s + kSilentPeerStepS;
+    // A discovery or handshake that never completed (seen with Fast DDS 2.9 Security) is not
+    // retried by the middleware: join again as a new participant. Of a pair that cannot hear
+    // each other the higher id rejoins first; the lower later, in case the other is not waiting.
+    const double after = missing->first < id_ ? kRejoinAfterS : 2.0 * kRejoinAfterS;
+    if (now_s - waiting_since_s_ >= after) {
+      log_("warn", "vehicle " + std::to_string(missing->first.value()) + " still unheard after " +
+                       fmt(now_s - waiting_since_s_) + " s: rejoining the DDS domain");
+      transport_.rejoin();
+      ++rejoins_;
+      waiting_since_s_ = now_s;
+      republish();
+    }
+    return;
+  }
+  if (waiting_to_hear_) {
+    waiting_to_hear_ = false;
+    launch_time_s_ = now_s + scenario_.runtime.negotiation_window_s;
     dirty_ = true;
+    log_("info", "every vehicle the others hear is heard here: negotiating again, launch at " +
+                     fmt(launch_time_s_));
     return;
   }
   for (const config::VehicleSpec& v : scenario_.vehicles) {
@@ -432,8 +457,13 @@ void Vehicle::publishStateIfDue(double now_s, const Vec3& p, const Vec3& v, doub
   s.velocity_mps = v;
   s.phase = phase_;
   s.revision = published_ ? published_->revision : 0;
+  // Finished peers are left out: a process that has arrived or failed leaves the domain, so a
+  // vehicle joining later can never hear it and must not wait for it.
   for (const auto& [pid, peer] : peers_.peers()) {
-    if (!peer.lost) s.heard.push_back(pid);
+    const bool finished = peer.trajectory.status == msg::TrajectoryStatus::kFailed ||
+                          (peer.state && (peer.state->phase == msg::Phase::kArrived ||
+                                          peer.state->phase == msg::Phase::kFailed));
+    if (!peer.lost && !finished) s.heard.push_back(pid);
   }
   transport_.publishState(s);
 }
@@ -758,6 +788,7 @@ VehicleSummary Vehicle::summary() const {
       flight_ ? flight_->duration() : s.planned_duration_s * timing_.factor + timing_.delay_s;
   s.launch_time_s = launch_time_s_;
   s.relaunches = relaunches_;
+  s.rejoins = rejoins_;
   s.replans = replans_;
   s.static_obstacles = applied_static_.size();
   for (const auto& [id, peer] : peers_.peers()) s.mismatched_peers += peer.digest_mismatch;

@@ -249,6 +249,16 @@ class FastDdsTransport final : public agent::Transport {
     return mailbox_.drain(wire_failures_.exchange(0, std::memory_order_relaxed));
   }
 
+  void rejoin() override {
+    tearDown();
+    try {
+      setUp();
+    } catch (...) {
+      tearDown();
+      throw;
+    }
+  }
+
  private:
   void setUp() {
     options_.validate();
@@ -344,13 +354,16 @@ class FastDdsTransport final : public agent::Transport {
     }
     if (subscriber_ != nullptr) {
       report(participant_->delete_subscriber(subscriber_), "the subscriber");
+      subscriber_ = nullptr;
     }
     if (publisher_ != nullptr) {
       report(participant_->delete_publisher(publisher_), "the publisher");
+      publisher_ = nullptr;
     }
-    for (fdds::Topic* t : {obstacle_topic_, state_topic_, trajectory_topic_}) {
-      if (t != nullptr) {
-        report(participant_->delete_topic(t), "a topic");
+    for (fdds::Topic** t : {&obstacle_topic_, &state_topic_, &trajectory_topic_}) {
+      if (*t != nullptr) {
+        report(participant_->delete_topic(*t), "a topic");
+        *t = nullptr;
       }
     }
     report(fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_),

@@ -374,6 +374,16 @@ void FlightRecorder::onState(const msg::VehicleState& s, double now_s) {
        << '\n';
 }
 
+std::optional<VehicleId> FlightRecorder::heardOnlyByVehicles() const {
+  for (const auto& [id, r] : vehicles_) {
+    if (!r.last_state) continue;
+    for (VehicleId v : r.last_state->heard) {
+      if (expected_.count(v) != 0 && vehicles_.count(v) == 0) return v;
+    }
+  }
+  return std::nullopt;
+}
+
 bool FlightRecorder::allDone() const {
   for (VehicleId id : expected_) {
     auto it = vehicles_.find(id);

@@ -29,7 +29,14 @@ class InMemoryBus {
   Transport& connect(VehicleId vehicle);
   /// Removes the endpoint of `vehicle`; the others get a lost_vehicles event.
   void disconnect(VehicleId vehicle);
+  /// An orderly exit: the endpoint and its latest trajectory go (a DDS writer's TRANSIENT_LOCAL
+  /// history leaves with it), and nobody is told the vehicle was lost.
+  void leave(VehicleId vehicle);
   void setFilter(Filter f) { filter_ = std::move(f); }
+  /// A late match (a handshake completing, or an endpoint rejoining): every endpoint receives
+  /// the latest trajectory of every other vehicle again, through the filter, as TRANSIENT_LOCAL
+  /// delivers on matching.
+  void replayLatest();
   /// Trajectory samples published so far.
   std::size_t trajectoriesPublished() const { return published_; }
 

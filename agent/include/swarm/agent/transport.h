@@ -33,6 +33,11 @@ class Transport {
   virtual void publishObstacle(const msg::Obstacle& o) = 0;
   /// Moves everything received since the last call out of the mailbox.
   virtual Inbox poll() = 0;
+  /// Leaves the domain and joins it again as a new participant, so discovery (and, when
+  /// secured, authentication) starts afresh with everyone: the remedy for a peer that stays
+  /// unheard although others hear it. Nothing published is carried over; the caller publishes
+  /// again. Throws std::runtime_error when the middleware refuses.
+  virtual void rejoin() = 0;
 };
 
 }  // namespace swarm::agent

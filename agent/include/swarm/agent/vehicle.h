@@ -30,6 +30,7 @@ struct VehicleSummary {
   double flown_duration_s = 0.0;    ///< after rescaling, simulated seconds
   double launch_time_s = 0.0;       ///< wall time the flight began
   int relaunches = 0;               ///< launches moved because a conflict was still open
+  int rejoins = 0;                  ///< times the transport rejoined for an unheard peer
   std::size_t mismatched_peers = 0;
   int replans = 0;                   ///< in-flight trajectory changes
   std::size_t static_obstacles = 0;  ///< new static obstacles applied to the roadmap
@@ -162,9 +163,11 @@ class Vehicle {
   std::map<std::uint32_t, double> sensed_at_s_;  ///< last publication of a sensed obstacle
   std::optional<Vec3> resume_from_;
   std::set<VehicleId> reported_clock_;
-  std::set<VehicleId> heard_again_;               ///< lost peers heard again since their loss
-  std::set<VehicleId> reported_unheard_;          ///< silent vehicles this one launched without
-  std::set<VehicleId> reported_heard_by_others_;  ///< vehicles this one waited to hear
+  std::set<VehicleId> heard_again_;       ///< lost peers heard again since their loss
+  std::set<VehicleId> reported_unheard_;  ///< silent vehicles this one launched without
+  bool waiting_to_hear_ = false;          ///< holding until a vehicle its peers hear is heard here
+  double waiting_since_s_ = 0.0;          ///< since when (or since the last rejoin)
+  int rejoins_ = 0;
   double last_step_s_ = 0.0;
 };
 

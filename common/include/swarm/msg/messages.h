@@ -58,8 +58,8 @@ struct VehicleState {
   Vec3 velocity_mps = Vec3::Zero();
   Phase phase = Phase::kPlanning;
   std::uint32_t revision = 0;  ///< trajectory revision being flown
-  /// Vehicles whose trajectories the sender holds (not lost), ascending: a peer missing from
-  /// this list does not know the sender's trajectory, so it cannot yield to it.
+  /// Vehicles whose trajectories the sender holds (not lost, arrived or failed), ascending: a
+  /// peer missing from this list does not know the sender's trajectory, so cannot yield to it.
   std::vector<VehicleId> heard;
 };
 

@@ -93,6 +93,9 @@ class FlightRecorder {
   void ingest(const agent::Inbox& in, double now_s);
   /// True once every scenario vehicle has arrived or failed.
   bool allDone() const;
+  /// A scenario vehicle some vehicle's latest state lists as heard while the monitor has
+  /// received nothing from it (a discovery or handshake with the monitor that did not complete).
+  std::optional<VehicleId> heardOnlyByVehicles() const;
   Progress progress(double now_s) const;
   /// The report (see docs/recording-format.md for every field); also written as the summary
   /// line by finish().
