@@ -343,10 +343,10 @@ TEST(SwarmNegotiation, NeverCompletedHandshakeHoldsThePairAndTheOthersArrive) {
   }
   EXPECT_TRUE(anyContains(s.warnings, "vehicle 3 is heard by vehicle"));
   EXPECT_TRUE(anyContains(s.warnings, "vehicle 2 is heard by vehicle"));
-  // The higher id of the pair rejoins every 5 s, the lower every 10 s (the bus replays, but
-  // here the deafness lasts).
-  EXPECT_GE(s.vehicles[2]->summary().rejoins, 5);
-  EXPECT_GE(s.vehicles[1]->summary().rejoins, 2);
+  // The higher id of the pair rejoins after 5 s, the lower after 10 s, each wait then doubling
+  // (the bus replays, but here the deafness lasts): 3 and 2 times within the 60 s.
+  EXPECT_EQ(s.vehicles[2]->summary().rejoins, 3);
+  EXPECT_EQ(s.vehicles[1]->summary().rejoins, 2);
   EXPECT_TRUE(anyContains(s.warnings, "still unheard after"));
   EXPECT_FALSE(anyContains(s.warnings, "lost liveliness")) << "holding, the pair keeps beating";
   EXPECT_GE(minPairSeparation(s), s.scenario.separation_m - 1e-3);

@@ -11,7 +11,10 @@ class InMemoryBus::Endpoint : public Transport {
   void publishState(const msg::VehicleState& s) override { bus_.deliver(id_, s); }
   void publishObstacle(const msg::Obstacle& o) override { bus_.deliver(id_, o); }
   Inbox poll() override { return std::exchange(inbox_, Inbox{}); }
-  void rejoin() override { bus_.replayLatest(); }
+  bool rejoin() override {
+    bus_.replayLatest();
+    return true;
+  }
   Inbox& inbox() { return inbox_; }
 
  private:

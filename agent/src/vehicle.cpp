@@ -339,19 +339,24 @@ void Vehicle::tryLaunch(double now_s) {
     // A discovery or handshake that never completed (seen with Fast DDS 2.9 Security) is not
     // retried by the middleware: join again as a new participant. Of a pair that cannot hear
     // each other the higher id rejoins first; the lower later, in case the other is not waiting.
-    const double after = missing->first < id_ ? kRejoinAfterS : 2.0 * kRejoinAfterS;
+    // Each further attempt waits twice as long, so a slow discovery is not restarted in a loop.
+    const double after = (missing->first < id_ ? kRejoinAfterS : 2.0 * kRejoinAfterS) *
+                         std::pow(2.0, rejoin_attempts_);
     if (now_s - waiting_since_s_ >= after) {
-      log_("warn", "vehicle " + std::to_string(missing->first.value()) + " still unheard after " +
-                       fmt(now_s - waiting_since_s_) + " s: rejoining the DDS domain");
-      transport_.rejoin();
-      ++rejoins_;
       waiting_since_s_ = now_s;
-      republish();
+      ++rejoin_attempts_;
+      if (transport_.rejoin()) {
+        log_("warn", "vehicle " + std::to_string(missing->first.value()) + " still unheard after " +
+                         fmt(after) + " s: rejoined the DDS domain");
+        ++rejoins_;
+        republish();
+      }
     }
     return;
   }
   if (waiting_to_hear_) {
     waiting_to_hear_ = false;
+    rejoin_attempts_ = 0;
     launch_time_s_ = now_s + scenario_.runtime.negotiation_window_s;
     dirty_ = true;
     log_("info", "every vehicle the others hear is heard here: negotiating again, launch at " +

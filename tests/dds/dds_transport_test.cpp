@@ -12,7 +12,6 @@
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
-#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <thread>
@@ -248,30 +247,18 @@ TEST(DdsTransport, OwnSamplesAreNotDeliveredBack) {
   EXPECT_TRUE(a->poll().trajectories.empty());
 }
 
-/// Rejoining (a new participant): the peer receives what is published afterwards, and the
-/// rejoined transport receives the peer's latest trajectory again (TRANSIENT_LOCAL on matching).
-TEST(DdsTransport, RejoinedTransportMatchesAfreshBothWays) {
+/// Unsecured, Fast DDS retries discovery by itself: rejoin declines and the transport is unchanged
+/// (the secured rejoin is tested in tests/security).
+TEST(DdsTransport, UnsecuredRejoinDeclinesAndKeepsDelivering) {
   DdsOptions o;
   o.domain_id = 126;
   auto a = makeFastDdsTransport(o);
   auto b = makeFastDdsTransport(o);
-  b->publishTrajectory(testing::syntheticTrajectory(2, 1));
+  EXPECT_FALSE(a->rejoin());
   a->publishTrajectory(testing::syntheticTrajectory(1, 1));
-  const auto has_revision = [](std::uint32_t rev) {
-    return [rev](const agent::Inbox& i) {
-      return std::any_of(i.trajectories.begin(), i.trajectories.end(),
-                         [rev](const msg::Trajectory& t) { return t.revision == rev; });
-    };
-  };
-  ASSERT_TRUE(has_revision(1)(pollUntil(*b, has_revision(1), 10s)));
-  ASSERT_TRUE(has_revision(1)(pollUntil(*a, has_revision(1), 10s)));
-  a->rejoin();
-  a->publishTrajectory(testing::syntheticTrajectory(1, 2));
-  const agent::Inbox at_b = pollUntil(*b, has_revision(2), 10s);
-  EXPECT_TRUE(has_revision(2)(at_b)) << "the peer hears the rejoined participant";
-  const agent::Inbox at_a = pollUntil(*a, has_revision(1), 10s);
-  ASSERT_TRUE(has_revision(1)(at_a)) << "the rejoined participant hears the peer's latest again";
-  EXPECT_EQ(at_a.trajectories.front().vehicle, VehicleId(2));
+  const agent::Inbox at_b = pollUntil(
+      *b, [](const agent::Inbox& i) { return !i.trajectories.empty(); }, 10s);
+  ASSERT_EQ(at_b.trajectories.size(), 1u);
 }
 
 TEST(DdsTransport, StatesAndObstaclesArriveAndStatesCanBeSkipped) {

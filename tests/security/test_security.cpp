@@ -16,6 +16,8 @@
 
 #include "../runtime/runtime_test_util.h"
 #include "process.h"
+#include "support/synthetic.h"
+#include "swarm/dds/fast_dds_transport.h"
 
 namespace {
 
@@ -203,6 +205,39 @@ TEST_F(Security, IntrudersCannotInjectTrajectories) {
         << "a forged trajectory reached the monitor: " << j.dump();
     EXPECT_NE(j.value("what", ""), "rejected_trajectory") << j.dump();
   }
+}
+
+/// A secured transport that rejoins (the remedy for a handshake Fast DDS 2.9 never completed)
+/// authenticates afresh: the peer receives what it publishes afterwards, and it receives the
+/// peer's latest trajectory again.
+TEST_F(Security, SecuredRejoinAuthenticatesAfreshBothWays) {
+  using swarm::dds::testing::syntheticTrajectory;
+  swarm::dds::DdsOptions o;
+  o.domain_id = 65;
+  o.security_dir = swarm() + "/vehicle_1";
+  auto a = swarm::dds::makeFastDdsTransport(o);
+  o.security_dir = swarm() + "/vehicle_2";
+  auto b = swarm::dds::makeFastDdsTransport(o);
+  // Polls `t` for up to 20 s until a trajectory of `vehicle` with `revision` arrives.
+  const auto receives = [](swarm::agent::Transport& t, std::uint32_t vehicle,
+                           std::uint32_t revision) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (std::chrono::steady_clock::now() < deadline) {
+      for (const auto& tr : t.poll().trajectories) {
+        if (tr.vehicle.value() == vehicle && tr.revision == revision) return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  };
+  a->publishTrajectory(syntheticTrajectory(1, 1));
+  b->publishTrajectory(syntheticTrajectory(2, 1));
+  ASSERT_TRUE(receives(*b, 1, 1));
+  ASSERT_TRUE(receives(*a, 2, 1));
+  ASSERT_TRUE(a->rejoin());
+  a->publishTrajectory(syntheticTrajectory(1, 2));
+  EXPECT_TRUE(receives(*b, 1, 2)) << "the peer hears the rejoined participant";
+  EXPECT_TRUE(receives(*a, 2, 1)) << "the rejoined participant hears the peer's latest again";
 }
 
 /// Vehicle 3's permissions allow publishing states and obstacles but not trajectories: Fast DDS

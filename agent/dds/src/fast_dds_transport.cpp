@@ -249,7 +249,9 @@ class FastDdsTransport final : public agent::Transport {
     return mailbox_.drain(wire_failures_.exchange(0, std::memory_order_relaxed));
   }
 
-  void rejoin() override {
+  /// Only a secured participant rejoins: Fast DDS 2.9 never retries a failed PKI-DH handshake.
+  bool rejoin() override {
+    if (options_.security_dir.empty()) return false;
     tearDown();
     try {
       setUp();
@@ -257,6 +259,7 @@ class FastDdsTransport final : public agent::Transport {
       tearDown();
       throw;
     }
+    return true;
   }
 
  private:

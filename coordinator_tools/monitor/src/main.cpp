@@ -103,11 +103,12 @@ int main(int argc, char** argv) {
       if (const auto unheard = recorder.heardOnlyByVehicles()) {
         if (unheard_since == 0.0) unheard_since = now;
         if (now - unheard_since >= kRejoinAfterS) {
-          swarm::cli::logLine("warn", "vehicle " + std::to_string(unheard->value()) +
-                                          " is heard by the vehicles but not by the monitor: "
-                                          "rejoining the DDS domain");
-          transport->rejoin();
           unheard_since = now;
+          if (transport->rejoin()) {
+            swarm::cli::logLine("warn", "vehicle " + std::to_string(unheard->value()) +
+                                            " is heard by the vehicles but not by the monitor: "
+                                            "rejoined the DDS domain");
+          }
         }
       } else {
         unheard_since = 0.0;

@@ -33,11 +33,14 @@ class Transport {
   virtual void publishObstacle(const msg::Obstacle& o) = 0;
   /// Moves everything received since the last call out of the mailbox.
   virtual Inbox poll() = 0;
-  /// Leaves the domain and joins it again as a new participant, so discovery (and, when
-  /// secured, authentication) starts afresh with everyone: the remedy for a peer that stays
-  /// unheard although others hear it. Nothing published is carried over; the caller publishes
-  /// again. Throws std::runtime_error when the middleware refuses.
-  virtual void rejoin() = 0;
+  /// The remedy for a peer that stays unheard although others hear it: leaves the domain and
+  /// joins it again as a new participant, so discovery and authentication start afresh with
+  /// everyone, and returns true; nothing published is carried over (the caller publishes
+  /// again). Returns false, doing nothing, where the middleware keeps retrying by itself and a
+  /// rejoin would only restart a discovery in progress (Fast DDS without security: its
+  /// announcements repeat; under heavy loss a rejoin made things worse). Throws
+  /// std::runtime_error when the middleware refuses.
+  virtual bool rejoin() = 0;
 };
 
 }  // namespace swarm::agent
