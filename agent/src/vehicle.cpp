@@ -48,6 +48,9 @@ constexpr double kSensePeriodS = 0.1;
 /// How long (wall seconds) a vehicle holds for a peer that others hear before it rejoins the
 /// domain; well beyond a normal discovery and handshake (< 2 s even under 50 % loss).
 constexpr double kRejoinAfterS = 5.0;
+/// A peer whose states have not listed this vehicle for this long (wall seconds) is sent its
+/// trajectory again.
+constexpr double kDeafRepublishS = 1.0;
 /// The curve ends this close to the goal when the vehicle has arrived (not parked short of it).
 constexpr double kAtGoalM = 0.05;
 
@@ -194,6 +197,24 @@ void Vehicle::ingest(double now_s) {
       dirty_ = true;
       flight_dirty_ = true;
     }
+  }
+  // A peer whose states have not listed this vehicle for a while lacks its trajectory (it never
+  // arrived, or the peer declared this vehicle lost under loss and waits for a newer one): send
+  // it again. Shorter gaps are the normal lag between a trajectory and the next state.
+  bool republish_for_deaf = false;
+  for (const auto& [pid, peer] : peers_.peers()) {
+    if (!published_ || !deafToMe(peer)) {
+      deaf_since_s_.erase(pid);
+      continue;
+    }
+    const double since = deaf_since_s_.emplace(pid, now_s).first->second;
+    republish_for_deaf = republish_for_deaf || now_s - since >= kDeafRepublishS;
+  }
+  if (republish_for_deaf) {
+    log_("debug", "a peer has not listed this vehicle as heard for " + fmt(kDeafRepublishS) +
+                      " s: republishing");
+    republish();
+    deaf_since_s_.clear();
   }
   ingestObstacles(in.obstacles, now_s);
   if (scenario_.sensing.mode == "sensed") sense(now_s);
@@ -709,8 +730,9 @@ std::optional<std::pair<VehicleId, VehicleId>> Vehicle::heardOnlyByOthers() cons
     if (peer.lost || !peer.state) continue;
     for (VehicleId v : peer.state->heard) {
       if (v == id_ || scenario_.vehicle(v) == nullptr) continue;
-      const auto it = peers_.peers().find(v);
-      if (it == peers_.peers().end() || it->second.lost) return std::make_pair(v, pid);
+      // A lost peer's last trajectory is known (and avoided conservatively); only a plan never
+      // received is blind.
+      if (peers_.peers().count(v) == 0) return std::make_pair(v, pid);
     }
   }
   return std::nullopt;

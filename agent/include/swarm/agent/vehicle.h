@@ -168,7 +168,10 @@ class Vehicle {
   bool waiting_to_hear_ = false;          ///< holding until a vehicle its peers hear is heard here
   double waiting_since_s_ = 0.0;          ///< since when (or since the last rejoin)
   int rejoins_ = 0;
-  int rejoin_attempts_ = 0;  ///< since the wait began; each doubles the next wait
+  int rejoin_attempts_ = 0;
+  /// Since when each peer's states have not listed this vehicle (see kDeafRepublishS).
+  std::map<VehicleId, double> deaf_since_s_;
+  ///< ///< since the wait began; each doubles the next wait
   double last_step_s_ = 0.0;
 };
 
