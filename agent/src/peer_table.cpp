@@ -73,7 +73,7 @@ std::vector<VehicleId> PeerTable::silentPeers(double now_s, double silence_s) co
   std::vector<VehicleId> out;
   for (const auto& [id, p] : peers_) {
     if (p.lost || !p.state || p.state_received_at_s == 0.0) continue;
-    if (p.state->phase == msg::Phase::kArrived || p.state->phase == msg::Phase::kFailed) continue;
+    if (p.saidFinished()) continue;
     if (now_s - p.state_received_at_s > silence_s) out.push_back(id);
   }
   return out;

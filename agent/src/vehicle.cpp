@@ -486,9 +486,8 @@ void Vehicle::publishStateIfDue(double now_s, const Vec3& p, const Vec3& v, doub
   // Finished peers are left out: a process that has arrived or failed leaves the domain, so a
   // vehicle joining later can never hear it and must not wait for it.
   for (const auto& [pid, peer] : peers_.peers()) {
-    const bool finished = peer.trajectory.status == msg::TrajectoryStatus::kFailed ||
-                          (peer.state && (peer.state->phase == msg::Phase::kArrived ||
-                                          peer.state->phase == msg::Phase::kFailed));
+    const bool finished =
+        peer.trajectory.status == msg::TrajectoryStatus::kFailed || peer.saidFinished();
     if (!peer.lost && !finished) s.heard.push_back(pid);
   }
   transport_.publishState(s);

@@ -32,6 +32,11 @@ struct Peer {
   std::deque<double> clock_samples_s;
   double clock_offset_s = 0.0;       ///< median of clock_samples_s
   double state_received_at_s = 0.0;  ///< when its latest state arrived (0: none yet)
+
+  /// Its latest state says it arrived or failed: its process is done and leaves the domain.
+  bool saidFinished() const {
+    return state && (state->phase == msg::Phase::kArrived || state->phase == msg::Phase::kFailed);
+  }
 };
 
 /// Counts of what was received and dropped, for the summary and the monitor.
