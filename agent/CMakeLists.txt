@@ -1,8 +1,16 @@
 # Vehicle decision logic: no middleware (checked), talks through agent::Transport.
 add_library(swarm_vehicle
-  src/peer_table.cpp
-  src/vehicle.cpp
+  src/clock_offset.cpp
+  src/flight_supervisor.cpp
   src/in_memory_bus.cpp
+  src/launch_agreement.cpp
+  src/negotiator.cpp
+  src/obstacle_tracker.cpp
+  src/peer_health.cpp
+  src/peer_obstructions.cpp
+  src/peer_table.cpp
+  src/rejoin_policy.cpp
+  src/vehicle.cpp
 )
 target_include_directories(swarm_vehicle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarm_vehicle PUBLIC swarm_plan)

@@ -9,6 +9,7 @@ function(swarm_unit_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 endfunction()
 
+add_subdirectory(agent)
 add_subdirectory(grid)
 add_subdirectory(dds)
 

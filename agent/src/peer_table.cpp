@@ -35,11 +35,11 @@ bool PeerTable::offer(const msg::Trajectory& t, double now_s, std::string& why) 
             mismatch,
             false,
             now_s,
-            now_s};
+            now_s,
+            ClockOffsetEstimator(clock_)};
   if (it != peers_.end()) {
     peer.state = it->second.state;
-    peer.clock_samples_s = it->second.clock_samples_s;
-    peer.clock_offset_s = it->second.clock_offset_s;
+    peer.clock = it->second.clock;
     peer.state_received_at_s = it->second.state_received_at_s;
     if (it->second.digest_mismatch) peer.mismatch_since_s = it->second.mismatch_since_s;
   }
@@ -59,13 +59,7 @@ bool PeerTable::offerState(const msg::VehicleState& s, double now_s, std::string
   Peer& p = it->second;
   p.state = s;
   p.state_received_at_s = now_s;
-  // Median of the latest samples: robust to a few late deliveries.
-  constexpr std::size_t kClockSamples = 41;
-  p.clock_samples_s.push_back(now_s - s.time_s);
-  if (p.clock_samples_s.size() > kClockSamples) p.clock_samples_s.pop_front();
-  std::vector<double> sorted(p.clock_samples_s.begin(), p.clock_samples_s.end());
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  p.clock_offset_s = sorted[sorted.size() / 2];
+  p.clock.add(s.time_s, now_s);
   return true;
 }
 

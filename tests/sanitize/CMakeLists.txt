@@ -23,7 +23,7 @@ endif()
 # core and grid and the dds tests, new ones included), except the full MovingAI run (label long),
 # and the corridor5 swarm run of tests/runtime with the processes it starts.
 set(swarm_asan_targets swarm_agent swarm_monitor swarm_launch test_swarm_runtime)
-foreach(dir tests tests/grid tests/dds tests/delay)
+foreach(dir tests tests/agent tests/grid tests/dds tests/delay)
   get_property(targets DIRECTORY ${PROJECT_SOURCE_DIR}/${dir} PROPERTY BUILDSYSTEM_TARGETS)
   foreach(target IN LISTS targets)
     get_target_property(type ${target} TYPE)

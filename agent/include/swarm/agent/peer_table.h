@@ -3,12 +3,12 @@
 /// distrusts some of them.
 
 #include <cstdint>
-#include <deque>
 #include <map>
 #include <optional>
 #include <set>
 #include <string>
 
+#include "swarm/agent/clock_offset.h"
 #include "swarm/conflict/negotiation.h"
 #include "swarm/msg/messages.h"
 #include "swarm/spline/bspline.h"
@@ -27,10 +27,8 @@ struct Peer {
   bool lost = false;  ///< its writer lost liveliness
   double received_at_s = 0.0;
   double mismatch_since_s = 0.0;  ///< when digest_mismatch last became true
-  /// Receive time minus the state's own timestamp, latest samples: the peer's clock offset
-  /// against this vehicle's, plus the delivery latency.
-  std::deque<double> clock_samples_s;
-  double clock_offset_s = 0.0;       ///< median of clock_samples_s
+  /// Its clock's offset against this vehicle's, from its states' one-way delays.
+  ClockOffsetEstimator clock;
   double state_received_at_s = 0.0;  ///< when its latest state arrived (0: none yet)
 
   /// Its latest state says it arrived or failed: its process is done and leaves the domain.
@@ -51,7 +49,8 @@ struct ReceptionCounters {
 /// Latest trajectory per peer, validated. Not thread-safe: owned by the vehicle loop.
 class PeerTable {
  public:
-  PeerTable(VehicleId self, const std::string& own_digest) : self_(self) {
+  PeerTable(VehicleId self, const std::string& own_digest, ClockOffsetOptions clock = {})
+      : self_(self), clock_(clock) {
     own_digests_.insert(own_digest);
   }
 
@@ -79,6 +78,7 @@ class PeerTable {
 
  private:
   VehicleId self_;
+  ClockOffsetOptions clock_;
   std::set<std::string> own_digests_;
   std::map<VehicleId, Peer> peers_;
   ReceptionCounters counters_;

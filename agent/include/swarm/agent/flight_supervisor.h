@@ -1,0 +1,83 @@
+#pragma once
+/// Flight supervision: owns the trajectory being flown (knots from the launch), its route and
+/// waypoint times; checks the rest of it against threats and the static map, and replaces it
+/// by a replan from a splice ahead when it is no longer clear (issue 4, thesis §3.3–3.5).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarm/agent/log.h"
+#include "swarm/core/sim_clock.h"
+#include "swarm/plan/replan.h"
+
+namespace swarm::agent {
+
+/// Options of flight supervision.
+struct FlightOptions {
+  /// Period of the in-flight check, wall seconds (also run whenever something new is heard).
+  double check_period_wall_s = 0.2;
+  /// An in-flight change takes effect this long (wall) after it is decided and published.
+  double replan_delay_wall_s = 0.4;
+  /// The curve ends this close to the goal when the vehicle has arrived (not parked short).
+  double at_goal_m = 0.05;
+  plan::ReplanOptions replan;
+  /// Throws std::invalid_argument naming the bad field and value.
+  void validate() const;
+};
+
+/// The threats a check weighs: `trigger` is what this vehicle must give way to (a conflict with
+/// it starts a replan), `validate` is everything known (a new curve must pass all of it).
+struct FlightThreats {
+  plan::Threats trigger;
+  plan::Threats validate;
+};
+
+/// One vehicle's flight. Not thread-safe: owned by the vehicle loop.
+class FlightSupervisor {
+ public:
+  FlightSupervisor(FlightOptions options, Vec3 goal_m, SimClock clock, LogFn log);
+
+  /// Launches: flies `curve` (knots in simulated seconds from the launch) from launch_wall_s.
+  void launch(spline::BSpline curve, std::vector<Vec3> route, std::vector<double> route_times,
+              double launch_wall_s, double now_wall_s);
+  bool launched() const { return curve_.has_value(); }
+  const spline::BSpline& curve() const { return *curve_; }
+  double launch_wall_s() const { return launch_wall_s_; }
+  /// Simulated seconds since the launch at now.
+  double flightTime_sim_s(double now_wall_s) const {
+    return clock_.elapsedSim_s(launch_wall_s_, now_wall_s);
+  }
+  /// Where the body is at now (at the curve's end once it has ended).
+  Vec3 position(double now_wall_s) const;
+  /// The body's velocity at now, metres per wall second (what a state reports).
+  Vec3 velocity_mps_wall(double now_wall_s) const;
+  /// The curve has ended at the goal.
+  bool arrivedAt(double now_wall_s) const;
+
+  /// Something new was heard: check at the next opportunity.
+  void markDirty() { dirty_ = true; }
+  /// A check is due (something new, or the period elapsed).
+  bool checkDue(double now_wall_s) const { return dirty_ || now_wall_s >= next_check_wall_s_; }
+  /// The check and, on a conflict, the replan (time scaling, detour, static detour, resume, or a
+  /// stop on the path). Returns true when the flown trajectory changed (the caller publishes).
+  bool check(double now_wall_s, const FlightThreats& threats, const plan::World& world,
+             const plan::PlanOptions& plan);
+  /// In-flight trajectory changes so far.
+  int replans() const { return replans_; }
+
+ private:
+  FlightOptions options_;
+  Vec3 goal_m_;
+  SimClock clock_;
+  LogFn log_;
+  std::optional<spline::BSpline> curve_;
+  std::vector<Vec3> route_;
+  std::vector<double> route_times_;
+  double launch_wall_s_ = 0.0;
+  double next_check_wall_s_ = 0.0;
+  bool dirty_ = false;
+  int replans_ = 0;
+};
+
+}  // namespace swarm::agent

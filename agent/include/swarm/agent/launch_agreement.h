@@ -1,0 +1,98 @@
+#pragma once
+/// The launch agreement: when this vehicle launches, with no coordinator. Owns the proposed
+/// launch time and the rules that move it; decides at launch time whether to fly, wait, hold or
+/// relaunch. Publishes nothing and reads no clock: the vehicle acts on its decisions.
+///
+/// Every vehicle proposes a launch at the time its plan is ready plus the negotiation window and
+/// adopts any later proposal it hears while its own launch is more than launch_guard_s away; so
+/// vehicles started within a window of each other launch together, at the latest proposal. A
+/// vehicle that hears of a launch only inside the guard, or after it, launches later in its own
+/// group and yields to the earlier one. Launch times are wall-clock UNIX seconds.
+
+#include <optional>
+#include <utility>
+
+#include "swarm/agent/rejoin_policy.h"
+#include "swarm/core/types.h"
+
+namespace swarm::agent {
+
+/// Options of the launch agreement, wall seconds.
+struct LaunchOptions {
+  double negotiation_window_s = 3.0;  ///< from readiness to the proposed launch
+  double launch_guard_s = 1.0;        ///< a launch this close is no longer moved later
+  double peer_wait_s = 5.0;           ///< extra time to wait for silent scenario vehicles
+  /// How far a launch moves while a scenario vehicle is still silent or someone ranked above
+  /// has not committed (beyond the guard, so peers still negotiating adopt it).
+  double wait_step_s = 0.5;
+  /// How late after its launch time a vehicle may still start (its simulated body jumps ahead
+  /// by this much); beyond it the launch moves.
+  double late_launch_s = 0.1;
+  RejoinOptions rejoin;
+  /// Throws std::invalid_argument naming the bad field and value.
+  void validate() const;
+};
+
+/// What the vehicle should do now.
+enum class LaunchDecision {
+  kNotYet,         ///< before the launch time
+  kWaitForSilent,  ///< a scenario vehicle is still silent: the launch moved a little later
+  kStartHold,      ///< a vehicle others hear is unheard here: start holding (announce it)
+  kHold,           ///< still holding for it
+  kHoldAndRejoin,  ///< still holding, and a DDS rejoin is due
+  kHoldEnded,      ///< it is heard now: negotiate again for a later launch
+  kRelaunch,       ///< a conflict is still open: hold (announce it) and relaunch later
+  kWaitForAbove,   ///< someone ranked above has not committed yet
+  kLaunch,         ///< fly the negotiated trajectory now
+};
+
+/// What the decision depends on.
+struct LaunchSituation {
+  bool roster_complete = true;  ///< every scenario vehicle has been heard of
+  /// A vehicle others hear but this one does not, and who hears it.
+  std::optional<std::pair<VehicleId, VehicleId>> unheard;
+  bool resolved = false;       ///< the negotiated trajectory passes everyone ranked above
+  bool above_settled = false;  ///< everyone ranked above it has committed or cannot yield
+};
+
+/// The agreement of one vehicle. Not thread-safe: owned by the vehicle loop.
+class LaunchAgreement {
+ public:
+  LaunchAgreement(LaunchOptions options, VehicleId self, double boot_wall_s);
+
+  /// The plan is ready: propose a launch one negotiation window from now. The window counts
+  /// from readiness, not start-up: building the world can take long when many vehicles share a
+  /// machine, and the others must still be waited for.
+  void planReady(double now_wall_s);
+  /// A peer's proposal, read on this clock; adopted when later than this vehicle's by more than
+  /// deadband_s, while this launch is outside the guard and the proposal is within one window
+  /// and guard of now. Returns true when adopted.
+  bool consider(double proposed_wall_s, double deadband_s, double now_wall_s);
+  /// The decision at now; moves the launch time where the decision says so.
+  LaunchDecision decide(double now_wall_s, const LaunchSituation& situation);
+
+  double launch_wall_s() const { return launch_wall_s_; }
+  double ready_wall_s() const { return ready_wall_s_; }
+  /// Inside the guard the published trajectory stands: others may already rely on it.
+  bool frozen(double now_wall_s) const {
+    return now_wall_s >= launch_wall_s_ - options_.launch_guard_s;
+  }
+  /// Holding until a vehicle others hear is heard here.
+  bool holdingForUnheard() const { return holding_; }
+  /// Launches moved because a conflict was still open.
+  int relaunches() const { return relaunches_; }
+  /// The wait before the last rejoin that was due, wall seconds.
+  double lastRejoinWait_s() const { return rejoin_.lastWait_s(); }
+  const LaunchOptions& options() const { return options_; }
+
+ private:
+  LaunchOptions options_;
+  VehicleId self_;
+  double ready_wall_s_;
+  double launch_wall_s_;
+  bool holding_ = false;
+  RejoinPolicy rejoin_;
+  int relaunches_ = 0;
+};
+
+}  // namespace swarm::agent

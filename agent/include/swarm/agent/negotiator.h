@@ -1,0 +1,84 @@
+#pragma once
+/// The launch negotiation's arithmetic: owns the vehicle's base plan and its knot rescaling
+/// against the vehicles ranked above it (thesis §3.3, priority-ID knot rescaling). Decides
+/// nothing about when to launch (launch_agreement.h) and publishes nothing.
+
+#include <optional>
+#include <vector>
+
+#include "swarm/agent/peer_health.h"
+#include "swarm/agent/peer_obstructions.h"
+#include "swarm/agent/peer_table.h"
+#include "swarm/conflict/negotiation.h"
+#include "swarm/plan/pipeline.h"
+
+namespace swarm::agent {
+
+/// Options of the negotiation.
+struct NegotiatorOptions {
+  double separation_m = 1.0;   ///< required distance between vehicle centres
+  double max_delay_s = 120.0;  ///< largest delay accepted, simulated seconds
+  /// Throws std::invalid_argument naming the bad field and value.
+  void validate() const;
+};
+
+/// The base plan: unscaled trajectory (knots from 0), its route and sampled geometry.
+struct BasePlan {
+  spline::BSpline curve;
+  std::vector<Vec3> route;
+  conflict::PathSamples path;
+  double length_m() const { return path.arc_length_m.back(); }
+};
+
+/// Outcome of one negotiation round.
+struct NegotiationRound {
+  bool changed = false;  ///< the rescaled trajectory differs from the previous round's
+  std::size_t rank = 0;  ///< 1-based rank of this vehicle
+  std::size_t ranked = 0;
+};
+
+/// Rescales the base plan to pass after everyone ranked above. Every vehicle ranks the swarm
+/// with the same deterministic function of shared data (conflict::rankVehicles; tiers: cannot
+/// yield, committed, negotiating): see conflict/negotiation.h for why this terminates. Not
+/// thread-safe.
+class Negotiator {
+ public:
+  Negotiator(NegotiatorOptions options, VehicleId self);
+
+  /// A new base plan (first plan, or a replan before launch): the timing starts afresh.
+  void setBase(spline::BSpline curve, std::vector<Vec3> route);
+  bool hasBase() const { return base_.has_value(); }
+  const BasePlan& base() const { return *base_; }
+
+  /// The obstructions of the vehicles ranked above this one, seen from now on.
+  std::vector<conflict::Obstruction> obstructionsAbove(const PeerTable& peers,
+                                                       const PeerHealth& health,
+                                                       const PeerObstructions& view,
+                                                       double now_wall_s, NegotiationRound* round);
+  /// Finds the knot rescaling that passes every obstruction, launching at launch_sim_s.
+  NegotiationRound rescale(std::vector<conflict::Obstruction> obstructions, double launch_sim_s,
+                           NegotiationRound round);
+  /// Checks the current timing (frozen inside the launch guard) against the obstructions.
+  void checkFrozen(const std::vector<conflict::Obstruction>& obstructions, double launch_sim_s);
+
+  /// The current timing against the unscaled plan.
+  const conflict::RescaleResult& timing() const { return timing_; }
+  /// The base plan rescaled by the current timing.
+  spline::BSpline rescaled() const { return timing_.apply(base_->curve); }
+  /// Waypoint times of the rescaled plan.
+  std::vector<double> rescaledWaypointTimes() const;
+  /// The current timing passes everyone ranked above.
+  bool resolved() const { return resolved_; }
+  /// Everyone ranked above whose path meets this one has committed or cannot yield.
+  bool aboveSettled() const { return above_settled_; }
+
+ private:
+  NegotiatorOptions options_;
+  VehicleId self_;
+  std::optional<BasePlan> base_;
+  conflict::RescaleResult timing_;
+  bool resolved_ = false;
+  bool above_settled_ = false;
+};
+
+}  // namespace swarm::agent

@@ -1,0 +1,106 @@
+#include "swarm/agent/flight_supervisor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "swarm/core/format.h"
+
+namespace swarm::agent {
+
+void FlightOptions::validate() const {
+  const auto check = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      throw std::invalid_argument(std::string("flight: ") + name + " must be positive (" +
+                                  core::fmt(v) + ")");
+    }
+  };
+  check(check_period_wall_s, "check_period_wall_s");
+  check(replan_delay_wall_s, "replan_delay_wall_s");
+  check(at_goal_m, "at_goal_m");
+}
+
+FlightSupervisor::FlightSupervisor(FlightOptions options, Vec3 goal_m, SimClock clock, LogFn log)
+    : options_(std::move(options)), goal_m_(goal_m), clock_(clock), log_(std::move(log)) {
+  options_.validate();
+}
+
+void FlightSupervisor::launch(spline::BSpline curve, std::vector<Vec3> route,
+                              std::vector<double> route_times, double launch_wall_s,
+                              double now_wall_s) {
+  curve_ = std::move(curve);
+  route_ = std::move(route);
+  route_times_ = std::move(route_times);
+  launch_wall_s_ = launch_wall_s;
+  next_check_wall_s_ = now_wall_s + options_.check_period_wall_s;
+}
+
+Vec3 FlightSupervisor::position(double now_wall_s) const {
+  return curve_->eval(std::min(flightTime_sim_s(now_wall_s), curve_->tEnd()));
+}
+
+Vec3 FlightSupervisor::velocity_mps_wall(double now_wall_s) const {
+  const double t = std::min(flightTime_sim_s(now_wall_s), curve_->tEnd());
+  return curve_->derivative(t, 1) * clock_.scale();
+}
+
+bool FlightSupervisor::arrivedAt(double now_wall_s) const {
+  return flightTime_sim_s(now_wall_s) >= curve_->tEnd() &&
+         (curve_->eval(curve_->tEnd()) - goal_m_).norm() < options_.at_goal_m;
+}
+
+bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
+                             const plan::World& world, const plan::PlanOptions& plan) {
+  dirty_ = false;
+  next_check_wall_s_ = now_wall_s + options_.check_period_wall_s;
+  const double t_rel = flightTime_sim_s(now_wall_s);
+  const double start_sim = clock_.toSim_s(launch_wall_s_);
+  plan::ReplanInput in;
+  in.current = &*curve_;
+  in.start_sim_s = start_sim;
+  in.splice_time_s = t_rel + options_.replan_delay_wall_s * clock_.scale();
+  in.route = route_;
+  in.route_times = route_times_;
+  in.goal_m = goal_m_;
+  const bool parked = t_rel >= curve_->tEnd() &&
+                      (curve_->eval(curve_->tEnd()) - goal_m_).norm() >= options_.at_goal_m;
+  const bool blocked = plan::routeBlocked(in, world, plan);
+  std::string why = blocked ? "new static obstacle on the route" : "";
+  const bool clear = !blocked && plan::trajectoryClear(*curve_, start_sim, t_rel, threats.trigger,
+                                                       world, plan, &why);
+  if (clear && !parked) return false;
+  std::optional<plan::Replan> r;
+  if (clear) {
+    r = plan::resumeToGoal(in, threats.validate, world, plan, options_.replan);
+    why = "parked short of the goal";
+  } else if (blocked) {
+    r = plan::avoidStatic(in, threats.validate, world, plan, options_.replan);
+  } else {
+    r = plan::avoidMoving(in, threats.validate, world, plan, options_.replan);
+  }
+  if (!r && !parked) {
+    // Nothing is clear: brake on the path if that meets the conflict later than flying on.
+    std::optional<plan::Replan> stop = plan::stopOnPath(in, world, plan, options_.replan);
+    const double now_conflict = plan::firstConflictTime(*curve_, start_sim, in.splice_time_s,
+                                                        threats.validate, world, plan);
+    if (stop && plan::firstConflictTime(stop->curve, start_sim, in.splice_time_s, threats.validate,
+                                        world, plan) > now_conflict) {
+      stop->note = "nothing clear, braking";
+      r = std::move(stop);
+    } else {
+      log_("warn", "no clear trajectory from the splice (" + why + "); keeping the current one");
+    }
+  }
+  if (!r) return false;
+  curve_ = std::move(r->curve);
+  route_ = std::move(r->route);
+  route_times_ = std::move(r->route_times);
+  ++replans_;
+  log_("info", std::string("replanned in flight (") + plan::toString(r->kind) +
+                   (r->note.empty() ? "" : ", " + r->note) + ") because of " + why +
+                   ": splice at " + core::fmt(r->splice_time_s) + " s, arrival at " +
+                   core::fmt(curve_->tEnd()) + " s");
+  return true;
+}
+
+}  // namespace swarm::agent

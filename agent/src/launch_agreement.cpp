@@ -1,0 +1,91 @@
+#include "swarm/agent/launch_agreement.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "swarm/core/format.h"
+
+namespace swarm::agent {
+
+void LaunchOptions::validate() const {
+  const auto check = [](double v, const char* name) {
+    if (!(v >= 0.0) || !std::isfinite(v)) {
+      throw std::invalid_argument(std::string("launch: ") + name +
+                                  " must be finite and not negative (" + core::fmt(v) + ")");
+    }
+  };
+  check(negotiation_window_s, "negotiation_window_s");
+  check(launch_guard_s, "launch_guard_s");
+  check(peer_wait_s, "peer_wait_s");
+  check(wait_step_s, "wait_step_s");
+  check(late_launch_s, "late_launch_s");
+  rejoin.validate();
+}
+
+LaunchAgreement::LaunchAgreement(LaunchOptions options, VehicleId self, double boot_wall_s)
+    : options_(options),
+      self_(self),
+      ready_wall_s_(boot_wall_s),
+      launch_wall_s_(boot_wall_s + options.negotiation_window_s),
+      rejoin_(options.rejoin) {
+  options_.validate();
+}
+
+void LaunchAgreement::planReady(double now_wall_s) {
+  ready_wall_s_ = now_wall_s;
+  launch_wall_s_ = now_wall_s + options_.negotiation_window_s;
+}
+
+bool LaunchAgreement::consider(double proposed_wall_s, double deadband_s, double now_wall_s) {
+  if (proposed_wall_s > launch_wall_s_ + deadband_s &&
+      now_wall_s < launch_wall_s_ - options_.launch_guard_s &&
+      proposed_wall_s - now_wall_s <= options_.negotiation_window_s + options_.launch_guard_s) {
+    launch_wall_s_ = proposed_wall_s;
+    return true;
+  }
+  return false;
+}
+
+LaunchDecision LaunchAgreement::decide(double now_wall_s, const LaunchSituation& s) {
+  if (now_wall_s < launch_wall_s_) return LaunchDecision::kNotYet;
+  const double wait_until = ready_wall_s_ + options_.negotiation_window_s + options_.peer_wait_s;
+  if (!s.roster_complete && now_wall_s < wait_until) {
+    // Someone of the scenario is still silent: a plan made without it may be unsafe.
+    launch_wall_s_ = now_wall_s + options_.launch_guard_s + options_.wait_step_s;
+    return LaunchDecision::kWaitForSilent;
+  }
+  if (s.unheard) {
+    // Alive (a peer holds its trajectory) but unheard here: its plan is unknown and it cannot
+    // yield to this vehicle, so flying now would be blind. Of a pair that cannot hear each other
+    // the higher id rejoins first.
+    if (!holding_) {
+      holding_ = true;
+      rejoin_.due(now_wall_s, s.unheard->first < self_);
+      return LaunchDecision::kStartHold;
+    }
+    return rejoin_.due(now_wall_s, s.unheard->first < self_) ? LaunchDecision::kHoldAndRejoin
+                                                             : LaunchDecision::kHold;
+  }
+  if (holding_) {
+    holding_ = false;
+    rejoin_.reset();
+    launch_wall_s_ = now_wall_s + options_.negotiation_window_s;
+    return LaunchDecision::kHoldEnded;
+  }
+  if (!s.resolved) {
+    ++relaunches_;
+    launch_wall_s_ = now_wall_s + options_.negotiation_window_s;
+    return LaunchDecision::kRelaunch;
+  }
+  if (!s.above_settled) {
+    // Never fly on a plan that may still change.
+    if (now_wall_s - launch_wall_s_ > options_.late_launch_s) {
+      launch_wall_s_ = now_wall_s + options_.launch_guard_s + options_.wait_step_s;
+    }
+    return LaunchDecision::kWaitForAbove;
+  }
+  return LaunchDecision::kLaunch;
+}
+
+}  // namespace swarm::agent

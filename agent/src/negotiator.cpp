@@ -1,0 +1,95 @@
+#include "swarm/agent/negotiator.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "swarm/core/format.h"
+#include "swarm/plan/replan.h"
+
+namespace swarm::agent {
+
+void NegotiatorOptions::validate() const {
+  if (!(separation_m > 0.0) || !std::isfinite(separation_m)) {
+    throw std::invalid_argument("negotiation.separation_m must be positive (" +
+                                core::fmt(separation_m) + ")");
+  }
+  if (!(max_delay_s >= 0.0) || !std::isfinite(max_delay_s)) {
+    throw std::invalid_argument("negotiation.max_delay_s must be finite and not negative (" +
+                                core::fmt(max_delay_s) + ")");
+  }
+}
+
+Negotiator::Negotiator(NegotiatorOptions options, VehicleId self) : options_(options), self_(self) {
+  options_.validate();
+}
+
+void Negotiator::setBase(spline::BSpline curve, std::vector<Vec3> route) {
+  conflict::PathSamples path = conflict::samplePath(curve);
+  base_ = BasePlan{std::move(curve), std::move(route), std::move(path)};
+  timing_ = {};
+  resolved_ = false;
+}
+
+std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(const PeerTable& peers,
+                                                                 const PeerHealth& health,
+                                                                 const PeerObstructions& view,
+                                                                 double now_wall_s,
+                                                                 NegotiationRound* round) {
+  std::vector<conflict::RankEntry> entries{{self_, conflict::RankTier::kNegotiating, &base_->path}};
+  for (const auto& [pid, peer] : peers.peers()) {
+    // Lost and failed vehicles cannot yield any more and flying ones will not: they rank first.
+    // A mismatched peer still ranks by the shared rule (it computes the same from the same
+    // trajectories), so two distrusting vehicles never both wait for each other.
+    conflict::RankTier tier = conflict::RankTier::kNegotiating;
+    if (peer.trajectory.status == msg::TrajectoryStatus::kCommitted) {
+      tier = conflict::RankTier::kCommitted;
+    }
+    if (health.cannotYield(peer)) tier = conflict::RankTier::kCannotYield;
+    entries.push_back({pid, tier, &peer.path});
+  }
+  const std::vector<VehicleId> order = conflict::rankVehicles(entries, options_.separation_m);
+  std::vector<conflict::Obstruction> higher;
+  above_settled_ = true;
+  round->rank = 1;
+  round->ranked = order.size();
+  const double now_sim_s = view.clock().toSim_s(now_wall_s);
+  for (VehicleId v : order) {
+    if (v == self_) break;
+    ++round->rank;
+    const Peer& peer = peers.peers().at(v);
+    above_settled_ = above_settled_ &&
+                     (peer.lost || peer.trajectory.status != msg::TrajectoryStatus::kNegotiating);
+    for (const conflict::Obstruction& o : view.of(peer, now_wall_s)) {
+      higher.push_back(conflict::clippedFrom(o, now_sim_s));
+    }
+  }
+  return higher;
+}
+
+NegotiationRound Negotiator::rescale(std::vector<conflict::Obstruction> obstructions,
+                                     double launch_sim_s, NegotiationRound round) {
+  conflict::RescaleOptions ro;
+  ro.max_delay_s = options_.max_delay_s;
+  const conflict::RescaleResult r =
+      conflict::rescaleToPassAfter(base_->curve, launch_sim_s, obstructions, ro);
+  round.changed = r.factor != timing_.factor || r.delay_s != timing_.delay_s;
+  resolved_ = r.resolved;
+  timing_ = r;
+  return round;
+}
+
+void Negotiator::checkFrozen(const std::vector<conflict::Obstruction>& obstructions,
+                             double launch_sim_s) {
+  const spline::BSpline mine = rescaled();
+  resolved_ = !conflict::firstConflict(conflict::makeTimedCurve(mine, launch_sim_s), obstructions);
+}
+
+std::vector<double> Negotiator::rescaledWaypointTimes() const {
+  std::vector<double> times = plan::waypointTimes(base_->curve);
+  const double t0 = base_->curve.tBegin();
+  for (double& t : times) t = t0 + timing_.factor * (t - t0) + timing_.delay_s;
+  return times;
+}
+
+}  // namespace swarm::agent

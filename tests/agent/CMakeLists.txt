@@ -1,0 +1,5 @@
+# One test file per part of the vehicle (agent/include/swarm/agent/*.h); label "core".
+foreach(name test_clock_offset test_rejoin_policy test_peer_health test_launch_agreement
+             test_obstacle_tracker test_flight_supervisor)
+  swarm_unit_test(${name} swarm_vehicle)
+endforeach()

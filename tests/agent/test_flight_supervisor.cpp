@@ -1,0 +1,101 @@
+/// FlightSupervisor: the flown curve on the simulated clock, arrival at the goal only, and a
+/// replan when a threat it must give way to meets the trajectory.
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "swarm/agent/flight_supervisor.h"
+#include "swarm/spline/trajectory_fit.h"
+
+namespace swarm::agent {
+namespace {
+
+const char* kScenario = R"(
+name: supervisor
+bounds: {min: [0, 0, 0], max: [20, 10, 5]}
+obstacles: []
+vehicle_limits: {size_m: 0.3, v_max_mps: 1.0, a_max_mps2: 1.0, reaction_time_s: 0.1}
+roadmap: {seed: 1, samples: 300, k_neighbours: 10, max_edge_length_m: 4.0}
+separation_m: 1.0
+vehicles:
+  - {id: 1, start: [2, 5, 2], goal: [18, 5, 2]}
+)";
+
+constexpr double kLaunch = 1000.0;
+
+struct Fixture : ::testing::Test {
+  config::Scenario scenario = config::parseScenario(kScenario, "supervisor");
+  plan::World world{scenario};
+  std::vector<std::string> lines;
+  SimClock clock{2.0};
+  FlightSupervisor flight{
+      {}, Vec3(18, 5, 2), clock, [this](const std::string&, const std::string& l) {
+        lines.push_back(l);
+      }};
+  spline::BSpline straight(const Vec3& a, const Vec3& b) const {
+    spline::FitOptions f;
+    f.v_max_mps = 1.0;
+    f.a_max_mps2 = 1.0;
+    return *spline::fitTimedSpline({a, b}, f);
+  }
+  void launch() {
+    const spline::BSpline c = straight(Vec3(2, 5, 2), Vec3(18, 5, 2));
+    flight.launch(c, {Vec3(2, 5, 2), Vec3(18, 5, 2)}, {c.tBegin(), c.tEnd()}, kLaunch, kLaunch);
+  }
+};
+
+TEST_F(Fixture, FliesTheCurveOnTheSimulatedClockAndArrivesAtTheGoal) {
+  launch();
+  const spline::BSpline& c = flight.curve();
+  EXPECT_DOUBLE_EQ(flight.flightTime_sim_s(kLaunch + 1.0), 2.0);
+  EXPECT_TRUE(flight.position(kLaunch + 1.0).isApprox(c.eval(2.0)));
+  // A state reports metres per wall second: twice the simulated speed at time scale 2.
+  EXPECT_TRUE(flight.velocity_mps_wall(kLaunch + 1.0).isApprox(c.derivative(2.0, 1) * 2.0));
+  const double end_wall = kLaunch + c.tEnd() / 2.0 + 1e-9;
+  EXPECT_FALSE(flight.arrivedAt(end_wall - 0.01));
+  EXPECT_TRUE(flight.arrivedAt(end_wall));
+  EXPECT_TRUE(flight.position(end_wall + 5.0).isApprox(Vec3(18, 5, 2)));
+}
+
+TEST_F(Fixture, NothingInTheWayKeepsTheTrajectory) {
+  launch();
+  EXPECT_TRUE(flight.checkDue(kLaunch + 0.2));
+  EXPECT_FALSE(flight.check(kLaunch + 0.2, {}, world, plan::planOptionsFor(scenario)));
+  EXPECT_FALSE(flight.checkDue(kLaunch + 0.3));
+  flight.markDirty();
+  EXPECT_TRUE(flight.checkDue(kLaunch + 0.3));
+  EXPECT_EQ(flight.replans(), 0);
+}
+
+TEST_F(Fixture, OncomingThreatIsAvoidedByAReplan) {
+  launch();
+  const double now = kLaunch + 0.5;
+  const conflict::Obstruction oncoming = conflict::makeObstruction(
+      VehicleId(2), straight(Vec3(18, 5, 2), Vec3(2, 5, 2)), clock.toSim_s(now), 1.0);
+  FlightThreats threats;
+  threats.trigger.moving = {oncoming};
+  threats.validate.moving = {oncoming};
+  const plan::PlanOptions opts = plan::planOptionsFor(scenario);
+  ASSERT_TRUE(flight.check(now, threats, world, opts));
+  EXPECT_EQ(flight.replans(), 1);
+  // The new curve keeps the flown head and no longer meets the threat.
+  EXPECT_TRUE(flight.position(now).isApprox(straight(Vec3(2, 5, 2), Vec3(18, 5, 2)).eval(1.0)));
+  EXPECT_TRUE(plan::trajectoryClear(flight.curve(), clock.toSim_s(kLaunch),
+                                    flight.flightTime_sim_s(now), threats.validate, world, opts));
+}
+
+TEST(FlightOptions, BadValuesAreNamed) {
+  FlightOptions o;
+  o.check_period_wall_s = 0.0;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("check_period_wall_s"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace swarm::agent

@@ -1,0 +1,103 @@
+/// LaunchAgreement: the proposal, adoption of later proposals outside the guard, and each
+/// decision at launch time in the order the vehicle relies on.
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "swarm/agent/launch_agreement.h"
+
+namespace swarm::agent {
+namespace {
+
+constexpr double kBoot = 1000.0;
+
+LaunchSituation ready() {
+  LaunchSituation s;
+  s.resolved = true;
+  s.above_settled = true;
+  return s;
+}
+
+TEST(LaunchAgreement, ProposesOneWindowAfterReadiness) {
+  LaunchAgreement a({}, VehicleId(1), kBoot);
+  a.planReady(kBoot + 2.0);
+  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 5.0);
+  EXPECT_FALSE(a.frozen(kBoot + 3.9));
+  EXPECT_TRUE(a.frozen(kBoot + 4.0));
+}
+
+TEST(LaunchAgreement, AdoptsLaterProposalsOnlyOutsideTheGuard) {
+  LaunchAgreement a({}, VehicleId(1), kBoot);
+  a.planReady(kBoot);
+  EXPECT_FALSE(a.consider(kBoot + 2.0, 0.0, kBoot + 0.5));  // earlier: no
+  EXPECT_TRUE(a.consider(kBoot + 3.5, 0.0, kBoot + 0.5));
+  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 3.5);
+  // Within the deadband of a corrected clock: not later.
+  EXPECT_FALSE(a.consider(kBoot + 3.9, 0.5, kBoot + 0.6));
+  // Absurdly far ahead: ignored.
+  EXPECT_FALSE(a.consider(kBoot + 100.0, 0.0, kBoot + 0.6));
+  // Inside the guard the launch no longer moves.
+  EXPECT_FALSE(a.consider(kBoot + 4.0, 0.0, kBoot + 2.6));
+  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 3.5);
+}
+
+TEST(LaunchAgreement, LaunchesWhenResolvedAndSettled) {
+  LaunchAgreement a({}, VehicleId(1), kBoot);
+  a.planReady(kBoot);
+  EXPECT_EQ(a.decide(kBoot + 2.9, ready()), LaunchDecision::kNotYet);
+  EXPECT_EQ(a.decide(kBoot + 3.0, ready()), LaunchDecision::kLaunch);
+}
+
+TEST(LaunchAgreement, WaitsForSilentVehiclesUntilThePeerWaitEnds) {
+  LaunchAgreement a({}, VehicleId(1), kBoot);
+  a.planReady(kBoot);
+  LaunchSituation s = ready();
+  s.roster_complete = false;
+  EXPECT_EQ(a.decide(kBoot + 3.0, s), LaunchDecision::kWaitForSilent);
+  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 4.5);
+  // After window + peer wait it launches without them.
+  EXPECT_EQ(a.decide(kBoot + 8.0, s), LaunchDecision::kLaunch);
+}
+
+TEST(LaunchAgreement, HoldsForAnUnheardVehicleAndRejoinsWithBackoff) {
+  LaunchAgreement a({}, VehicleId(5), kBoot);
+  a.planReady(kBoot);
+  LaunchSituation s = ready();
+  s.unheard = std::make_pair(VehicleId(2), VehicleId(3));  // 2 < 5: this side goes first
+  EXPECT_EQ(a.decide(kBoot + 3.0, s), LaunchDecision::kStartHold);
+  EXPECT_TRUE(a.holdingForUnheard());
+  EXPECT_EQ(a.decide(kBoot + 7.9, s), LaunchDecision::kHold);
+  EXPECT_EQ(a.decide(kBoot + 8.0, s), LaunchDecision::kHoldAndRejoin);
+  EXPECT_EQ(a.decide(kBoot + 17.9, s), LaunchDecision::kHold);
+  EXPECT_EQ(a.decide(kBoot + 18.0, s), LaunchDecision::kHoldAndRejoin);
+  s.unheard.reset();
+  EXPECT_EQ(a.decide(kBoot + 19.0, s), LaunchDecision::kHoldEnded);
+  EXPECT_FALSE(a.holdingForUnheard());
+  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 22.0);
+}
+
+TEST(LaunchAgreement, RelaunchesAnOpenConflictAndWaitsForThoseAbove) {
+  LaunchAgreement a({}, VehicleId(1), kBoot);
+  a.planReady(kBoot);
+  LaunchSituation s = ready();
+  s.resolved = false;
+  EXPECT_EQ(a.decide(kBoot + 3.0, s), LaunchDecision::kRelaunch);
+  EXPECT_EQ(a.relaunches(), 1);
+  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 6.0);
+  s.resolved = true;
+  s.above_settled = false;
+  EXPECT_EQ(a.decide(kBoot + 6.05, s), LaunchDecision::kWaitForAbove);
+  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 6.0);  // within the late-launch margin
+  EXPECT_EQ(a.decide(kBoot + 6.2, s), LaunchDecision::kWaitForAbove);
+  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 7.7);
+}
+
+TEST(LaunchAgreement, OptionsAreValidated) {
+  LaunchOptions o;
+  o.launch_guard_s = -1.0;
+  EXPECT_THROW(LaunchAgreement(o, VehicleId(1), kBoot), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace swarm::agent
