@@ -29,6 +29,8 @@ void Negotiator::setBase(spline::BSpline curve, std::vector<Vec3> route) {
   base_ = BasePlan{std::move(curve), std::move(route), std::move(path)};
   timing_ = {};
   resolved_ = false;
+  last_inputs_.reset();
+  meets_.clear();
 }
 
 std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(const PeerTable& peers,
@@ -58,8 +60,21 @@ std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(const PeerTable
     if (v == self_) break;
     ++round->rank;
     const Peer& peer = peers.peers().at(v);
-    above_settled_ = above_settled_ &&
-                     (peer.lost || peer.trajectory.status != msg::TrajectoryStatus::kNegotiating);
+    auto cached = meets_.find(v);
+    if (cached == meets_.end() || cached->second.first != peer.trajectory.revision) {
+      const bool meets =
+          conflict::pairPriority(self_, base_->path, v, peer.path, options_.separation_m).meets;
+      cached = meets_.insert_or_assign(v, std::make_pair(peer.trajectory.revision, meets)).first;
+    }
+    const bool settled = peer.lost || peer.trajectory.status != msg::TrajectoryStatus::kNegotiating;
+    above_settled_ = above_settled_ && (settled || !cached->second.second);
+    const double separation = health.separationFrom(peer, options_.separation_m, 1.0);
+    round->inputs.insert(
+        round->inputs.end(),
+        {static_cast<double>(v.value()), static_cast<double>(peer.trajectory.revision),
+         peer.lost ? 1.0 : 0.0, health.clockCorrection_s(peer), separation});
+    // A lost peer's region grows with time: recompute whenever one is above.
+    if (peer.lost) round->inputs.push_back(now_wall_s);
     for (const conflict::Obstruction& o : view.of(peer, now_wall_s)) {
       higher.push_back(conflict::clippedFrom(o, now_sim_s));
     }
@@ -69,6 +84,11 @@ std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(const PeerTable
 
 NegotiationRound Negotiator::rescale(std::vector<conflict::Obstruction> obstructions,
                                      double launch_sim_s, NegotiationRound round) {
+  if (last_inputs_ && *last_inputs_ == round.inputs) {
+    round.skipped = true;
+    return round;
+  }
+  last_inputs_ = round.inputs;
   conflict::RescaleOptions ro;
   ro.max_delay_s = options_.max_delay_s;
   const conflict::RescaleResult r =

@@ -201,14 +201,18 @@ void Vehicle::negotiate(double now_wall_s) {
   NegotiationRound round;
   std::vector<conflict::Obstruction> higher =
       negotiator_.obstructionsAbove(peers_, health_, view_, now_wall_s, &round);
+  // Predicted obstacles move with now: any of them makes the inputs new.
   for (conflict::Obstruction& o :
        obstacles_.obstructions(now_wall_s, clock_, world_.bounds(), world_.safetyDistance())) {
     higher.push_back(std::move(o));
+    round.inputs.push_back(now_wall_s);
   }
+  for (VehicleId v : health_.neverHeard(peers_)) round.inputs.push_back(-1.0 - v.value());
   for (conflict::Obstruction& o : view_.unheardStarts(peers_, now_wall_s)) {
     higher.push_back(std::move(o));
   }
   const double launch_sim_s = clock_.toSim_s(launch_.launch_wall_s());
+  round.inputs.push_back(launch_sim_s);
   const std::string where_ranked =
       "rank " + std::to_string(round.rank) + " of " + std::to_string(round.ranked);
   if (published_ && launch_.frozen(now_wall_s)) {
@@ -218,6 +222,7 @@ void Vehicle::negotiate(double now_wall_s) {
     return;
   }
   round = negotiator_.rescale(std::move(higher), launch_sim_s, round);
+  if (round.skipped && published_) return;
   const conflict::RescaleResult& r = negotiator_.timing();
   log_("debug", "negotiated: " + where_ranked + ", stretch " + fmt(r.factor) + ", delay " +
                     fmt(r.delay_s) + (r.resolved ? "" : ", unresolved"));

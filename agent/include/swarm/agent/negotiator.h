@@ -3,7 +3,9 @@
 /// against the vehicles ranked above it (thesis §3.3, priority-ID knot rescaling). Decides
 /// nothing about when to launch (launch_agreement.h) and publishes nothing.
 
+#include <map>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "swarm/agent/peer_health.h"
@@ -33,8 +35,12 @@ struct BasePlan {
 /// Outcome of one negotiation round.
 struct NegotiationRound {
   bool changed = false;  ///< the rescaled trajectory differs from the previous round's
+  bool skipped = false;  ///< the inputs equal the previous round's: nothing was recomputed
   std::size_t rank = 0;  ///< 1-based rank of this vehicle
   std::size_t ranked = 0;
+  /// What the rescale depends on: the vehicles above (id, revision, health) and whatever the
+  /// caller adds (obstacles, unheard starts, the launch). Equal inputs give the equal result.
+  std::vector<double> inputs;
 };
 
 /// Rescales the base plan to pass after everyone ranked above. Every vehicle ranks the swarm
@@ -55,7 +61,8 @@ class Negotiator {
                                                        const PeerHealth& health,
                                                        const PeerObstructions& view,
                                                        double now_wall_s, NegotiationRound* round);
-  /// Finds the knot rescaling that passes every obstruction, launching at launch_sim_s.
+  /// Finds the knot rescaling that passes every obstruction, launching at launch_sim_s; skipped
+  /// when round.inputs equal the last rescale's (a peer ranked below changed, or nothing did).
   NegotiationRound rescale(std::vector<conflict::Obstruction> obstructions, double launch_sim_s,
                            NegotiationRound round);
   /// Checks the current timing (frozen inside the launch guard) against the obstructions.
@@ -69,7 +76,9 @@ class Negotiator {
   std::vector<double> rescaledWaypointTimes() const;
   /// The current timing passes everyone ranked above.
   bool resolved() const { return resolved_; }
-  /// Everyone ranked above whose path meets this one has committed or cannot yield.
+  /// Everyone ranked above whose path meets this one has committed or cannot yield: a vehicle
+  /// waits only for those its trajectory can meet (paths apart never conflict, whatever the
+  /// timing), so independent groups launch in parallel.
   bool aboveSettled() const { return above_settled_; }
 
  private:
@@ -79,6 +88,10 @@ class Negotiator {
   conflict::RescaleResult timing_;
   bool resolved_ = false;
   bool above_settled_ = false;
+  std::optional<std::vector<double>> last_inputs_;
+  /// Whether each peer's path meets the base path, by peer revision (paths change only with a
+  /// new revision; the cache empties with a new base).
+  std::map<VehicleId, std::pair<std::uint32_t, bool>> meets_;
 };
 
 }  // namespace swarm::agent
