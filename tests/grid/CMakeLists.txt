@@ -1,6 +1,6 @@
 # Grid planner tests (issue 5); label "grid", the full MovingAI run has label "long".
 include(GoogleTest)
-set(SWARM_MOVINGAI_DIR "${PROJECT_SOURCE_DIR}/../shared/benchmarks/movingai3d/")
+set(SWARM_MOVINGAI_DIR "${PROJECT_SOURCE_DIR}/tests/data/movingai3d/")
 
 function(swarm_grid_test name)
   add_executable(${name} ${name}.cpp)
