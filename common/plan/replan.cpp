@@ -4,7 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
+
+#include "swarm/core/format.h"
 
 namespace swarm::plan {
 namespace {
@@ -16,11 +17,6 @@ constexpr double kMinWaypointGapM = 0.05;
 constexpr double kArcSampleStepS = 0.02;
 /// Braking distance margin of the retiming ramp and of the stop on the path.
 constexpr double kBrakingMargin = 2.0;
-
-/// A constant cubic piece: hovering at p over [t0, t1].
-spline::BSpline hover(const Vec3& p, double t0, double t1) {
-  return spline::BSpline(3, std::vector<Vec3>(4, p), {t0, t0, t0, t0, t1, t1, t1, t1});
-}
 
 using conflict::clippedFrom;
 
@@ -95,7 +91,8 @@ double polylineLength(const std::vector<Vec3>& w) {
 spline::BSpline headOf(const spline::BSpline& current, double t_s) {
   if (t_s < current.tEnd()) return current.headUntil(t_s);
   if (t_s == current.tEnd()) return current;
-  return current.joinedWith(hover(current.eval(current.tEnd()), current.tEnd(), t_s));
+  return current.joinedWith(
+      spline::BSpline::constant(current.eval(current.tEnd()), current.tEnd(), t_s));
 }
 
 /// A free route between two points with the scenario's global planner, shortened.
@@ -136,13 +133,6 @@ std::optional<Replan> clearedByTiming(Replan r, const ReplanInput& in, const Thr
   return std::nullopt;
 }
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
-}
-
 }  // namespace
 
 const char* toString(ReplanKind k) {
@@ -177,8 +167,9 @@ bool trajectoryClear(const spline::BSpline& curve, double start_sim_s, double fr
   const spline::BSpline piece =
       from_s <= curve.tBegin()
           ? curve
-          : (from_s < curve.tEnd() ? curve.tailFrom(from_s)
-                                   : hover(curve.eval(curve.tEnd()), from_s, from_s + 1.0));
+          : (from_s < curve.tEnd()
+                 ? curve.tailFrom(from_s)
+                 : spline::BSpline::constant(curve.eval(curve.tEnd()), from_s, from_s + 1.0));
   if (!curveFree(piece, {piece.tBegin(), piece.tEnd()}, world.map(), world.safetyDistance(),
                  plan.curve_check_tolerance_m)) {
     if (why) *why = "static obstacle";
@@ -190,7 +181,8 @@ bool trajectoryClear(const spline::BSpline& curve, double start_sim_s, double fr
   for (const conflict::Obstruction& o : threats.moving) clipped.push_back(clippedFrom(o, t0));
   const auto c = conflict::firstConflict(conflict::makeTimedCurve(piece, start_sim_s), clipped);
   if (c && why) {
-    *why = "obstruction " + std::to_string(c->with.value()) + " at t " + fmt(c->t_s - start_sim_s);
+    *why = "obstruction " + std::to_string(c->with.value()) + " at t " +
+           core::fmt(c->t_s - start_sim_s);
   }
   return !c;
 }
@@ -200,8 +192,9 @@ double firstConflictTime(const spline::BSpline& curve, double start_sim_s, doubl
   const spline::BSpline piece =
       from_s <= curve.tBegin()
           ? curve
-          : (from_s < curve.tEnd() ? curve.tailFrom(from_s)
-                                   : hover(curve.eval(curve.tEnd()), from_s, from_s + 1.0));
+          : (from_s < curve.tEnd()
+                 ? curve.tailFrom(from_s)
+                 : spline::BSpline::constant(curve.eval(curve.tEnd()), from_s, from_s + 1.0));
   double first = std::numeric_limits<double>::infinity();
   const double v_bound = std::max(piece.derivativeCurve().hullNormBound(), 1e-9);
   for (double t = piece.tBegin(); t <= piece.tEnd(); t += 0.05 / v_bound + 1e-3) {
@@ -286,7 +279,8 @@ std::optional<Replan> stopOnPath(const ReplanInput& in, const World& world, cons
   r.kind = ReplanKind::kStop;
   r.splice_time_s = t_s;
   if (speed < 1e-6 || t_s >= in.current->tEnd()) {
-    r.curve = headOf(*in.current, t_s).joinedWith(hover(st.p_m, t_s, t_s + 1.0));
+    r.curve =
+        headOf(*in.current, t_s).joinedWith(spline::BSpline::constant(st.p_m, t_s, t_s + 1.0));
     r.route = {st.p_m};
     r.route_times = {t_s};
     return r;
@@ -408,7 +402,8 @@ std::optional<Replan> bestDetour(const ReplanInput& in, const Threats& threats, 
           best = r;
           best->kind = ReplanKind::kDetour;
           best->factor = f;
-          best->note = "offset " + fmt(D) + " m, factor " + fmt(f) + ", phi " + fmt(phi);
+          best->note =
+              "offset " + core::fmt(D) + " m, factor " + core::fmt(f) + ", phi " + core::fmt(phi);
         }
         break;
       }
@@ -425,7 +420,7 @@ std::optional<Replan> avoidMoving(const ReplanInput& in, const Threats& threats,
   for (double f : options.slow_factors) {
     std::optional<Replan> r = retimed(in, f, world, plan, options);
     if (r && trajectoryClear(r->curve, in.start_sim_s, in.splice_time_s, threats, world, plan)) {
-      r->note = "slowed by " + fmt(f);
+      r->note = "slowed by " + core::fmt(f);
       return r;
     }
   }

@@ -7,6 +7,10 @@
 
 namespace swarm::spline {
 
+BSpline BSpline::constant(const Vec3& p, double t0_s, double t1_s) {
+  return BSpline(3, std::vector<Vec3>(4, p), {t0_s, t0_s, t0_s, t0_s, t1_s, t1_s, t1_s, t1_s});
+}
+
 std::string BSpline::validate(int degree, const std::vector<Vec3>& control_points,
                               const std::vector<double>& knots) {
   std::ostringstream why;

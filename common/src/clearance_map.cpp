@@ -28,16 +28,8 @@ std::optional<std::pair<Vec3, Vec3>> solidBounds(const Shape& s) {
 
 /// Owns the points its adaptor refers to and lives on the heap, so moving the map (a new
 /// static obstacle replaces World's map) never leaves the index pointing at a moved-from vector.
-struct ClearanceMap::Tree {
-  explicit Tree(std::vector<Vec3> p)
-      : pts(std::move(p)),
-        adaptor{pts},
-        index(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(detail::kKdLeafSize)) {
-    index.buildIndex();
-  }
-  std::vector<Vec3> pts;
-  detail::PointsAdaptor adaptor;
-  detail::KdTree index;
+struct ClearanceMap::Tree : detail::PointTree {
+  using PointTree::PointTree;
 };
 
 ClearanceMap::ClearanceMap(std::vector<Shape> shapes, double point_spacing_m)
@@ -53,7 +45,7 @@ ClearanceMap::ClearanceMap(std::vector<Shape> shapes, double point_spacing_m)
 
 const std::vector<Vec3>& ClearanceMap::points() const {
   static const std::vector<Vec3> kNone;
-  return tree_ ? tree_->pts : kNone;
+  return tree_ ? tree_->points() : kNone;
 }
 
 ClearanceMap::~ClearanceMap() = default;
@@ -69,9 +61,7 @@ double ClearanceMap::clearance(const Vec3& p) const {
   if (!tree_) return std::numeric_limits<double>::infinity();
   std::uint32_t idx = 0;
   double dist_sq = 0.0;
-  nanoflann::KNNResultSet<double, std::uint32_t> result(1);
-  result.init(&idx, &dist_sq);
-  tree_->index.findNeighbors(result, p.data(), nanoflann::SearchParams());
+  tree_->nearest(p, 1, &idx, &dist_sq);
   return std::sqrt(dist_sq) - margin_m_;
 }
 

@@ -156,10 +156,8 @@ Obstruction clippedFrom(const Obstruction& o, double t0) {
   if (rel < o.curve.tEnd())
     return makeObstruction(o.id, o.curve.tailFrom(rel), o.start_time_s, o.required_m);
   const Vec3 end = o.curve.eval(o.curve.tEnd());
-  return makeObstruction(o.id,
-                         spline::BSpline(3, std::vector<Vec3>(4, end),
-                                         {rel, rel, rel, rel, rel + 1, rel + 1, rel + 1, rel + 1}),
-                         o.start_time_s, o.required_m);
+  return makeObstruction(o.id, spline::BSpline::constant(end, rel, rel + 1), o.start_time_s,
+                         o.required_m);
 }
 
 std::optional<FirstConflict> firstConflict(const TimedCurve& mine,

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#include "swarm/core/constants.h"
+
 namespace swarm::env {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 double boxDistance(const Box& b, const Vec3& p) {
   const Vec3 c = (b.min_m + b.max_m) / 2.0;

@@ -9,16 +9,9 @@
 
 namespace swarm::roadmap {
 
-struct NodeIndex::Tree {
-  explicit Tree(const std::vector<Vec3>& pts)
-      : nodes(pts),
-        adaptor{nodes},
-        index(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(detail::kKdLeafSize)) {
-    index.buildIndex();
-  }
-  std::vector<Vec3> nodes;
-  detail::PointsAdaptor adaptor;
-  detail::KdTree index;
+/// Heap-held (see detail::PointTree), so moving a NodeIndex keeps the index valid.
+struct NodeIndex::Tree : detail::PointTree {
+  using PointTree::PointTree;
 };
 
 NodeIndex::NodeIndex(const std::vector<Vec3>& nodes) : tree_(std::make_unique<Tree>(nodes)) {}
@@ -27,11 +20,11 @@ NodeIndex::NodeIndex(NodeIndex&&) noexcept = default;
 NodeIndex& NodeIndex::operator=(NodeIndex&&) noexcept = default;
 
 std::vector<std::uint32_t> NodeIndex::nearest(const Vec3& p, std::size_t k) const {
-  k = std::min(k, tree_->nodes.size());
+  k = std::min(k, tree_->points().size());
   std::vector<std::uint32_t> idx(k);
   std::vector<double> d2(k);
   if (k == 0) return idx;
-  const std::size_t found = tree_->index.knnSearch(p.data(), k, idx.data(), d2.data());
+  const std::size_t found = tree_->nearest(p, k, idx.data(), d2.data());
   idx.resize(found);
   d2.resize(found);
   std::vector<std::size_t> order(found);

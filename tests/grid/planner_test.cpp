@@ -6,14 +6,13 @@
 #include <limits>
 
 #include "grid_test_util.h"
+#include "swarm/core/constants.h"
 #include "swarm/grid/distance_field.h"
 #include "swarm/grid/dwa.h"
 #include "swarm/grid/path_utils.h"
 
 namespace swarm::grid {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 /// A 20×20×6 m world with two box obstacles and a wall with a gap.
 struct World {

@@ -6,34 +6,34 @@
 #include <stdexcept>
 #include <string>
 
+#include "option_error.h"
+#include "swarm/core/constants.h"
+
 namespace swarm::grid {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-[[noreturn]] void bad(const std::string& field, double value, const std::string& rule) {
-  throw std::invalid_argument("DwaOptions: " + field + " must be " + rule + " (" +
-                              std::to_string(value) + ")");
-}
 
 double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
 }  // namespace
 
 void DwaOptions::validate() const {
-  if (!(v_max_mps > 0.0)) bad("v_max_mps", v_max_mps, "> 0");
-  if (!(omega_max_radps > 0.0)) bad("omega_max_radps", omega_max_radps, "> 0");
-  if (!(a_max_mps2 > 0.0)) bad("a_max_mps2", a_max_mps2, "> 0");
-  if (!(alpha_max_radps2 > 0.0)) bad("alpha_max_radps2", alpha_max_radps2, "> 0");
-  if (!(dt_s > 0.0)) bad("dt_s", dt_s, "> 0");
-  if (!(horizon_s >= dt_s)) bad("horizon_s", horizon_s, ">= dt_s");
-  if (v_samples < 2) bad("v_samples", v_samples, ">= 2");
-  if (omega_samples < 2) bad("omega_samples", omega_samples, ">= 2");
-  if (!(alpha >= 0.0)) bad("alpha", alpha, ">= 0");
-  if (!(beta >= 0.0)) bad("beta", beta, ">= 0");
-  if (!(gamma >= 0.0)) bad("gamma", gamma, ">= 0");
-  if (!(clearance_cap_m > 0.0)) bad("clearance_cap_m", clearance_cap_m, "> 0");
-  if (!(min_clearance_m >= 0.0)) bad("min_clearance_m", min_clearance_m, ">= 0");
+  if (!(v_max_mps > 0.0)) detail::badOption("DwaOptions", "v_max_mps", v_max_mps, "> 0");
+  if (!(omega_max_radps > 0.0))
+    detail::badOption("DwaOptions", "omega_max_radps", omega_max_radps, "> 0");
+  if (!(a_max_mps2 > 0.0)) detail::badOption("DwaOptions", "a_max_mps2", a_max_mps2, "> 0");
+  if (!(alpha_max_radps2 > 0.0))
+    detail::badOption("DwaOptions", "alpha_max_radps2", alpha_max_radps2, "> 0");
+  if (!(dt_s > 0.0)) detail::badOption("DwaOptions", "dt_s", dt_s, "> 0");
+  if (!(horizon_s >= dt_s)) detail::badOption("DwaOptions", "horizon_s", horizon_s, ">= dt_s");
+  if (v_samples < 2) detail::badOption("DwaOptions", "v_samples", v_samples, ">= 2");
+  if (omega_samples < 2) detail::badOption("DwaOptions", "omega_samples", omega_samples, ">= 2");
+  if (!(alpha >= 0.0)) detail::badOption("DwaOptions", "alpha", alpha, ">= 0");
+  if (!(beta >= 0.0)) detail::badOption("DwaOptions", "beta", beta, ">= 0");
+  if (!(gamma >= 0.0)) detail::badOption("DwaOptions", "gamma", gamma, ">= 0");
+  if (!(clearance_cap_m > 0.0))
+    detail::badOption("DwaOptions", "clearance_cap_m", clearance_cap_m, "> 0");
+  if (!(min_clearance_m >= 0.0))
+    detail::badOption("DwaOptions", "min_clearance_m", min_clearance_m, ">= 0");
 }
 
 DwaState dwaPropagate(const DwaState& s, double v, double omega, double dt) {

@@ -7,17 +7,12 @@
 #include <string>
 #include <utility>
 
+#include "option_error.h"
+#include "swarm/core/constants.h"
 #include "swarm/grid/path_utils.h"
 
 namespace swarm::grid {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-[[noreturn]] void bad(const std::string& field, double value, const std::string& rule) {
-  throw std::invalid_argument("DynamicJpsOptions: " + field + " must be " + rule + " (" +
-                              std::to_string(value) + ")");
-}
 
 double pointToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Vec3 ab = b - a;
@@ -29,13 +24,15 @@ double pointToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
 }  // namespace
 
 void DynamicJpsOptions::validate() const {
-  if (!(a0 >= 1.0)) bad("a0", a0, ">= 1");
-  if (!(b0 >= 1.0)) bad("b0", b0, ">= 1");
-  if (!(alpha >= 0.0)) bad("alpha", alpha, ">= 0");
-  if (!(beta >= 0.0)) bad("beta", beta, ">= 0");
-  if (!(gamma >= 0.0)) bad("gamma", gamma, ">= 0");
-  if (!(max_turn_rad > 0.0 && max_turn_rad <= kPi)) bad("max_turn_rad", max_turn_rad, "in (0, pi]");
-  if (!(deviation_scale_m > 0.0)) bad("deviation_scale_m", deviation_scale_m, "> 0");
+  if (!(a0 >= 1.0)) detail::badOption("DynamicJpsOptions", "a0", a0, ">= 1");
+  if (!(b0 >= 1.0)) detail::badOption("DynamicJpsOptions", "b0", b0, ">= 1");
+  if (!(alpha >= 0.0)) detail::badOption("DynamicJpsOptions", "alpha", alpha, ">= 0");
+  if (!(beta >= 0.0)) detail::badOption("DynamicJpsOptions", "beta", beta, ">= 0");
+  if (!(gamma >= 0.0)) detail::badOption("DynamicJpsOptions", "gamma", gamma, ">= 0");
+  if (!(max_turn_rad > 0.0 && max_turn_rad <= kPi))
+    detail::badOption("DynamicJpsOptions", "max_turn_rad", max_turn_rad, "in (0, pi]");
+  if (!(deviation_scale_m > 0.0))
+    detail::badOption("DynamicJpsOptions", "deviation_scale_m", deviation_scale_m, "> 0");
   jps.validate();
 }
 

@@ -6,15 +6,11 @@
 #include <string>
 
 #include "best_first.h"
+#include "option_error.h"
 #include "swarm/core/random.h"
 
 namespace swarm::grid {
 namespace {
-
-[[noreturn]] void bad(const std::string& field, double value, const std::string& rule) {
-  throw std::invalid_argument("MctsOptions: " + field + " must be " + rule + " (" +
-                              std::to_string(value) + ")");
-}
 
 struct TreeNode {
   std::uint32_t cell = 0;
@@ -190,13 +186,14 @@ class Mcts {
 }  // namespace
 
 void MctsOptions::validate() const {
-  if (iterations_per_step < 1) bad("iterations_per_step", iterations_per_step, ">= 1");
-  if (rollout_depth < 0) bad("rollout_depth", rollout_depth, ">= 0");
-  if (!(exploration >= 0.0)) bad("exploration", exploration, ">= 0");
-  if (!(goal_reward >= 0.0)) bad("goal_reward", goal_reward, ">= 0");
+  if (iterations_per_step < 1)
+    detail::badOption("MctsOptions", "iterations_per_step", iterations_per_step, ">= 1");
+  if (rollout_depth < 0) detail::badOption("MctsOptions", "rollout_depth", rollout_depth, ">= 0");
+  if (!(exploration >= 0.0)) detail::badOption("MctsOptions", "exploration", exploration, ">= 0");
+  if (!(goal_reward >= 0.0)) detail::badOption("MctsOptions", "goal_reward", goal_reward, ">= 0");
   if (!(rollout_greedy >= 0.0 && rollout_greedy <= 1.0))
-    bad("rollout_greedy", rollout_greedy, "in [0, 1]");
-  if (max_steps < 1) bad("max_steps", max_steps, ">= 1");
+    detail::badOption("MctsOptions", "rollout_greedy", rollout_greedy, "in [0, 1]");
+  if (max_steps < 1) detail::badOption("MctsOptions", "max_steps", max_steps, ">= 1");
 }
 
 SearchResult mctsPlan(const OccupancyGrid& grid, const RiskMap& risk, const Voxel& start,

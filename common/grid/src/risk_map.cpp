@@ -8,23 +8,18 @@
 #include <utility>
 
 #include "best_first.h"
+#include "option_error.h"
 
 namespace swarm::grid {
-namespace {
-
-[[noreturn]] void bad(const std::string& field, double value, const std::string& rule) {
-  throw std::invalid_argument("RiskMapOptions: " + field + " must be " + rule + " (" +
-                              std::to_string(value) + ")");
-}
-
-}  // namespace
-
 void RiskMapOptions::validate() const {
-  if (!(sigma_m > 0.0)) bad("sigma_m", sigma_m, "> 0");
-  if (!(risk_weight >= 0.0)) bad("risk_weight", risk_weight, ">= 0");
-  if (!(clearance_weight >= 0.0)) bad("clearance_weight", clearance_weight, ">= 0");
-  if (!(clearance_ref_m > 0.0)) bad("clearance_ref_m", clearance_ref_m, "> 0");
-  if (!(goal_gain >= 0.0)) bad("goal_gain", goal_gain, ">= 0");
+  if (!(sigma_m > 0.0)) detail::badOption("RiskMapOptions", "sigma_m", sigma_m, "> 0");
+  if (!(risk_weight >= 0.0))
+    detail::badOption("RiskMapOptions", "risk_weight", risk_weight, ">= 0");
+  if (!(clearance_weight >= 0.0))
+    detail::badOption("RiskMapOptions", "clearance_weight", clearance_weight, ">= 0");
+  if (!(clearance_ref_m > 0.0))
+    detail::badOption("RiskMapOptions", "clearance_ref_m", clearance_ref_m, "> 0");
+  if (!(goal_gain >= 0.0)) detail::badOption("RiskMapOptions", "goal_gain", goal_gain, ">= 0");
 }
 
 RiskMap::RiskMap(const OccupancyGrid& grid, const DistanceField& field,

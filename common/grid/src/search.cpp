@@ -9,6 +9,7 @@
 #include "best_first.h"
 #include "jps_internal.h"
 #include "node_table.h"
+#include "option_error.h"
 
 namespace swarm::grid {
 namespace {
@@ -177,9 +178,7 @@ class JpsSearch {
 
 void Priority::validate() const {
   auto bad = [](const std::string& field, double v) {
-    throw std::invalid_argument("Priority: " + field + " must be " +
-                                (field == "horizon" ? "positive" : "non-negative") + " (" +
-                                std::to_string(v) + ")");
+    detail::badOption("Priority", field, v, field == "horizon" ? "positive" : "non-negative");
   };
   if (!(g_weight >= 0.0)) bad("g_weight", g_weight);
   if (!(h_weight >= 0.0)) bad("h_weight", h_weight);

@@ -6,18 +6,13 @@
 #include <string>
 
 #include "jps_internal.h"
+#include "option_error.h"
+#include "swarm/core/constants.h"
 #include "swarm/grid/moves.h"
 #include "swarm/grid/path_utils.h"
 
 namespace swarm::grid {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-[[noreturn]] void bad(const std::string& field, double value, const std::string& rule) {
-  throw std::invalid_argument("TdcJpsOptions: " + field + " must be " + rule + " (" +
-                              std::to_string(value) + ")");
-}
 
 /// Share of blocked voxels in the (2r+1)³ cube around v (outside counts as blocked).
 double density(const OccupancyGrid& grid, const Voxel& v, int r) {
@@ -110,26 +105,36 @@ std::vector<Vec3> repairSmoothed(const OccupancyGrid& grid, const std::vector<Ve
 }
 
 void TdcJpsOptions::validate() const {
-  if (!(c1 >= 0.0)) bad("c1", c1, ">= 0");
-  if (!(theta_base_rad >= 0.0)) bad("theta_base_rad", theta_base_rad, ">= 0");
-  if (!(theta_scale_rad_m >= 0.0)) bad("theta_scale_rad_m", theta_scale_rad_m, ">= 0");
-  if (!(c2_m > 0.0)) bad("c2_m", c2_m, "> 0");
+  if (!(c1 >= 0.0)) detail::badOption("TdcJpsOptions", "c1", c1, ">= 0");
+  if (!(theta_base_rad >= 0.0))
+    detail::badOption("TdcJpsOptions", "theta_base_rad", theta_base_rad, ">= 0");
+  if (!(theta_scale_rad_m >= 0.0))
+    detail::badOption("TdcJpsOptions", "theta_scale_rad_m", theta_scale_rad_m, ">= 0");
+  if (!(c2_m > 0.0)) detail::badOption("TdcJpsOptions", "c2_m", c2_m, "> 0");
   if (!(theta_min_rad > 0.0 && theta_min_rad <= kPi))
-    bad("theta_min_rad", theta_min_rad, "in (0, pi]");
-  if (density_radius_voxels < 1) bad("density_radius_voxels", density_radius_voxels, ">= 1");
-  if (!(densify_angle_rad >= 0.0)) bad("densify_angle_rad", densify_angle_rad, ">= 0");
-  if (!(densify_step_rad > 0.0)) bad("densify_step_rad", densify_step_rad, "> 0");
-  if (!(densify_radius_m > 0.0)) bad("densify_radius_m", densify_radius_m, "> 0");
-  if (!(alpha >= 0.0)) bad("alpha", alpha, ">= 0");
-  if (!(beta >= 0.0)) bad("beta", beta, ">= 0");
-  if (!(gamma >= 0.0)) bad("gamma", gamma, ">= 0");
-  if (!(lambda >= 0.0)) bad("lambda", lambda, ">= 0");
-  if (!(kappa_max_per_m > 0.0)) bad("kappa_max_per_m", kappa_max_per_m, "> 0");
-  if (!(clearance_ref_m >= 0.0)) bad("clearance_ref_m", clearance_ref_m, ">= 0");
-  if (!(learning_rate > 0.0)) bad("learning_rate", learning_rate, "> 0");
-  if (!(momentum >= 0.0 && momentum < 1.0)) bad("momentum", momentum, "in [0, 1)");
-  if (iterations < 0) bad("iterations", iterations, ">= 0");
-  if (!(max_step_m > 0.0)) bad("max_step_m", max_step_m, "> 0");
+    detail::badOption("TdcJpsOptions", "theta_min_rad", theta_min_rad, "in (0, pi]");
+  if (density_radius_voxels < 1)
+    detail::badOption("TdcJpsOptions", "density_radius_voxels", density_radius_voxels, ">= 1");
+  if (!(densify_angle_rad >= 0.0))
+    detail::badOption("TdcJpsOptions", "densify_angle_rad", densify_angle_rad, ">= 0");
+  if (!(densify_step_rad > 0.0))
+    detail::badOption("TdcJpsOptions", "densify_step_rad", densify_step_rad, "> 0");
+  if (!(densify_radius_m > 0.0))
+    detail::badOption("TdcJpsOptions", "densify_radius_m", densify_radius_m, "> 0");
+  if (!(alpha >= 0.0)) detail::badOption("TdcJpsOptions", "alpha", alpha, ">= 0");
+  if (!(beta >= 0.0)) detail::badOption("TdcJpsOptions", "beta", beta, ">= 0");
+  if (!(gamma >= 0.0)) detail::badOption("TdcJpsOptions", "gamma", gamma, ">= 0");
+  if (!(lambda >= 0.0)) detail::badOption("TdcJpsOptions", "lambda", lambda, ">= 0");
+  if (!(kappa_max_per_m > 0.0))
+    detail::badOption("TdcJpsOptions", "kappa_max_per_m", kappa_max_per_m, "> 0");
+  if (!(clearance_ref_m >= 0.0))
+    detail::badOption("TdcJpsOptions", "clearance_ref_m", clearance_ref_m, ">= 0");
+  if (!(learning_rate > 0.0))
+    detail::badOption("TdcJpsOptions", "learning_rate", learning_rate, "> 0");
+  if (!(momentum >= 0.0 && momentum < 1.0))
+    detail::badOption("TdcJpsOptions", "momentum", momentum, "in [0, 1)");
+  if (iterations < 0) detail::badOption("TdcJpsOptions", "iterations", iterations, ">= 0");
+  if (!(max_step_m > 0.0)) detail::badOption("TdcJpsOptions", "max_step_m", max_step_m, "> 0");
   jps.validate();
 }
 

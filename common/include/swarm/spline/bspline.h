@@ -17,6 +17,9 @@ class BSpline {
   /// throws std::invalid_argument otherwise (use validate() for untrusted data).
   BSpline(int degree, std::vector<Vec3> control_points, std::vector<double> knots);
 
+  /// A cubic standing still at p over [t0_s, t1_s] (t0_s < t1_s): the one way to build a
+  /// hover, a resting peer or a curve clipped past its end.
+  static BSpline constant(const Vec3& p, double t0_s = 0.0, double t1_s = 1.0);
   /// Empty string when (degree, points, knots) form a usable clamped spline, else the reason.
   static std::string validate(int degree, const std::vector<Vec3>& control_points,
                               const std::vector<double>& knots);
