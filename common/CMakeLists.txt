@@ -11,6 +11,7 @@ add_library(swarm_common
   src/query.cpp
   src/conflict.cpp
   src/negotiation.cpp
+  src/kinds.cpp
   src/scenario.cpp
   src/messages.cpp
   src/validate.cpp

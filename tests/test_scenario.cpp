@@ -34,10 +34,49 @@ TEST(Scenario, GoodFileLoadsWithDefaults) {
   EXPECT_EQ(s.name, "unit");
   EXPECT_EQ(s.obstacles.size(), 3u);
   EXPECT_EQ(s.vehicles.size(), 2u);
-  EXPECT_EQ(s.planner, "prm");
+  EXPECT_EQ(s.planner, config::PlannerKind::kPrm);
   EXPECT_DOUBLE_EQ(s.runtime.time_scale, 1.0);
   ASSERT_NE(s.vehicle(VehicleId(2)), nullptr);
   EXPECT_EQ(s.vehicle(VehicleId(3)), nullptr);
+}
+
+TEST(Scenario, EnumeratedOptionsAreParsedOnceIntoTheirEnums) {
+  const Scenario s = parseScenario(
+      replaced("separation_m: 1.0",
+               "separation_m: 1.0\nplanner: tdc_jps\nsensing: {mode: sensed}\n"
+               "network: {discovery: initial_peers, initial_peers: [10.0.0.1], transport: udp}"),
+      "unit.yaml");
+  EXPECT_EQ(s.planner, PlannerKind::kTdcJps);
+  EXPECT_EQ(s.sensing.mode, SensingMode::kSensed);
+  EXPECT_EQ(s.network.discovery, DiscoveryMode::kInitialPeers);
+  EXPECT_EQ(s.network.transport, TransportKind::kUdp);
+  const Scenario d = parseScenario(kGood, "unit.yaml");
+  EXPECT_EQ(d.sensing.mode, SensingMode::kBroadcast);
+  EXPECT_EQ(d.network.discovery, DiscoveryMode::kMulticast);
+  EXPECT_EQ(d.network.transport, TransportKind::kDefault);
+}
+
+TEST(Kinds, EveryNameRoundTripsAndUnknownNamesAreRejected) {
+  ASSERT_EQ(knownPlanners().size(), 8u);
+  for (PlannerKind p : knownPlanners()) EXPECT_EQ(parse<PlannerKind>(toString(p)), p);
+  EXPECT_EQ(toString(PlannerKind::kRiskDijkstra), "risk_dijkstra");
+  EXPECT_FALSE(isGridPlanner(PlannerKind::kPrm));
+  EXPECT_TRUE(isGridPlanner(PlannerKind::kMcts));
+  for (SensingMode m : {SensingMode::kBroadcast, SensingMode::kSensed}) {
+    EXPECT_EQ(parse<SensingMode>(toString(m)), m);
+  }
+  for (DiscoveryMode m :
+       {DiscoveryMode::kMulticast, DiscoveryMode::kInitialPeers, DiscoveryMode::kDiscoveryServer}) {
+    EXPECT_EQ(parse<DiscoveryMode>(toString(m)), m);
+  }
+  for (TransportKind t : {TransportKind::kDefault, TransportKind::kUdp}) {
+    EXPECT_EQ(parse<TransportKind>(toString(t)), t);
+  }
+  EXPECT_FALSE(parse<PlannerKind>("rrt"));
+  EXPECT_FALSE(parse<PlannerKind>("JPS"));  // names are exact
+  EXPECT_FALSE(parse<TransportKind>(""));
+  EXPECT_EQ(choices<TransportKind>(), "default or udp");
+  EXPECT_EQ(choices<DiscoveryMode>(), "multicast, initial_peers or discovery_server");
 }
 
 struct BadCase {
@@ -84,6 +123,16 @@ INSTANTIATE_TEST_SUITE_P(
                 "bad.yaml: vehicles\\[0\\].start: must be \\[x, y, z\\]"},
         BadCase{"unknown_planner", replaced("separation_m: 1.0", "separation_m: 1.0\nplanner: rrt"),
                 "bad.yaml: planner: unknown planner \\(rrt\\)"},
+        BadCase{"unknown_sensing_mode",
+                replaced("separation_m: 1.0", "separation_m: 1.0\nsensing: {mode: radar}"),
+                "bad.yaml: sensing.mode: must be broadcast or sensed \\(radar\\)"},
+        BadCase{"unknown_discovery",
+                replaced("separation_m: 1.0", "separation_m: 1.0\nnetwork: {discovery: mdns}"),
+                "bad.yaml: network.discovery: must be multicast, initial_peers or "
+                "discovery_server \\(mdns\\)"},
+        BadCase{"unknown_transport",
+                replaced("separation_m: 1.0", "separation_m: 1.0\nnetwork: {transport: tcp}"),
+                "bad.yaml: network.transport: must be default or udp \\(tcp\\)"},
         BadCase{"inverted_box", replaced("max: [10, 4, 5]", "max: [7, 4, 5]"),
                 "bad.yaml: obstacles\\[0\\].box.max: must exceed min"},
         BadCase{"not_yaml", "name: [unclosed", "bad.yaml: not valid YAML"},

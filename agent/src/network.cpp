@@ -27,8 +27,10 @@ dds::DdsOptions ddsOptionsFor(const config::Scenario& s, const NetworkFlags& f,
   dds::DdsOptions o;
   o.participant_name = name;
   o.domain_id = f.domain_id >= 0 ? f.domain_id : s.network.domain_id;
-  o.transport = f.transport.empty() ? s.network.transport : f.transport;
-  o.discovery = f.discovery.empty() ? s.network.discovery : f.discovery;
+  o.transport =
+      f.transport.empty() ? std::string(config::toString(s.network.transport)) : f.transport;
+  o.discovery =
+      f.discovery.empty() ? std::string(config::toString(s.network.discovery)) : f.discovery;
   o.initial_peers = f.peers.empty() ? s.network.initial_peers : f.peers;
   o.discovery_server = f.discovery_server.empty() ? s.network.discovery_server : f.discovery_server;
   o.profiles_file = f.profiles_file;

@@ -15,7 +15,7 @@ nlohmann::json planToJson(VehicleId id, const plan::World& world, const plan::Ve
   nlohmann::json j;
   j["vehicle_id"] = id.value();
   j["status"] = std::string(toString(plan.status));
-  j["planner"] = world.planner();
+  j["planner"] = std::string(config::toString(world.planner()));
   j["roadmap_digest"] = world.digest();
   j["roadmap_nodes"] = world.roadmap().nodes.size();
   j["roadmap_edges"] = world.roadmap().edges.size();

@@ -217,7 +217,7 @@ void Vehicle::ingest(double now_s) {
     deaf_since_s_.clear();
   }
   ingestObstacles(in.obstacles, now_s);
-  if (scenario_.sensing.mode == "sensed") sense(now_s);
+  if (scenario_.sensing.mode == config::SensingMode::kSensed) sense(now_s);
   // A lost peer heard again (partition healed, process restarted) counts as back only once a
   // trajectory of it arrives; both sides republish theirs so that happens at once.
   std::vector<VehicleId> heard = in.recovered_vehicles;

@@ -9,7 +9,7 @@ namespace {
 
 roadmap::RoadmapOptions roadmapOptionsFor(const config::Scenario& s) {
   roadmap::RoadmapOptions o = s.roadmap;
-  if (s.planner != "prm") o.samples = 0;  // grid planners need no roadmap
+  if (config::isGridPlanner(s.planner)) o.samples = 0;  // grid planners need no roadmap
   return o;
 }
 
@@ -25,7 +25,7 @@ World::World(const config::Scenario& s, int threads)
       index_(roadmap_.nodes),
       voxel_size_m_(s.grid.voxel_size_m),
       shapes_(s.obstacles) {
-  if (planner_ != "prm") {
+  if (config::isGridPlanner(planner_)) {
     grid_ = std::make_unique<grid::OccupancyGrid>(
         grid::OccupancyGrid::fromShapes(bounds_, shapes_, voxel_size_m_, d_safe_m_));
   }

@@ -69,6 +69,19 @@ class Reader {
     }
     return v;
   }
+  /// An enumerated option: its snake_case name parsed once here; a bad name fails with
+  /// `problem` (or "must be <choices>") and the value.
+  template <typename E>
+  E kind(const std::string& key, E fallback, const std::string& problem = "") {
+    if (!has(key)) {
+      used_.insert(key);
+      return fallback;
+    }
+    const std::string text = get<std::string>(key);
+    const std::optional<E> v = parse<E>(text);
+    if (!v) fail(field(key), problem.empty() ? "must be " + choices<E>() : problem, text);
+    return *v;
+  }
   Reader child(const std::string& key) { return Reader(node(key), field(key), origin_); }
   /// Call last: any key never read is unknown.
   void finish() const {
@@ -266,7 +279,7 @@ Scenario parseRoot(const YAML::Node& root, const std::string& origin) {
     m.finish();
   }
   s.separation_m = r.get<double>("separation_m");
-  s.planner = r.get<std::string>("planner", s.planner);
+  s.planner = r.kind("planner", s.planner, "unknown planner");
   if (r.has("grid")) {
     Reader g = r.child("grid");
     s.grid.voxel_size_m = g.get<double>("voxel_size_m", s.grid.voxel_size_m);
@@ -290,11 +303,11 @@ Scenario parseRoot(const YAML::Node& root, const std::string& origin) {
   if (r.has("network")) {
     Reader n = r.child("network");
     NetworkOptions& o = s.network;
-    o.discovery = n.get<std::string>("discovery", o.discovery);
+    o.discovery = n.kind("discovery", o.discovery);
     o.initial_peers = n.get<std::vector<std::string>>("initial_peers", o.initial_peers);
     o.discovery_server = n.get<std::string>("discovery_server", o.discovery_server);
     o.domain_id = n.get<int>("domain_id", o.domain_id);
-    o.transport = n.get<std::string>("transport", o.transport);
+    o.transport = n.kind("transport", o.transport);
     n.finish();
   }
   if (r.has("scripted_obstacles")) {
@@ -307,7 +320,7 @@ Scenario parseRoot(const YAML::Node& root, const std::string& origin) {
   }
   if (r.has("sensing")) {
     Reader n = r.child("sensing");
-    s.sensing.mode = n.get<std::string>("mode", s.sensing.mode);
+    s.sensing.mode = n.kind("mode", s.sensing.mode);
     s.sensing.range_m = n.get<double>("range_m", s.sensing.range_m);
     n.finish();
   }
@@ -354,9 +367,6 @@ void Scenario::validate() const {
   }
   requirePositive(s, "roadmap.max_edge_length_m", roadmap.max_edge_length_m);
   requirePositive(s, "separation_m", separation_m);
-  if (std::find(knownPlanners().begin(), knownPlanners().end(), planner) == knownPlanners().end()) {
-    fail(s, "planner", "unknown planner", planner);
-  }
   requirePositive(s, "grid.voxel_size_m", grid.voxel_size_m);
   requirePositive(s, "runtime.time_scale", runtime.time_scale);
   requirePositive(s, "runtime.negotiation_window_s", runtime.negotiation_window_s);
@@ -375,22 +385,11 @@ void Scenario::validate() const {
     fail(s, "runtime.peer_silence_s", "must cover at least 3 state periods (1/state_rate_hz)",
          str(runtime.peer_silence_s));
   }
-  const std::vector<std::string> modes = {"multicast", "initial_peers", "discovery_server"};
-  if (std::find(modes.begin(), modes.end(), network.discovery) == modes.end()) {
-    fail(s, "network.discovery", "must be multicast, initial_peers or discovery_server",
-         network.discovery);
-  }
-  if (network.discovery == "initial_peers" && network.initial_peers.empty()) {
+  if (network.discovery == DiscoveryMode::kInitialPeers && network.initial_peers.empty()) {
     fail(s, "network.initial_peers", "must list at least one peer for initial_peers", "");
-  }
-  if (network.transport != "default" && network.transport != "udp") {
-    fail(s, "network.transport", "must be default or udp", network.transport);
   }
   if (network.domain_id < 0 || network.domain_id > 232) {
     fail(s, "network.domain_id", "must be in 0..232", str(network.domain_id));
-  }
-  if (sensing.mode != "broadcast" && sensing.mode != "sensed") {
-    fail(s, "sensing.mode", "must be broadcast or sensed", sensing.mode);
   }
   requirePositive(s, "sensing.range_m", sensing.range_m);
   std::set<std::uint32_t> obstacle_ids;

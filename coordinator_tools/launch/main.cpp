@@ -120,7 +120,8 @@ int run(const Options& o) {
   // The obstacle injector, when the scenario broadcasts scripted obstacles; it learns the launch
   // from the trajectories, so it only has to be up before the vehicles commit.
   std::unique_ptr<ChildProcess> obstacles;
-  if (!scenario.scripted_obstacles.empty() && scenario.sensing.mode == "broadcast") {
+  if (!scenario.scripted_obstacles.empty() &&
+      scenario.sensing.mode == swarm::config::SensingMode::kBroadcast) {
     std::vector<std::string> oargv = {bin + "/swarm_obstacles", "--config", o.scenario_path,
                                       "--log-level", o.log_level};
     const auto onet = networkArgs(o, "obstacles");

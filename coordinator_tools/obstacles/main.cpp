@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   try {
     swarm::cli::initLogging("obstacles", log_level);
     const swarm::config::Scenario scenario = swarm::config::loadScenario(config_path);
-    if (scenario.sensing.mode == "sensed") {
+    if (scenario.sensing.mode == swarm::config::SensingMode::kSensed) {
       swarm::cli::logLine("info",
                           "sensing.mode is sensed: vehicles sense the obstacles "
                           "themselves; nothing to publish");

@@ -49,16 +49,25 @@ TEST(PlanOnGrid, EveryPlannerReachesTheGoalKeepingTheSafetyDistance) {
   const Vec3 start(2, 2, 3), goal(18, 18, 3);
   GridPlannerOptions options;
   options.mcts.iterations_per_step = 100;
-  for (const std::string& planner : gridPlanners()) {
+  for (const config::PlannerKind planner : gridPlanners()) {
     const GridPlanResult r = planOnGrid(planner, w.grid, start, goal, options);
-    ASSERT_EQ(r.status, PlanStatus::kOk) << planner;
-    ASSERT_GE(r.waypoints.size(), 2u) << planner;
-    EXPECT_EQ(r.waypoints.front(), start) << planner;
-    EXPECT_EQ(r.waypoints.back(), goal) << planner;
-    EXPECT_GT(r.stats.nodes_expanded, 0u) << planner;
-    EXPECT_GE(w.minDistance(r.waypoints), w.d_safe) << planner;
-    EXPECT_EQ(r.stats.time_ms, 0.0) << planner;
+    ASSERT_EQ(r.status, PlanStatus::kOk) << config::toString(planner);
+    ASSERT_GE(r.waypoints.size(), 2u) << config::toString(planner);
+    EXPECT_EQ(r.waypoints.front(), start) << config::toString(planner);
+    EXPECT_EQ(r.waypoints.back(), goal) << config::toString(planner);
+    EXPECT_GT(r.stats.nodes_expanded, 0u) << config::toString(planner);
+    EXPECT_GE(w.minDistance(r.waypoints), w.d_safe) << config::toString(planner);
+    EXPECT_EQ(r.stats.time_ms, 0.0) << config::toString(planner);
   }
+}
+
+TEST(PlanOnGrid, GridPlannersAreTheKnownPlannersButPrm) {
+  std::vector<config::PlannerKind> expected;
+  for (config::PlannerKind p : config::knownPlanners()) {
+    if (p != config::PlannerKind::kPrm) expected.push_back(p);
+  }
+  EXPECT_EQ(gridPlanners(), expected);
+  EXPECT_EQ(gridPlanners().size(), 7u);
 }
 
 TEST(PlanOnGrid, OptimalPlannersAgreeAndTheClockIsInjected) {
@@ -66,8 +75,8 @@ TEST(PlanOnGrid, OptimalPlannersAgreeAndTheClockIsInjected) {
   const Vec3 start(2, 2, 3), goal(18, 18, 3);
   double fake_ms = 10.0;
   const auto clock = [&fake_ms] { return fake_ms += 2.5; };
-  const GridPlanResult a = planOnGrid("astar", w.grid, start, goal, {}, clock);
-  const GridPlanResult j = planOnGrid("jps", w.grid, start, goal, {}, clock);
+  const GridPlanResult a = planOnGrid(config::PlannerKind::kAstar, w.grid, start, goal, {}, clock);
+  const GridPlanResult j = planOnGrid(config::PlannerKind::kJps, w.grid, start, goal, {}, clock);
   EXPECT_DOUBLE_EQ(a.stats.time_ms, 2.5);
   EXPECT_NEAR(pathLength(a.waypoints), pathLength(j.waypoints), 1e-9);
   EXPECT_LT(j.stats.nodes_expanded, a.stats.nodes_expanded);
@@ -75,45 +84,46 @@ TEST(PlanOnGrid, OptimalPlannersAgreeAndTheClockIsInjected) {
 
 TEST(PlanOnGrid, Statuses) {
   const World w;
-  for (const std::string& planner : gridPlanners()) {
+  for (const config::PlannerKind planner : gridPlanners()) {
     GridPlannerOptions o;
     o.mcts.max_steps = 50;
     o.mcts.iterations_per_step = 20;
     EXPECT_EQ(planOnGrid(planner, w.grid, Vec3(6.5, 5, 3), Vec3(18, 18, 3), o).status,
               PlanStatus::kStartInCollision)
-        << planner;
+        << config::toString(planner);
     EXPECT_EQ(planOnGrid(planner, w.grid, Vec3(2, 2, 3), Vec3(16, 3, 3), o).status,
               PlanStatus::kGoalInCollision)
-        << planner;
+        << config::toString(planner);
     EXPECT_EQ(planOnGrid(planner, w.grid, Vec3(2, 2, 3), Vec3(25, 2, 3), o).status,
               PlanStatus::kGoalInCollision)
-        << planner;
+        << config::toString(planner);
   }
   World closed;
   closed.shapes.push_back(env::Box{Vec3(6, 13, 0), Vec3(7, 20, 6)});
   closed.grid = OccupancyGrid::fromShapes(closed.bounds, closed.shapes, 0.5, closed.d_safe);
-  for (const std::string& planner : gridPlanners()) {
+  for (const config::PlannerKind planner : gridPlanners()) {
     GridPlannerOptions o;
     o.mcts.max_steps = 200;
     o.mcts.iterations_per_step = 10;
     EXPECT_EQ(planOnGrid(planner, closed.grid, Vec3(2, 2, 3), Vec3(18, 18, 3), o).status,
               PlanStatus::kNoPath)
-        << planner;
+        << config::toString(planner);
   }
 }
 
 TEST(PlanOnGrid, MisuseThrowsNamingTheProblem) {
   const World w;
+  EXPECT_FALSE(config::parse<config::PlannerKind>("rrt"));  // an unknown name never gets here
   try {
-    planOnGrid("rrt", w.grid, Vec3(2, 2, 3), Vec3(18, 18, 3));
+    planOnGrid(config::PlannerKind::kPrm, w.grid, Vec3(2, 2, 3), Vec3(18, 18, 3));
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("'rrt'"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("'prm' is not a grid planner"), std::string::npos);
   }
   GridPlannerOptions o;
   o.dynamic_jps.b0 = 0.5;
   try {
-    planOnGrid("dynamic_jps", w.grid, Vec3(2, 2, 3), Vec3(18, 18, 3), o);
+    planOnGrid(config::PlannerKind::kDynamicJps, w.grid, Vec3(2, 2, 3), Vec3(18, 18, 3), o);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("DynamicJpsOptions: b0"), std::string::npos);
@@ -291,7 +301,7 @@ TEST(Dwa, FollowsTheGlobalPathPastAnObstacleWithoutTouchingIt) {
   }
   const DistanceField field(g);
   const Vec3 start(1.0, 5.0, 1.125), goal(9.0, 5.0, 1.125);
-  const GridPlanResult global = planOnGrid("risk_astar", g, start, goal);
+  const GridPlanResult global = planOnGrid(config::PlannerKind::kRiskAstar, g, start, goal);
   ASSERT_EQ(global.status, PlanStatus::kOk);
   DwaOptions o;
   DwaState s;

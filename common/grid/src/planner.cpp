@@ -1,6 +1,5 @@
 #include "swarm/grid/planner.h"
 
-#include <algorithm>
 #include <stdexcept>
 
 #include "swarm/grid/distance_field.h"
@@ -16,17 +15,22 @@ void GridPlannerOptions::validate() const {
   mcts.validate();
 }
 
-const std::vector<std::string>& gridPlanners() {
-  static const std::vector<std::string> kPlanners = {
-      "astar", "jps", "dynamic_jps", "tdc_jps", "risk_dijkstra", "risk_astar", "mcts"};
+const std::vector<config::PlannerKind>& gridPlanners() {
+  static const std::vector<config::PlannerKind> kPlanners = [] {
+    std::vector<config::PlannerKind> out;
+    for (config::PlannerKind p : config::knownPlanners()) {
+      if (config::isGridPlanner(p)) out.push_back(p);
+    }
+    return out;
+  }();
   return kPlanners;
 }
 
-GridPlanResult planOnGrid(const std::string& planner, const OccupancyGrid& grid, const Vec3& start,
+GridPlanResult planOnGrid(config::PlannerKind planner, const OccupancyGrid& grid, const Vec3& start,
                           const Vec3& goal, const GridPlannerOptions& options) {
-  const auto& names = gridPlanners();
-  if (std::find(names.begin(), names.end(), planner) == names.end()) {
-    throw std::invalid_argument("planOnGrid: unknown planner '" + planner + "'");
+  if (!config::isGridPlanner(planner)) {
+    throw std::invalid_argument("planOnGrid: '" + std::string(config::toString(planner)) +
+                                "' is not a grid planner");
   }
   options.validate();
   GridPlanResult out;
@@ -40,7 +44,7 @@ GridPlanResult planOnGrid(const std::string& planner, const OccupancyGrid& grid,
     out.status = PlanStatus::kGoalInCollision;
     return out;
   }
-  if (planner == "tdc_jps") {
+  if (planner == config::PlannerKind::kTdcJps) {
     const DistanceField field(grid);
     const TdcJpsResult r = tdcJps(grid, field, start, goal, options.tdc_jps);
     out.status = r.search.status;
@@ -49,19 +53,19 @@ GridPlanResult planOnGrid(const std::string& planner, const OccupancyGrid& grid,
     return out;
   }
   SearchResult r;
-  if (planner == "astar") {
+  if (planner == config::PlannerKind::kAstar) {
     r = astar(grid, *s, *t);
-  } else if (planner == "jps") {
+  } else if (planner == config::PlannerKind::kJps) {
     r = jps(grid, *s, *t, options.jps);
-  } else if (planner == "dynamic_jps") {
+  } else if (planner == config::PlannerKind::kDynamicJps) {
     r = jps(grid, *s, *t, options.dynamic_jps.jps, adaptivePriority(options.dynamic_jps));
   } else {
     const DistanceField field(grid);
     const RiskMap risk(grid, field, options.risk);
-    if (planner == "mcts") {
+    if (planner == config::PlannerKind::kMcts) {
       r = mctsPlan(grid, risk, *s, *t, options.mcts);
     } else {
-      r = riskSearch(grid, risk, *s, *t, planner == "risk_astar");
+      r = riskSearch(grid, risk, *s, *t, planner == config::PlannerKind::kRiskAstar);
     }
   }
   out.status = r.status;
@@ -71,7 +75,7 @@ GridPlanResult planOnGrid(const std::string& planner, const OccupancyGrid& grid,
   return out;
 }
 
-GridPlanResult planOnGrid(const std::string& planner, const OccupancyGrid& grid, const Vec3& start,
+GridPlanResult planOnGrid(config::PlannerKind planner, const OccupancyGrid& grid, const Vec3& start,
                           const Vec3& goal, const GridPlannerOptions& options,
                           const std::function<double()>& now_ms) {
   const double t0 = now_ms();

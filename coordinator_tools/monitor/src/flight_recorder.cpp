@@ -170,7 +170,7 @@ FlightRecorder::FlightRecorder(const config::Scenario& scenario, plan::World& wo
                         {"vanish_at_s", o.vanish_at_s}});
   }
   header["scripted_obstacles"] = scripted;
-  header["sensing_mode"] = scenario.sensing.mode;
+  header["sensing_mode"] = std::string(config::toString(scenario.sensing.mode));
   nlohmann::json vehicles = nlohmann::json::array();
   for (const config::VehicleSpec& v : scenario.vehicles) {
     vehicles.push_back({{"id", v.id.value()}, {"start", vec(v.start_m)}, {"goal", vec(v.goal_m)}});

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "swarm/config/kinds.h"
 #include "swarm/core/types.h"
 #include "swarm/env/obstacles.h"
 #include "swarm/env/safety.h"
@@ -25,13 +26,6 @@ struct VehicleSpec {
   Vec3 goal_m = Vec3::Zero();
 };
 
-/// Global planner that produces the waypoints fed to the spline.
-inline const std::vector<std::string>& knownPlanners() {
-  static const std::vector<std::string> kPlanners = {
-      "prm", "astar", "jps", "dynamic_jps", "tdc_jps", "risk_dijkstra", "risk_astar", "mcts"};
-  return kPlanners;
-}
-
 /// Occupancy-grid parameters for the grid planners.
 struct GridOptions {
   double voxel_size_m = 0.5;
@@ -39,11 +33,11 @@ struct GridOptions {
 
 /// How vehicles find each other on the network.
 struct NetworkOptions {
-  std::string discovery = "multicast";     ///< multicast | initial_peers | discovery_server
-  std::vector<std::string> initial_peers;  ///< "ip" or "ip:port", for initial_peers
+  DiscoveryMode discovery = DiscoveryMode::kMulticast;
+  std::vector<std::string> initial_peers;            ///< "ip" or "ip:port", for initial_peers
   std::string discovery_server = "127.0.0.1:11811";  ///< for discovery_server
   int domain_id = 0;
-  std::string transport = "default";  ///< default (shm + udp) | udp
+  TransportKind transport = TransportKind::kDefault;
 };
 
 /// Parameters of the decentralized runtime.
@@ -78,7 +72,7 @@ struct ScriptedObstacle {
 
 /// How vehicles learn of scripted obstacles.
 struct SensingOptions {
-  std::string mode = "broadcast";  ///< broadcast (the injector publishes) | sensed (within range)
+  SensingMode mode = SensingMode::kBroadcast;
   double range_m = 6.0;
 };
 
@@ -92,8 +86,8 @@ struct Scenario {
   env::VehicleLimits limits;
   roadmap::RoadmapOptions roadmap;
   std::vector<VehicleSpec> vehicles;
-  double separation_m = 1.0;  ///< required distance between vehicle centres
-  std::string planner = "prm";
+  double separation_m = 1.0;                ///< required distance between vehicle centres
+  PlannerKind planner = PlannerKind::kPrm;  ///< global planner that feeds the spline
   GridOptions grid;
   NetworkOptions network;
   RuntimeOptions runtime;

@@ -33,7 +33,7 @@ class World {
   /// Digest of what every vehicle must hold identically: the roadmap (prm) or the grid.
   const std::string& digest() const { return digest_; }
   /// The scenario's global planner.
-  const std::string& planner() const { return planner_; }
+  config::PlannerKind planner() const { return planner_; }
   /// The occupancy grid of a grid planner (nullptr for prm).
   const grid::OccupancyGrid* grid() const { return grid_.get(); }
 
@@ -42,7 +42,7 @@ class World {
   void applyStaticObstacle(const env::Shape& shape);
 
  private:
-  std::string planner_;
+  config::PlannerKind planner_;
   Bounds bounds_;
   double spacing_m_;
   double d_safe_m_;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "swarm/config/kinds.h"
 #include "swarm/core/plan_status.h"
 #include "swarm/core/types.h"
 #include "swarm/grid/dynamic_jps.h"
@@ -40,21 +41,22 @@ struct GridPlannerOptions {
   void validate() const;
 };
 
-/// The planners planOnGrid accepts.
-const std::vector<std::string>& gridPlanners();
+/// The planners planOnGrid accepts: config::knownPlanners() that are grid planners.
+const std::vector<config::PlannerKind>& gridPlanners();
 
 /// Plans from start to goal on `grid` with one of astar, jps, dynamic_jps, tdc_jps,
 /// risk_dijkstra, risk_astar, mcts. Waypoints run from `start` to `goal` through the voxel
 /// path's turning points (tdc_jps: reconstructed, densified and smoothed as its paper does);
 /// every point of them keeps d_safe from the obstacles the grid was built from.
 /// kStartInCollision / kGoalInCollision when the voxel is blocked or outside the grid, kNoPath
-/// when unreachable. Throws std::invalid_argument for an unknown planner or bad options.
-GridPlanResult planOnGrid(const std::string& planner, const OccupancyGrid& grid, const Vec3& start,
+/// when unreachable. Throws std::invalid_argument for a planner that is not a grid planner
+/// (prm) or bad options.
+GridPlanResult planOnGrid(config::PlannerKind planner, const OccupancyGrid& grid, const Vec3& start,
                           const Vec3& goal, const GridPlannerOptions& options = {});
 
 /// Same, timing the query with `now_ms` (a monotonic clock in milliseconds, injected so the
 /// algorithms never read one) into stats.time_ms.
-GridPlanResult planOnGrid(const std::string& planner, const OccupancyGrid& grid, const Vec3& start,
+GridPlanResult planOnGrid(config::PlannerKind planner, const OccupancyGrid& grid, const Vec3& start,
                           const Vec3& goal, const GridPlannerOptions& options,
                           const std::function<double()>& now_ms);
 
