@@ -21,10 +21,6 @@ void PeerObstructionOptions::validate() const {
   check(lost_grace_sim_s, "lost_grace_sim_s");
 }
 
-spline::BSpline standingStill(const Vec3& p) {
-  return spline::BSpline(3, std::vector<Vec3>(4, p), {0, 0, 0, 0, 1, 1, 1, 1});
-}
-
 PeerObstructions::PeerObstructions(PeerObstructionOptions options, const config::Scenario& scenario,
                                    const PeerHealth& health, VehicleId self)
     : options_(options),
@@ -59,8 +55,8 @@ std::vector<conflict::Obstruction> PeerObstructions::lostRegion(const Peer& peer
       peer.state ? clock_.toSim_s(peer.state->time_s + corr) : now_sim_s;
   std::vector<conflict::Obstruction> out;
   if (peer.state) {
-    out.push_back(
-        conflict::makeObstruction(pid, standingStill(peer.state->position_m), now_sim_s, sep));
+    out.push_back(conflict::makeObstruction(pid, spline::BSpline::constant(peer.state->position_m),
+                                            now_sim_s, sep));
   }
   // Unheard, it may have stopped or slowed anywhere on its path since it was last heard of. Once
   // its trajectory has ended by the grace period it has either arrived (it stays at its goal,
@@ -73,7 +69,8 @@ std::vector<conflict::Obstruction> PeerObstructions::lostRegion(const Peer& peer
   const double step =
       options_.lost_sample_spacing_m / std::max(curve.derivativeCurve().hullNormBound(), 1e-3);
   for (double t = from; t <= to; t += step) {
-    out.push_back(conflict::makeObstruction(pid, standingStill(curve.eval(t)), now_sim_s, sep));
+    out.push_back(
+        conflict::makeObstruction(pid, spline::BSpline::constant(curve.eval(t)), now_sim_s, sep));
   }
   return out;
 }
@@ -91,8 +88,9 @@ std::vector<conflict::Obstruction> PeerObstructions::unheardStarts(const PeerTab
   const double sep = scenario_.separation_m * health_.options().distrust_separation_factor;
   std::vector<conflict::Obstruction> out;
   for (VehicleId v : health_.neverHeard(peers)) {
-    out.push_back(conflict::makeObstruction(v, standingStill(scenario_.vehicle(v)->start_m),
-                                            clock_.toSim_s(now_wall_s), sep));
+    out.push_back(
+        conflict::makeObstruction(v, spline::BSpline::constant(scenario_.vehicle(v)->start_m),
+                                  clock_.toSim_s(now_wall_s), sep));
   }
   return out;
 }
@@ -105,9 +103,9 @@ std::vector<conflict::Obstruction> PeerObstructions::inFlight(const PeerTable& p
       // Waiting at its start until it launches, and it will give way to flying vehicles — unless
       // it cannot hear this one: then it may fly what it published, at its launch time.
       conflict::Obstruction traj = trajectoryOf(peer);
-      out.push_back(conflict::makeObstruction(pid,
-                                              standingStill(traj.curve.eval(traj.curve.tBegin())),
-                                              clock_.toSim_s(now_wall_s), traj.required_m));
+      out.push_back(conflict::makeObstruction(
+          pid, spline::BSpline::constant(traj.curve.eval(traj.curve.tBegin())),
+          clock_.toSim_s(now_wall_s), traj.required_m));
       if (health_.deafToMe(peer)) out.push_back(std::move(traj));
       continue;
     }

@@ -155,7 +155,7 @@ void Vehicle::ingest(double now_wall_s) {
   }
   if (review.republish) republish();
   applyObstacles(in.obstacles, now_wall_s);
-  if (scenario_.sensing.mode == "sensed") {
+  if (scenario_.sensing.mode == config::SensingMode::kSensed) {
     const std::vector<msg::Obstacle> seen =
         obstacles_.sense(scenario_, now_wall_s, bodyPosition(now_wall_s), epoch_.wallTime_s());
     for (const msg::Obstacle& o : seen) transport_.publishObstacle(o);
@@ -369,7 +369,7 @@ void Vehicle::republish() {
 }
 
 void Vehicle::publishHolding() {
-  publishTrajectory(standingStill(start()), msg::TrajectoryStatus::kHolding);
+  publishTrajectory(spline::BSpline::constant(start()), msg::TrajectoryStatus::kHolding);
 }
 
 void Vehicle::publishStateIfDue(double now_wall_s, const Vec3& p, const Vec3& v_mps_wall,
@@ -397,7 +397,7 @@ void Vehicle::fail(const std::string& why, double now_wall_s) {
   // Others must keep away from where this vehicle now is: publish it as standing still there.
   Vec3 here = scenario_.vehicle(id_)->start_m;
   if (flight_.launched() && before == msg::Phase::kFlying) here = flight_.position(now_wall_s);
-  publishTrajectory(standingStill(here), msg::TrajectoryStatus::kFailed);
+  publishTrajectory(spline::BSpline::constant(here), msg::TrajectoryStatus::kFailed);
   failed_at_ = here;
   next_state_wall_s_ = 0.0;
 }

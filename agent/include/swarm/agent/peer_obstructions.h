@@ -27,9 +27,6 @@ struct PeerObstructionOptions {
   void validate() const;
 };
 
-/// A cubic spline that stays at p: what failed, holding and waiting vehicles amount to.
-spline::BSpline standingStill(const Vec3& p);
-
 /// Builds obstructions from the peer table. Holds references: the table, health and scenario
 /// must outlive it. Not thread-safe.
 class PeerObstructions {

@@ -1,12 +1,13 @@
 #pragma once
-/// Numbers in log lines and messages, written one way everywhere.
+/// Numbers in log lines and notes, formatted one way everywhere.
 
 #include <sstream>
 #include <string>
 
 namespace swarm::core {
 
-/// v with 6 significant digits (what a log line needs; reports carry full precision in JSON).
+/// `v` with 6 significant digits (std::ostream's default precision, written out so every log
+/// line and replan note reads the same).
 inline std::string fmt(double v) {
   std::ostringstream s;
   s.precision(6);
