@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "swarm/msg/validate.h"
@@ -110,34 +111,34 @@ TEST_F(Fixture, ClearanceAgainstGroundTruthOfEveryObstacleKind) {
   // Vehicle 2 stays far from both.
   feed(state(2, 1003.0, Vec3(1, 9.5, 2)), 1003.0);
   feed(state(2, 1005.5, Vec3(1, 9.5, 2)), 1005.5);
-  const nlohmann::json r = rec->report(1010.0);
-  EXPECT_NEAR(r["min_obstacle_clearance_m"].get<double>(), 0.5, 1e-9);
-  EXPECT_NEAR(r["min_static_obstacle_clearance_m"].get<double>(), 0.5, 1e-9);
-  EXPECT_NEAR(r["min_dynamic_obstacle_clearance_m"].get<double>(), 1.5, 1e-9);
-  EXPECT_NEAR(r["obstacle_clearance_m"]["100"].get<double>(), 0.5, 1e-9);
-  EXPECT_NEAR(r["obstacle_clearance_m"]["200"].get<double>(), 1.5, 1e-9);
-  EXPECT_DOUBLE_EQ(r["launch_epoch_s"].get<double>(), kEpoch);
-  EXPECT_NEAR(r["safety_distance_m"].get<double>(), std::sqrt(3.0) * 0.15 + 0.5 + 0.1, 1e-9);
-  EXPECT_EQ(r["collisions"], 0);
+  const RunReport r = rec->report(1010.0);
+  EXPECT_NEAR(r.min_obstacle_clearance_m.value(), 0.5, 1e-9);
+  EXPECT_NEAR(r.min_static_obstacle_clearance_m.value(), 0.5, 1e-9);
+  EXPECT_NEAR(r.min_dynamic_obstacle_clearance_m.value(), 1.5, 1e-9);
+  EXPECT_NEAR(r.obstacle_clearance_m.at(100).value(), 0.5, 1e-9);
+  EXPECT_NEAR(r.obstacle_clearance_m.at(200).value(), 1.5, 1e-9);
+  EXPECT_DOUBLE_EQ(r.launch_epoch_s.value(), kEpoch);
+  EXPECT_NEAR(r.safety_distance_m, std::sqrt(3.0) * 0.15 + 0.5 + 0.1, 1e-9);
+  EXPECT_EQ(r.collisions, 0);
 }
 
 TEST_F(Fixture, WithoutALaunchOnlyScenarioObstaclesCount) {
   feed(state(1, 1005.0, Vec3(5, 6, 2)), 1005.0);  // where 100 would be 0.5 away
-  const nlohmann::json r = rec->report(1010.0);
-  EXPECT_NEAR(r["min_obstacle_clearance_m"].get<double>(), 5.0, 1e-9);
-  EXPECT_TRUE(r["min_dynamic_obstacle_clearance_m"].is_null());
-  EXPECT_TRUE(r["obstacle_clearance_m"]["100"].is_null());
-  EXPECT_TRUE(r["launch_epoch_s"].is_null());
+  const RunReport r = rec->report(1010.0);
+  EXPECT_NEAR(r.min_obstacle_clearance_m.value(), 5.0, 1e-9);
+  EXPECT_FALSE(r.min_dynamic_obstacle_clearance_m.has_value());
+  EXPECT_FALSE(r.obstacle_clearance_m.at(100).has_value());
+  EXPECT_FALSE(r.launch_epoch_s.has_value());
 }
 
 TEST_F(Fixture, AStateInsideTheMovingObstacleIsACollision) {
   feed(committed(1, kEpoch), kEpoch);
   // At wall 1003 the dynamic sphere's centre is at (15,5,2).
   feed(state(1, 1003.0, Vec3(15, 5.1, 2)), 1003.0);
-  const nlohmann::json r = rec->report(1010.0);
-  EXPECT_NEAR(r["min_dynamic_obstacle_clearance_m"].get<double>(), -0.4, 1e-9);
-  EXPECT_EQ(r["obstacle_contact_samples"], 1);
-  EXPECT_EQ(r["collisions"], 1);
+  const RunReport r = rec->report(1010.0);
+  EXPECT_NEAR(r.min_dynamic_obstacle_clearance_m.value(), -0.4, 1e-9);
+  EXPECT_EQ(r.obstacle_contact_samples, 1u);
+  EXPECT_EQ(r.collisions, 1);
 }
 
 TEST_F(Fixture, FlownAccelerationAndSpeedInSimulatedUnits) {
@@ -152,11 +153,11 @@ TEST_F(Fixture, FlownAccelerationAndSpeedInSimulatedUnits) {
   feed(state(1, 1001.2, Vec3(4, 5.3, 2), Vec3(40, 0, 0), msg::Phase::kHolding), 1001.2);
   feed(state(1, 1001.3, Vec3(4, 5.3, 2), Vec3(0, 0, 0), msg::Phase::kFlying), 1001.3);
   feed(state(1, 1001.4, Vec3(4, 5.3, 2), Vec3(0, 0, 0), msg::Phase::kArrived), 1001.4);
-  const nlohmann::json v = rec->report(1002.0)["per_vehicle"]["1"];
-  EXPECT_NEAR(v["max_flown_acceleration_mps2"].get<double>(), 5.0, 1e-9);
-  EXPECT_NEAR(v["max_flown_speed_mps"].get<double>(), std::sqrt(2.0), 1e-12);
+  const VehicleReport v = rec->report(1002.0).per_vehicle.at(VehicleId(1));
+  EXPECT_NEAR(v.max_flown_acceleration_mps2.value(), 5.0, 1e-9);
+  EXPECT_NEAR(v.max_flown_speed_mps.value(), std::sqrt(2.0), 1e-12);
   feed(state(2, 1000.0, Vec3(1, 9, 2), Vec3(2, 0, 0)), 1000.0);
-  EXPECT_TRUE(rec->report(1002.0)["per_vehicle"]["2"]["max_flown_acceleration_mps2"].is_null())
+  EXPECT_FALSE(rec->report(1002.0).per_vehicle.at(VehicleId(2)).max_flown_acceleration_mps2)
       << "one state gives no acceleration";
 }
 
@@ -182,24 +183,24 @@ TEST_F(Fixture, DroppedMessagesCountedByKindReasonAndSender) {
   rec->ingest(in, kEpoch);
   feed(state(9, 1002.0, Vec3(1, 5, 2)), kEpoch + 2.0);  // after the log period
 
-  const nlohmann::json r = rec->report(kEpoch + 3.0);
-  const nlohmann::json& d = r["dropped_messages"];
-  EXPECT_EQ(d["total"], 7);
-  EXPECT_EQ(d["by_kind"]["trajectory"], 2);
-  EXPECT_EQ(d["by_kind"]["state"], 4);
-  EXPECT_EQ(d["by_kind"]["obstacle"], 1);
-  EXPECT_EQ(d["by_reason"]["not a scenario vehicle"], 4);
-  EXPECT_EQ(d["by_reason"][bad_reason], 1);
-  EXPECT_EQ(d["by_reason"][msg::validateObstacle(flat)], 1);
-  EXPECT_EQ(d["by_sender"]["vehicle 9"], 4);
-  EXPECT_EQ(d["by_sender"]["vehicle 1"], 1);
-  EXPECT_EQ(d["by_sender"]["vehicle 2"], 1);
-  EXPECT_EQ(d["by_sender"]["obstacle 55"], 1);
-  EXPECT_EQ(r["unknown_vehicle_messages"], 4);
-  EXPECT_EQ(r["rejected_messages"], 3);
-  EXPECT_FALSE(r["per_vehicle"].contains("9")) << "an unknown vehicle is not refereed";
-  EXPECT_EQ(r["trajectory_messages"], 0);
-  EXPECT_TRUE(r["launch_epoch_s"].is_null()) << "dropped trajectories never set the epoch";
+  const RunReport r = rec->report(kEpoch + 3.0);
+  const DroppedMessages& d = r.dropped_messages;
+  EXPECT_EQ(d.total, 7u);
+  EXPECT_EQ(d.by_kind.at("trajectory"), 2u);
+  EXPECT_EQ(d.by_kind.at("state"), 4u);
+  EXPECT_EQ(d.by_kind.at("obstacle"), 1u);
+  EXPECT_EQ(d.by_reason.at("not a scenario vehicle"), 4u);
+  EXPECT_EQ(d.by_reason.at(bad_reason), 1u);
+  EXPECT_EQ(d.by_reason.at(msg::validateObstacle(flat)), 1u);
+  EXPECT_EQ(d.by_sender.at("vehicle 9"), 4u);
+  EXPECT_EQ(d.by_sender.at("vehicle 1"), 1u);
+  EXPECT_EQ(d.by_sender.at("vehicle 2"), 1u);
+  EXPECT_EQ(d.by_sender.at("obstacle 55"), 1u);
+  EXPECT_EQ(r.unknown_vehicle_messages, 4u);
+  EXPECT_EQ(r.rejected_messages, 3u);
+  EXPECT_EQ(r.per_vehicle.count(VehicleId(9)), 0u) << "an unknown vehicle is not refereed";
+  EXPECT_EQ(r.trajectory_messages, 0u);
+  EXPECT_FALSE(r.launch_epoch_s.has_value()) << "dropped trajectories never set the epoch";
 
   // Vehicle 9's second and third drops fell within the log period: one line, then a line
   // that says two were not logged.
@@ -237,14 +238,14 @@ TEST_F(Fixture, ClockOffsetRelativeToTheMedianVehicle) {
   send(2, 5, 0.030, 1000.0);
   send(3, 5, 0.530, 1000.0);
   send(4, 4, 0.010, 1000.0);
-  const nlohmann::json r = rec->finish(1010.0);
+  const RunReport r = rec->finish(1010.0);
   // Medians 0.010, 0.030, 0.530: the reference is their median, 0.030.
-  EXPECT_NEAR(r["per_vehicle"]["1"]["clock_offset_s"].get<double>(), -0.020, 1e-9);
-  EXPECT_NEAR(r["per_vehicle"]["2"]["clock_offset_s"].get<double>(), 0.0, 1e-9);
-  EXPECT_NEAR(r["per_vehicle"]["3"]["clock_offset_s"].get<double>(), 0.500, 1e-9);
-  EXPECT_TRUE(r["per_vehicle"]["4"]["clock_offset_s"].is_null());
-  EXPECT_EQ(r["clock_offset_suspects"], nlohmann::json::array({3}));
-  EXPECT_DOUBLE_EQ(r["clock_offset_tolerance_s"].get<double>(), 0.25);
+  EXPECT_NEAR(r.per_vehicle.at(VehicleId(1)).clock_offset_s.value(), -0.020, 1e-9);
+  EXPECT_NEAR(r.per_vehicle.at(VehicleId(2)).clock_offset_s.value(), 0.0, 1e-9);
+  EXPECT_NEAR(r.per_vehicle.at(VehicleId(3)).clock_offset_s.value(), 0.500, 1e-9);
+  EXPECT_FALSE(r.per_vehicle.at(VehicleId(4)).clock_offset_s.has_value());
+  EXPECT_EQ(r.clock_offset_suspects, std::vector<VehicleId>{VehicleId(3)});
+  EXPECT_DOUBLE_EQ(r.clock_offset_tolerance_s, 0.25);
   const auto events = lines("event");
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0]["what"], "clock_offset_suspect");
@@ -261,7 +262,7 @@ TEST_F(Fixture, ATighterToleranceFlagsMore) {
     feed(state(2, 1000.0 + i, Vec3(2, 6, 2)), 1000.0 + i + 0.03);
     feed(state(3, 1000.0 + i, Vec3(2, 8, 2)), 1000.0 + i + 0.01);
   }
-  EXPECT_EQ(rec->report(1010.0)["clock_offset_suspects"], nlohmann::json::array({2}));
+  EXPECT_EQ(rec->report(1010.0).clock_offset_suspects, std::vector<VehicleId>{VehicleId(2)});
 }
 
 TEST_F(Fixture, BadOptionsAreNamed) {
@@ -272,6 +273,122 @@ TEST_F(Fixture, BadOptionsAreNamed) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("clock_offset_tolerance_s"), std::string::npos);
   }
+}
+
+TEST_F(Fixture, RunReportJsonKeepsTheFormatAndReadsBackExactly) {
+  feed(committed(1, kEpoch), kEpoch);
+  msg::Trajectory later = committed(1, kEpoch);
+  later.revision = 2;
+  later.knots = {0.5, 0.5, 0.5, 0.5, 2, 2, 2, 2};
+  feed(later, kEpoch + 0.2);
+  msg::Trajectory failed = committed(2, kEpoch);
+  failed.status = msg::TrajectoryStatus::kFailed;
+  feed(failed, kEpoch);
+  feed(state(1, 1001.0, Vec3(2, 5, 2), Vec3(2, 0, 0)), 1001.0);
+  feed(state(1, 1003.0, Vec3(4, 5, 2), Vec3(0, 0, 0), msg::Phase::kArrived), 1003.0);
+  feed(state(3, 1002.0, Vec3(2, 11, 2)), 1002.0);
+  rec->finish(1010.0);
+  const auto summaries = lines("summary");
+  ASSERT_EQ(summaries.size(), 1u);
+  const nlohmann::json& written = summaries[0]["report"];
+  // The documented keys (docs/recording-format.md), no more, no fewer.
+  std::set<std::string> keys;
+  for (const auto& [k, v] : written.items()) keys.insert(k);
+  EXPECT_EQ(keys, (std::set<std::string>{"scenario",
+                                         "vehicles",
+                                         "arrived",
+                                         "failed",
+                                         "collisions",
+                                         "vehicle_contacts",
+                                         "obstacle_contact_samples",
+                                         "separation_violations",
+                                         "min_separation_m",
+                                         "min_separation_at",
+                                         "required_separation_m",
+                                         "min_obstacle_clearance_m",
+                                         "min_static_obstacle_clearance_m",
+                                         "min_dynamic_obstacle_clearance_m",
+                                         "obstacle_clearance_m",
+                                         "launch_epoch_s",
+                                         "safety_distance_m",
+                                         "roadmap_digests_equal",
+                                         "roadmap_digests",
+                                         "agreement_time_s",
+                                         "makespan_s",
+                                         "makespan_wall_s",
+                                         "trajectory_messages",
+                                         "trajectory_bytes_mean",
+                                         "dense_equivalent_bytes_mean",
+                                         "state_messages",
+                                         "rejected_messages",
+                                         "undecodable_messages",
+                                         "unknown_vehicle_messages",
+                                         "dropped_messages",
+                                         "clock_offset_suspects",
+                                         "clock_offset_tolerance_s",
+                                         "monitor_wall_s",
+                                         "per_vehicle"}));
+  const nlohmann::json& v1 = written["per_vehicle"]["1"];
+  EXPECT_EQ(v1["phase"], "arrived");
+  EXPECT_DOUBLE_EQ(v1["stretch_factor"].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(v1["delay_s"].get<double>(), 0.5);
+  EXPECT_EQ(v1["rescaled"], true);
+  EXPECT_DOUBLE_EQ(v1["arrival_time_s"].get<double>(), 6.0);  // (1003 - 1000) wall s × 2
+  EXPECT_FALSE(written["per_vehicle"]["2"].contains("stretch_factor")) << "its trajectory failed";
+  EXPECT_FALSE(written["per_vehicle"]["3"].contains("arrival_time_s")) << "it never arrived";
+  EXPECT_EQ(written["failed"], nlohmann::json::array({2}));
+  EXPECT_EQ(written["min_separation_at"]["vehicles"].size(), 2u);
+  EXPECT_FALSE(written.contains("timed_out")) << "swarm_monitor adds it to report.json only";
+
+  const RunReport back = written.get<RunReport>();
+  EXPECT_EQ(nlohmann::json(back), written);
+  EXPECT_EQ(back.per_vehicle.at(VehicleId(1)).timing.value().knots_final, later.knots);
+  EXPECT_FALSE(back.per_vehicle.at(VehicleId(2)).timing.has_value());
+  RunReport with_timeout = back;
+  with_timeout.timed_out = false;
+  EXPECT_EQ(nlohmann::json(with_timeout).get<RunReport>().timed_out, std::optional<bool>(false));
+}
+
+/// The message of the RunReportError that reading `j` throws ("" when none is thrown).
+std::string readError(const nlohmann::json& j) {
+  try {
+    j.get<RunReport>();
+  } catch (const RunReportError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST_F(Fixture, RunReportReadingNamesTheMissingOrIllTypedKey) {
+  feed(committed(1, kEpoch), kEpoch);
+  feed(state(1, 1001.0, Vec3(2, 5, 2)), 1001.0);
+  const nlohmann::json good = rec->report(1010.0);
+  EXPECT_EQ(readError(good), "");
+  nlohmann::json j = good;
+  j.erase("arrived");
+  EXPECT_NE(readError(j).find("missing key 'arrived'"), std::string::npos) << readError(j);
+  j = good;
+  j["collisions"] = "none";
+  EXPECT_NE(readError(j).find("key 'collisions' must be an integer"), std::string::npos)
+      << readError(j);
+  j = good;
+  j["per_vehicle"]["1"].erase("phase");
+  EXPECT_NE(readError(j).find("missing key 'per_vehicle.1.phase'"), std::string::npos)
+      << readError(j);
+  j = good;
+  j["per_vehicle"]["1"].erase("roadmap_digest");  // one of the timing group alone
+  EXPECT_NE(readError(j).find("missing key 'per_vehicle.1.roadmap_digest'"), std::string::npos)
+      << readError(j);
+  j = good;
+  j["min_separation_m"] = true;
+  EXPECT_NE(readError(j).find("'min_separation_m' must be a number or null"), std::string::npos)
+      << readError(j);
+  j = good;
+  j["dropped_messages"]["by_kind"]["state"] = -1;
+  EXPECT_NE(readError(j).find("'dropped_messages.by_kind.state' must be a non-negative"),
+            std::string::npos)
+      << readError(j);
+  EXPECT_NE(readError(nlohmann::json::array()).find("not an object"), std::string::npos);
 }
 
 }  // namespace

@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
   net.addTo(app);
   swarm::cli::addCommonFlags(app, log_level);
   CLI11_PARSE(app, argc, argv);
-  try {
+  return swarm::cli::runGuarded("swarm_agent", [&]() -> int {
     swarm::cli::initLogging("vehicle_" + std::to_string(id_value), log_level);
     const swarm::config::Scenario scenario = swarm::config::loadScenario(config_path);
     const swarm::VehicleId id(id_value);
@@ -148,14 +148,5 @@ int main(int argc, char** argv) {
     if (plan_only) return planOnly(scenario, id);
     swarm::cli::installStopHandlers();
     return fly(scenario, id, net, fo);
-  } catch (const swarm::config::ScenarioError& e) {
-    std::cerr << "swarm_agent: " << e.what() << std::endl;
-    return ExitCode::kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "swarm_agent: " << e.what() << std::endl;
-    return ExitCode::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "swarm_agent: internal error: " << e.what() << std::endl;
-    return ExitCode::kExitInternal;
-  }
+  });
 }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "swarm/cli/runtime.h"
 #include "swarm/grid/dynamic_jps.h"
 #include "swarm/grid/movingai.h"
 #include "swarm/grid/search.h"
@@ -70,7 +71,7 @@ int main(int argc, char** argv) {
                  "also run this planner on every instance, interleaved, and report time and "
                  "expansion ratios planner/baseline from the same run");
   CLI11_PARSE(app, argc, argv);
-  try {
+  return swarm::cli::runGuarded("swarm_gridbench", [&]() -> int {
     const auto grid = swarm::grid::loadMovingAiMap(map_path);
     const auto instances = swarm::grid::loadMovingAiScenarios(scen_path);
     std::size_t run = 0, solved = 0;
@@ -139,8 +140,5 @@ int main(int argc, char** argv) {
     }
     std::cout << out.dump(2) << "\n";
     return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "swarm_gridbench: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

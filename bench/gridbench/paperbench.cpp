@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "swarm/cli/runtime.h"
 #include "swarm/core/random.h"
 #include "swarm/grid/distance_field.h"
 #include "swarm/grid/dynamic_jps.h"
@@ -250,7 +251,7 @@ int main(int argc, char** argv) {
   app.add_option("--repeats", repeats, "timing repeats per query (best is kept)");
   app.add_flag("--markdown", markdown, "print Markdown tables instead of JSON");
   CLI11_PARSE(app, argc, argv);
-  try {
+  return swarm::cli::runGuarded("swarm_paperbench", [&]() -> int {
     std::vector<BenchMap> maps;
     for (double c : {0.05, 0.10, 0.15}) maps.push_back(forest(c, queries, 11));
     maps.push_back(blocks(60, 50, 1, 0.25, queries, 21));
@@ -303,8 +304,5 @@ int main(int argc, char** argv) {
       std::cout << out.dump(2) << "\n";
     }
     return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "swarm_paperbench: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -1,3 +1,3 @@
 add_executable(swarm_bench_obstacles obstacle_bench.cpp)
-target_link_libraries(swarm_bench_obstacles PRIVATE swarm_process swarm_plan CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(swarm_bench_obstacles PRIVATE swarm_process swarm_run_report swarm_cli swarm_plan CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(swarm_bench_obstacles swarm_launch swarm_agent swarm_monitor swarm_obstacles)

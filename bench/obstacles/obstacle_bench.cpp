@@ -18,9 +18,11 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "process.h"
+#include "swarm/cli/runtime.h"
 #include "swarm/config/scenario.h"
+#include "swarm/monitor/run_report.h"
 #include "swarm/plan/replan.h"
+#include "swarm/process/child_process.h"
 
 namespace {
 
@@ -117,28 +119,34 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "first DDS domain id (one per run)");
   app.add_option("--repeats", repeats, "repetitions of the in-process replan step");
   CLI11_PARSE(app, argc, argv);
-  try {
-    const std::string bin = swarm::launch::executableDir();
+  return swarm::cli::runGuarded("swarm_bench_obstacles", [&]() -> int {
+    const std::string bin = swarm::process::executableDir();
     nlohmann::json out;
     out["replan_step"] = replanStep(scenario_dir + "/new_obstacle5.yaml", repeats);
     nlohmann::json runs = nlohmann::json::array();
     for (const std::string& name : scenarios) {
       const std::string dir = out_dir + "/" + name;
       std::filesystem::create_directories(dir);
-      swarm::launch::ChildProcess p({bin + "/swarm_launch", scenario_dir + "/" + name + ".yaml",
-                                     "--out", dir, "--domain", std::to_string(domain++), "--plain"},
-                                    dir + "/launch.out", dir + "/launch.err", false);
+      swarm::process::ChildProcess p(
+          {bin + "/swarm_launch", scenario_dir + "/" + name + ".yaml", "--out", dir, "--domain",
+           std::to_string(domain++), "--plain"},
+          swarm::process::ChildOptions{dir + "/launch.out", dir + "/launch.err"});
       std::optional<int> status;
       while (!(status = p.poll())) std::this_thread::sleep_for(std::chrono::milliseconds(200));
-      std::ifstream rf(dir + "/report.json");
-      const auto r = nlohmann::json::parse(rf, nullptr, false);
       nlohmann::json run = {{"scenario", name}, {"exit", *status}};
-      if (!r.is_discarded()) {
-        for (const char* k :
-             {"vehicles", "arrived", "collisions", "separation_violations",
-              "min_obstacle_clearance_m", "safety_distance_m", "roadmap_digests_equal"}) {
-          run[k] = r[k];
-        }
+      try {
+        const swarm::monitor::RunReport r = swarm::monitor::loadRunReport(dir + "/report.json");
+        run["vehicles"] = r.vehicles;
+        run["arrived"] = r.arrived;
+        run["collisions"] = r.collisions;
+        run["separation_violations"] = r.separation_violations;
+        run["min_obstacle_clearance_m"] = r.min_obstacle_clearance_m
+                                              ? nlohmann::json(*r.min_obstacle_clearance_m)
+                                              : nlohmann::json(nullptr);
+        run["safety_distance_m"] = r.safety_distance_m;
+        run["roadmap_digests_equal"] = r.roadmap_digests_equal;
+      } catch (const swarm::monitor::RunReportError& e) {
+        run["error"] = e.what();
       }
       run["reaction"] = reaction(dir + "/recording.jsonl");
       runs.push_back(run);
@@ -147,8 +155,5 @@ int main(int argc, char** argv) {
     out["runs"] = runs;
     std::cout << out.dump(2) << std::endl;
     return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "swarm_bench_obstacles: " << e.what() << std::endl;
-    return 3;
-  }
+  });
 }

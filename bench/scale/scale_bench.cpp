@@ -12,9 +12,15 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "process.h"
+#include "swarm/monitor/run_report.h"
+#include "swarm/process/child_process.h"
 
 namespace {
+
+/// A report value as the report writes it (null when absent).
+nlohmann::json orNull(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
 
 /// Median and 95th percentile of publish → reception delays of states, milliseconds.
 nlohmann::json stateLatency(const std::string& recording) {
@@ -45,43 +51,44 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "output directory");
   app.add_option("--domain", domain, "first DDS domain id (one per run)");
   CLI11_PARSE(app, argc, argv);
-  const std::string bin = swarm::launch::executableDir();
+  const std::string bin = swarm::process::executableDir();
   nlohmann::json runs = nlohmann::json::array();
   for (const std::string& name : scenarios) {
     const std::string dir = out_dir + "/" + name;
     std::filesystem::create_directories(dir);
     const auto t0 = std::chrono::steady_clock::now();
-    swarm::launch::ChildProcess p({bin + "/swarm_launch", scenario_dir + "/" + name + ".yaml",
-                                   "--out", dir, "--domain", std::to_string(domain++), "--plain"},
-                                  dir + "/launch.out", dir + "/launch.err", false);
+    swarm::process::ChildProcess p(
+        {bin + "/swarm_launch", scenario_dir + "/" + name + ".yaml", "--out", dir, "--domain",
+         std::to_string(domain++), "--plain"},
+        swarm::process::ChildOptions{dir + "/launch.out", dir + "/launch.err"});
     std::optional<int> status;
     while (!(status = p.poll())) std::this_thread::sleep_for(std::chrono::milliseconds(200));
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::ifstream rf(dir + "/report.json");
-    const auto r = nlohmann::json::parse(rf, nullptr, false);
-    if (r.is_discarded()) {
-      runs.push_back({{"scenario", name}, {"exit", *status}, {"error", "no report"}});
+    swarm::monitor::RunReport r;
+    try {
+      r = swarm::monitor::loadRunReport(dir + "/report.json");
+    } catch (const swarm::monitor::RunReportError& e) {
+      runs.push_back({{"scenario", name}, {"exit", *status}, {"error", e.what()}});
       continue;
     }
-    const double bytes = r.value("trajectory_bytes_mean", 0.0);
-    runs.push_back(
-        {{"scenario", name},
-         {"exit", *status},
-         {"vehicles", r["vehicles"]},
-         {"arrived", r["arrived"]},
-         {"collisions", r["collisions"]},
-         {"separation_violations", r["separation_violations"]},
-         {"min_separation_m", r["min_separation_m"]},
-         {"agreement_time_s", r["agreement_time_s"]},
-         {"makespan_s", r["makespan_s"]},
-         {"makespan_wall_s", r["makespan_wall_s"]},
-         {"run_wall_s", wall},
-         {"trajectory_messages", r["trajectory_messages"]},
-         {"trajectory_bytes_mean", bytes},
-         {"dense_equivalent_bytes_mean", r["dense_equivalent_bytes_mean"]},
-         {"dense_over_ours", bytes > 0 ? r.value("dense_equivalent_bytes_mean", 0.0) / bytes : 0.0},
-         {"state_latency", stateLatency(dir + "/recording.jsonl")}});
+    const double bytes = r.trajectory_bytes_mean;
+    runs.push_back({{"scenario", name},
+                    {"exit", *status},
+                    {"vehicles", r.vehicles},
+                    {"arrived", r.arrived},
+                    {"collisions", r.collisions},
+                    {"separation_violations", r.separation_violations},
+                    {"min_separation_m", orNull(r.min_separation_m)},
+                    {"agreement_time_s", orNull(r.agreement_time_s)},
+                    {"makespan_s", orNull(r.makespan_s)},
+                    {"makespan_wall_s", orNull(r.makespan_wall_s)},
+                    {"run_wall_s", wall},
+                    {"trajectory_messages", r.trajectory_messages},
+                    {"trajectory_bytes_mean", bytes},
+                    {"dense_equivalent_bytes_mean", r.dense_equivalent_bytes_mean},
+                    {"dense_over_ours", bytes > 0 ? r.dense_equivalent_bytes_mean / bytes : 0.0},
+                    {"state_latency", stateLatency(dir + "/recording.jsonl")}});
     std::cerr << "swarm_bench_scale: " << name << " done (" << wall << " s)" << std::endl;
   }
   std::cout << nlohmann::json{{"runs", runs}}.dump(2) << std::endl;

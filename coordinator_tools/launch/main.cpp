@@ -11,15 +11,16 @@
 #include <memory>
 #include <thread>
 
-#include "process.h"
 #include "progress_view.h"
 #include "swarm/cli/runtime.h"
 #include "swarm/config/scenario.h"
+#include "swarm/monitor/run_report.h"
+#include "swarm/process/child_process.h"
 
 namespace {
 
 using swarm::cli::ExitCode;
-using swarm::launch::ChildProcess;
+using swarm::process::ChildProcess;
 
 /// Wall seconds to wait for the monitor's DDS reader before starting vehicles.
 constexpr double kMonitorReadyTimeoutS = 30.0;
@@ -66,25 +67,33 @@ std::string checkSecurityRoot(const std::string& root) {
   return "";
 }
 
-void printSummary(const nlohmann::json& r) {
-  std::cout << "\nscenario " << r.value("scenario", "?") << ": " << r.value("arrived", 0) << "/"
-            << r.value("vehicles", 0) << " arrived, collisions " << r.value("collisions", -1)
-            << ", separation violations " << r.value("separation_violations", -1) << "\n"
-            << "  min separation " << r["min_separation_m"] << " m (required "
-            << r["required_separation_m"] << "), min obstacle clearance "
-            << r["min_obstacle_clearance_m"] << " m\n"
-            << "  roadmap digests equal: " << r["roadmap_digests_equal"] << ", agreement "
-            << r["agreement_time_s"] << " s, makespan " << r["makespan_s"] << " s simulated\n"
-            << "  trajectory messages " << r["trajectory_messages"] << ", mean "
-            << r["trajectory_bytes_mean"] << " bytes (dense 50 Hz equivalent "
-            << r["dense_equivalent_bytes_mean"] << " bytes)\n";
-  if (r.contains("per_vehicle")) {
-    for (const auto& [id, v] : r["per_vehicle"].items()) {
-      std::cout << "  vehicle " << id << ": " << v.value("phase", "?") << ", stretch "
-                << v.value("stretch_factor", 1.0) << ", delay " << v.value("delay_s", 0.0)
-                << " s, flight " << v.value("duration_s", 0.0) << " s, "
-                << v.value("trajectory_messages", 0) << " trajectory messages\n";
+/// A report value as JSON prints it (null when absent).
+nlohmann::json shown(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+void printSummary(const swarm::monitor::RunReport& r) {
+  std::cout << "\nscenario " << r.scenario << ": " << r.arrived << "/" << r.vehicles
+            << " arrived, collisions " << r.collisions << ", separation violations "
+            << r.separation_violations << "\n"
+            << "  min separation " << shown(r.min_separation_m) << " m (required "
+            << nlohmann::json(r.required_separation_m) << "), min obstacle clearance "
+            << shown(r.min_obstacle_clearance_m) << " m\n"
+            << "  roadmap digests equal: " << nlohmann::json(r.roadmap_digests_equal)
+            << ", agreement " << shown(r.agreement_time_s) << " s, makespan " << shown(r.makespan_s)
+            << " s simulated\n"
+            << "  trajectory messages " << r.trajectory_messages << ", mean "
+            << nlohmann::json(r.trajectory_bytes_mean) << " bytes (dense 50 Hz equivalent "
+            << nlohmann::json(r.dense_equivalent_bytes_mean) << " bytes)\n";
+  for (const auto& [id, v] : r.per_vehicle) {
+    std::cout << "  vehicle " << id.value() << ": " << v.phase;
+    if (v.timing) {
+      std::cout << ", stretch " << v.timing->stretch_factor << ", delay " << v.timing->delay_s
+                << " s, flight " << v.timing->duration_s << " s, ";
+    } else {
+      std::cout << ", no final trajectory, ";
     }
+    std::cout << v.trajectory_messages << " trajectory messages\n";
   }
 }
 
@@ -92,7 +101,7 @@ int run(const Options& o) {
   const swarm::config::Scenario scenario = swarm::config::loadScenario(o.scenario_path);
   const std::string out = o.out_dir.empty() ? "out/" + scenario.name : o.out_dir;
   std::filesystem::create_directories(out);
-  const std::string bin = swarm::launch::executableDir();
+  const std::string bin = swarm::process::executableDir();
   const double timeout = o.timeout_s > 0.0 ? o.timeout_s : scenario.runtime.timeout_s + 30.0;
   const auto net = networkArgs(o, "monitor");
 
@@ -100,7 +109,7 @@ int run(const Options& o) {
       bin + "/swarm_monitor", "--config",    o.scenario_path, "--out",     out,
       "--progress",           "--log-level", o.log_level,     "--timeout", std::to_string(timeout)};
   margv.insert(margv.end(), net.begin(), net.end());
-  ChildProcess monitor(margv, "", out + "/monitor.log", true);
+  ChildProcess monitor(margv, swarm::process::ChildOptions{"", out + "/monitor.log"});
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -125,8 +134,8 @@ int run(const Options& o) {
                                       "--log-level", o.log_level};
     const auto onet = networkArgs(o, "obstacles");
     oargv.insert(oargv.end(), onet.begin(), onet.end());
-    obstacles = std::make_unique<ChildProcess>(oargv, out + "/obstacles.out",
-                                               out + "/obstacles.log", false);
+    obstacles = std::make_unique<ChildProcess>(
+        oargv, swarm::process::ChildOptions{out + "/obstacles.out", out + "/obstacles.log"});
   }
   std::vector<std::unique_ptr<ChildProcess>> agents;
   for (const swarm::config::VehicleSpec& v : scenario.vehicles) {
@@ -135,8 +144,9 @@ int run(const Options& o) {
                                      "--log-level",        o.log_level};
     const auto vnet = networkArgs(o, "vehicle_" + id);
     argv.insert(argv.end(), vnet.begin(), vnet.end());
-    agents.push_back(std::make_unique<ChildProcess>(argv, out + "/vehicle_" + id + ".out",
-                                                    out + "/vehicle_" + id + ".log", false));
+    agents.push_back(std::make_unique<ChildProcess>(
+        argv, swarm::process::ChildOptions{out + "/vehicle_" + id + ".out",
+                                           out + "/vehicle_" + id + ".log"}));
   }
   std::cout << "swarm_launch: " << scenario.name << ": " << agents.size() << " vehicle processes"
             << (obstacles ? ", the obstacle injector" : "") << " and the monitor started; logs in "
@@ -184,18 +194,19 @@ int run(const Options& o) {
                 << "/obstacles.log\n";
     }
   }
-  std::ifstream report_file(out + "/report.json");
-  const nlohmann::json report = nlohmann::json::parse(report_file, nullptr, false);
-  if (report.is_discarded()) {
-    std::cerr << "swarm_launch: no report was written; see " << out << "/monitor.log\n";
+  std::optional<swarm::monitor::RunReport> report;
+  try {
+    report = swarm::monitor::loadRunReport(out + "/report.json");
+  } catch (const swarm::monitor::RunReportError& e) {
+    std::cerr << "swarm_launch: no report: " << e.what() << "; see " << out << "/monitor.log\n";
     return ExitCode::kExitFailure;
   }
-  printSummary(report);
+  printSummary(*report);
   std::cout << "report: " << out << "/report.json, recording: " << out << "/recording.jsonl"
             << std::endl;
   ChildProcess render(
       {bin + "/swarm_report", out + "/recording.jsonl", "--out", out, "--log-level", "warn"},
-      out + "/report_render.out", out + "/report_render.log", false);
+      swarm::process::ChildOptions{out + "/report_render.out", out + "/report_render.log"});
   while (!render.poll()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   if (*render.poll() == 0) {
     std::cout << "visual report: " << out << "/report.html" << std::endl;
@@ -234,14 +245,8 @@ int main(int argc, char** argv) {
   app.add_flag("--plain", o.plain, "plain progress lines even on a terminal");
   swarm::cli::addCommonFlags(app, o.log_level);
   CLI11_PARSE(app, argc, argv);
-  try {
+  return swarm::cli::runGuarded("swarm_launch", [&] {
     swarm::cli::initLogging("launch", o.log_level);
     return run(o);
-  } catch (const swarm::config::ScenarioError& e) {
-    std::cerr << "swarm_launch: " << e.what() << std::endl;
-    return ExitCode::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "swarm_launch: internal error: " << e.what() << std::endl;
-    return ExitCode::kExitInternal;
-  }
+  });
 }

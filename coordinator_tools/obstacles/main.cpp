@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   net.addTo(app);
   swarm::cli::addCommonFlags(app, log_level);
   CLI11_PARSE(app, argc, argv);
-  try {
+  return swarm::cli::runGuarded("swarm_obstacles", [&]() -> int {
     swarm::cli::initLogging("obstacles", log_level);
     const swarm::config::Scenario scenario = swarm::config::loadScenario(config_path);
     if (scenario.sensing.mode == "sensed") {
@@ -133,14 +133,5 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(kLoopPeriod);
     }
     return ExitCode::kExitOk;
-  } catch (const swarm::config::ScenarioError& e) {
-    std::cerr << "swarm_obstacles: " << e.what() << std::endl;
-    return ExitCode::kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "swarm_obstacles: " << e.what() << std::endl;
-    return ExitCode::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "swarm_obstacles: internal error: " << e.what() << std::endl;
-    return ExitCode::kExitInternal;
-  }
+  });
 }

@@ -14,7 +14,7 @@ add_library(swarm_report_core src/recording.cpp src/report_data.cpp src/html_pag
                               src/mcap_writer.cpp src/foxglove_export.cpp ${assets_header})
 target_include_directories(swarm_report_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                              PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(swarm_report_core PUBLIC swarm_common nlohmann_json::nlohmann_json)
+target_link_libraries(swarm_report_core PUBLIC swarm_common swarm_run_report nlohmann_json::nlohmann_json)
 
 add_executable(swarm_report src/main.cpp)
 target_link_libraries(swarm_report PRIVATE swarm_report_core swarm_cli CLI11::CLI11)

@@ -2,9 +2,10 @@
 # (and `fastdds discovery`) as real processes, each test on its own DDS domain (100+).
 include(GoogleTest)
 
-add_library(swarm_dds_test_support STATIC support/child_process.cpp)
-target_include_directories(swarm_dds_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_dds_test_support PUBLIC swarm_common)
+# support/synthetic.h, and the child processes of coordinator_tools/process (swarm_process).
+add_library(swarm_dds_test_support INTERFACE)
+target_include_directories(swarm_dds_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarm_dds_test_support INTERFACE swarm_common swarm_process)
 
 add_executable(dds_probe dds_probe.cpp)
 target_include_directories(dds_probe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -15,14 +15,15 @@
 #include <string>
 #include <vector>
 
-#include "support/child_process.h"
+#include "swarm/process/child_process.h"
 
 namespace swarm::dds {
 namespace {
 
 using namespace std::chrono_literals;
 using nlohmann::json;
-using testing::ChildProcess;
+using swarm::process::ChildOptions;
+using swarm::process::ChildProcess;
 
 const std::string kProbe = std::string(SWARM_BIN_DIR) + "/dds_probe";
 const std::string kProfiles = std::string(SWARM_SOURCE_DIR) + "/configs/dds/";
@@ -38,11 +39,20 @@ class ShmCleanEnvironment : public ::testing::Environment {
 };
 const auto* const kShmClean = ::testing::AddGlobalTestEnvironment(new ShmCleanEnvironment);
 
+/// How these tests run their children: stdout piped, stderr and stdin inherited, SIGKILLed at
+/// once if still running when the test ends.
+ChildOptions probeOptions() {
+  ChildOptions o;
+  o.stdin_from_null = false;
+  o.stop_grace_s = 0.0;
+  return o;
+}
+
 /// A dds_probe on `domain` with extra arguments.
 std::unique_ptr<ChildProcess> probe(int domain, std::vector<std::string> args) {
   std::vector<std::string> argv = {kProbe, "--domain", std::to_string(domain)};
   argv.insert(argv.end(), args.begin(), args.end());
-  return std::make_unique<ChildProcess>(argv);
+  return std::make_unique<ChildProcess>(argv, probeOptions());
 }
 
 /// Matches a JSON line whose "event" equals `event`.
@@ -168,8 +178,10 @@ TEST(DdsMultiProcess, DiscoveryServerMode) {
   const std::string port = "11911";
   // Own process group: `fastdds discovery` is a Python wrapper around fast-discovery-server,
   // and both must end with the test.
+  ChildOptions server_options = probeOptions();
+  server_options.own_process_group = true;
   ChildProcess server({"/usr/bin/fastdds", "discovery", "-i", "0", "-l", "127.0.0.1", "-p", port},
-                      true);
+                      server_options);
   const std::vector<std::string> ds = {"--transport",      "udp",      "--discovery",
                                        "discovery_server", "--server", "127.0.0.1:" + port};
   auto sub_args = ds;

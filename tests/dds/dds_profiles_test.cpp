@@ -5,7 +5,7 @@
 #include <chrono>
 #include <string>
 
-#include "support/child_process.h"
+#include "swarm/process/child_process.h"
 
 namespace swarm::dds {
 namespace {
@@ -16,7 +16,7 @@ class DdsProfiles : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(DdsProfiles, LoadsAndAgreesWithCode) {
   const std::string file = std::string(SWARM_SOURCE_DIR) + "/configs/dds/" + GetParam();
-  testing::ChildProcess check({std::string(SWARM_BIN_DIR) + "/dds_xml_check", file});
+  process::ChildProcess check({std::string(SWARM_BIN_DIR) + "/dds_xml_check", file});
   const auto code = check.waitExit(30s);
   std::string output;
   for (const auto& line : check.lines()) {

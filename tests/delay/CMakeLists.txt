@@ -3,7 +3,7 @@
 # (20 variants x 50/100/200/300 ms, domains 84-99, ~30-45 min on 2 cores) carries "long".
 # Each flies two launches at a time, so neither shares the machine with other tests.
 add_executable(test_delay_sweep test_delay_sweep.cpp)
-target_link_libraries(test_delay_sweep PRIVATE swarm_process yaml-cpp nlohmann_json::nlohmann_json
+target_link_libraries(test_delay_sweep PRIVATE swarm_process swarm_run_report yaml-cpp nlohmann_json::nlohmann_json
                       GTest::gtest_main)
 target_compile_definitions(test_delay_sweep PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                     SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

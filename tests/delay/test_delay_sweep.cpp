@@ -19,11 +19,12 @@
 #include <sstream>
 #include <thread>
 
-#include "process.h"
+#include "swarm/monitor/run_report.h"
+#include "swarm/process/child_process.h"
 
 namespace {
 
-using swarm::launch::ChildProcess;
+using swarm::process::ChildProcess;
 using Clock = std::chrono::steady_clock;
 
 const std::string kBin = SWARM_BIN_DIR;
@@ -83,18 +84,31 @@ struct SweepRun {
   bool collisionFree() const { return has_report && collisions == 0 && violations == 0; }
 };
 
+/// Reads the run's report.json into r; a launch that ended before the monitor wrote one leaves
+/// has_report false, a report that does not read is a test failure.
 void readReport(SweepRun& r) {
-  std::ifstream in(r.dir + "/report.json");
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return;
+  const std::string path = r.dir + "/report.json";
+  if (!std::filesystem::exists(path)) return;
+  swarm::monitor::RunReport j;
+  try {
+    j = swarm::monitor::loadRunReport(path);
+  } catch (const swarm::monitor::RunReportError& e) {
+    ADD_FAILURE() << e.what();
+    return;
+  }
   r.has_report = true;
-  r.collisions = j.value("collisions", -1);
-  r.violations = j.value("separation_violations", -1);
-  r.arrived = j.value("arrived", 0);
-  r.vehicles = j.value("vehicles", 0);
-  r.agreement_s = j["agreement_time_s"].is_number() ? j["agreement_time_s"].get<double>() : -1.0;
-  r.min_separation_m = j["min_separation_m"].is_number() ? j["min_separation_m"].get<double>() : 0;
-  if (j.contains("min_separation_at")) r.closest = j["min_separation_at"].dump();
+  r.collisions = j.collisions;
+  r.violations = j.separation_violations;
+  r.arrived = j.arrived;
+  r.vehicles = static_cast<int>(j.vehicles);
+  r.agreement_s = j.agreement_time_s.value_or(-1.0);
+  // No pair of tracks gives no minimum: counted as the worst (0) in the table.
+  r.min_separation_m = j.min_separation_m.value_or(0.0);
+  if (j.min_separation_at) {
+    r.closest = "vehicles " + std::to_string(j.min_separation_at->vehicles[0].value()) + " and " +
+                std::to_string(j.min_separation_at->vehicles[1].value()) + " at " +
+                std::to_string(j.min_separation_at->time_s) + " s";
+  }
 }
 
 /// Flies every run, at most kConcurrentLaunches at a time; slot s uses domains from
@@ -153,15 +167,16 @@ void flyAll(std::vector<SweepRun>& runs, const std::string& root, int first_doma
             std::vector<std::string>{kBin + "/swarm_launch", scenario, "--out", r.dir, "--domain",
                                      std::to_string(r.domain), "--inject-delay-ms",
                                      std::to_string(r.delay_ms), "--plain"},
-            r.dir + "/launch.out", r.dir + "/launch.err", false);
+            swarm::process::ChildOptions{r.dir + "/launch.out", r.dir + "/launch.err"});
         slot.run = &r;
         slot.started = Clock::now();
       }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
-  ChildProcess clean({"/usr/bin/fastdds", "shm", "clean"}, root + "/shm_clean.out",
-                     root + "/shm_clean.err", false);
+  ChildProcess clean(
+      {"/usr/bin/fastdds", "shm", "clean"},
+      swarm::process::ChildOptions{root + "/shm_clean.out", root + "/shm_clean.err"});
   while (!clean.poll()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
 }
 

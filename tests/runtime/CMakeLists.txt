@@ -1,13 +1,13 @@
 # Real processes over real Fast DDS on this host; label "runtime". Each test uses its own domain.
 add_executable(test_swarm_runtime test_swarm_runtime.cpp)
-target_link_libraries(test_swarm_runtime PRIVATE swarm_process swarm_common nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(test_swarm_runtime PRIVATE swarm_process swarm_run_report swarm_common nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_swarm_runtime PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_swarm_runtime swarm_agent swarm_monitor swarm_launch)
 gtest_discover_tests(test_swarm_runtime PROPERTIES LABELS runtime TIMEOUT 600 DISCOVERY_TIMEOUT 60)
 
 add_executable(test_compose test_compose.cpp)
-target_link_libraries(test_compose PRIVATE swarm_process yaml-cpp nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(test_compose PRIVATE swarm_process swarm_run_report yaml-cpp nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_compose PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                 SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_compose swarm_agent swarm_monitor)
@@ -15,7 +15,7 @@ gtest_discover_tests(test_compose PROPERTIES LABELS runtime TIMEOUT 400 DISCOVER
 
 # Issue 4 scenarios through swarm_launch (injector, vehicles, monitor); domains 55-57.
 add_executable(test_obstacle_avoidance test_obstacle_avoidance.cpp)
-target_link_libraries(test_obstacle_avoidance PRIVATE swarm_process swarm_common nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(test_obstacle_avoidance PRIVATE swarm_process swarm_run_report swarm_common nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_obstacle_avoidance PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                            SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_obstacle_avoidance swarm_agent swarm_monitor swarm_launch swarm_obstacles)
@@ -23,7 +23,7 @@ gtest_discover_tests(test_obstacle_avoidance PROPERTIES LABELS runtime TIMEOUT 4
 
 # swarm_obstacles with the monitor and a vehicle; domains 50-54.
 add_executable(test_obstacles_runtime test_obstacles_runtime.cpp)
-target_link_libraries(test_obstacles_runtime PRIVATE swarm_process nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(test_obstacles_runtime PRIVATE swarm_process swarm_run_report nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_obstacles_runtime PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                           SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_obstacles_runtime swarm_agent swarm_monitor swarm_obstacles)
@@ -31,7 +31,7 @@ gtest_discover_tests(test_obstacles_runtime PROPERTIES LABELS runtime TIMEOUT 30
 
 # Issue 6 faults in real processes (kill and restart, clock offset); domains 46 and 48.
 add_executable(test_faults test_faults.cpp)
-target_link_libraries(test_faults PRIVATE swarm_process nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(test_faults PRIVATE swarm_process swarm_run_report nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_faults PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_faults swarm_agent swarm_monitor)

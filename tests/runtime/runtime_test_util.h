@@ -13,7 +13,8 @@
 #include <string>
 #include <thread>
 
-#include "process.h"
+#include "swarm/monitor/run_report.h"
+#include "swarm/process/child_process.h"
 
 namespace swarm::test {
 
@@ -45,7 +46,7 @@ inline std::string readFile(const std::string& path) {
 }
 
 /// Waits for a child to exit within timeout_s; terminates it otherwise. Returns its status.
-inline int waitFor(launch::ChildProcess& p, double timeout_s) {
+inline int waitFor(process::ChildProcess& p, double timeout_s) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (std::chrono::steady_clock::now() < deadline) {
     if (auto s = p.poll()) return *s;

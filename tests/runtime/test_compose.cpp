@@ -12,11 +12,12 @@
 #include <sstream>
 #include <thread>
 
-#include "process.h"
+#include "swarm/monitor/run_report.h"
+#include "swarm/process/child_process.h"
 
 namespace {
 
-using swarm::launch::ChildProcess;
+using swarm::process::ChildProcess;
 
 const std::string kSource = SWARM_SOURCE_DIR;
 const std::string kBin = SWARM_BIN_DIR;
@@ -68,8 +69,8 @@ TEST(Compose, EveryServiceCommandRunsAsANativeSwarm) {
         argv.push_back(arg);
       }
       argv.insert(argv.end(), {"--domain", "47"});  // keep this test apart from others
-      auto p = std::make_unique<ChildProcess>(argv, out + "/" + name + ".out",
-                                              out + "/" + name + ".log", false);
+      auto p = std::make_unique<ChildProcess>(
+          argv, swarm::process::ChildOptions{out + "/" + name + ".out", out + "/" + name + ".log"});
       if (want_monitor) {
         monitor = std::move(p);
       } else {
@@ -92,12 +93,11 @@ TEST(Compose, EveryServiceCommandRunsAsANativeSwarm) {
     }
     EXPECT_EQ(v->poll().value_or(-1), 0);
   }
-  std::ifstream in(out + "/report.json");
-  const nlohmann::json r = nlohmann::json::parse(in);
-  EXPECT_EQ(r["arrived"], 5);
-  EXPECT_EQ(r["collisions"], 0);
-  EXPECT_EQ(r["separation_violations"], 0);
-  EXPECT_TRUE(r["roadmap_digests_equal"].get<bool>());
+  const swarm::monitor::RunReport r = swarm::monitor::loadRunReport(out + "/report.json");
+  EXPECT_EQ(r.arrived, 5);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_EQ(r.separation_violations, 0);
+  EXPECT_TRUE(r.roadmap_digests_equal);
 }
 
 }  // namespace

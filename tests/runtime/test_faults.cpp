@@ -14,12 +14,13 @@
 #include <sstream>
 #include <thread>
 
-#include "process.h"
 #include "runtime_test_util.h"
+#include "swarm/process/child_process.h"
 
 namespace {
 
-using swarm::launch::ChildProcess;
+using swarm::monitor::RunReport;
+using swarm::process::ChildProcess;
 using swarm::test::readFile;
 using swarm::test::waitFor;
 
@@ -80,7 +81,7 @@ struct Swarm {
     monitor = std::make_unique<ChildProcess>(
         std::vector<std::string>{kBin + "/swarm_monitor", "--config", kCorridor, "--out", dir,
                                  "--domain", std::to_string(domain), "--timeout", "200"},
-        dir + "/monitor.out", dir + "/monitor.log", false);
+        swarm::process::ChildOptions{dir + "/monitor.out", dir + "/monitor.log"});
   }
   void start(int id, std::vector<std::string> extra = {}, const std::string& suffix = "") {
     std::vector<std::string> argv{kBin + "/swarm_agent",
@@ -96,23 +97,24 @@ struct Swarm {
                                   "debug"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     const std::string base = dir + "/vehicle_" + std::to_string(id) + suffix;
-    agents[id] = std::make_unique<ChildProcess>(argv, base + ".out", base + ".log", false);
+    agents[id] = std::make_unique<ChildProcess>(
+        argv, swarm::process::ChildOptions{base + ".out", base + ".log"});
   }
   std::string bodyFile(int id) const { return dir + "/body_" + std::to_string(id); }
   std::string log(int id) const { return dir + "/vehicle_" + std::to_string(id) + ".log"; }
-  nlohmann::json finish() {
+  RunReport finish() {
     for (auto& [id, a] : agents) EXPECT_EQ(waitFor(*a, 200), 0) << "vehicle " << id;
     EXPECT_EQ(waitFor(*monitor, 60), 0);
-    return nlohmann::json::parse(readFile(dir + "/report.json"));
+    return swarm::monitor::loadRunReport(dir + "/report.json");
   }
 };
 
-void expectSafe(const nlohmann::json& r) {
-  EXPECT_EQ(r["arrived"], 5);
-  EXPECT_EQ(r["collisions"], 0);
-  EXPECT_EQ(r["separation_violations"], 0);
-  EXPECT_GE(r["min_separation_m"].get<double>(), r["required_separation_m"].get<double>());
-  EXPECT_GE(r["min_obstacle_clearance_m"].get<double>(), r["safety_distance_m"].get<double>());
+void expectSafe(const RunReport& r) {
+  EXPECT_EQ(r.arrived, 5);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_EQ(r.separation_violations, 0);
+  EXPECT_GE(r.min_separation_m.value(), r.required_separation_m);
+  EXPECT_GE(r.min_obstacle_clearance_m.value(), r.safety_distance_m);
 }
 
 TEST(Faults, KilledVehicleIsAvoidedAndRejoinsFromItsBody) {
@@ -134,7 +136,7 @@ TEST(Faults, KilledVehicleIsAvoidedAndRejoinsFromItsBody) {
   }
   ASSERT_EQ(::kill(s.agents[kVictim]->pid(), SIGKILL), 0);
   const double killed_at = secondsOfDayNow();
-  EXPECT_EQ(waitFor(*s.agents[kVictim], 5), -SIGKILL);
+  EXPECT_EQ(waitFor(*s.agents[kVictim], 5), 128 + SIGKILL);
   const std::string body_before = readFile(s.bodyFile(kVictim));
   std::filesystem::rename(s.log(kVictim),
                           dir + "/vehicle_" + std::to_string(kVictim) + "_killed.log");
@@ -161,7 +163,7 @@ TEST(Faults, KilledVehicleIsAvoidedAndRejoinsFromItsBody) {
   ASSERT_EQ(word, "vehicle") << body_before;
   EXPECT_GT(std::hypot(bx - 2.0, by - 5.0, bz - 3.0), 1.0) << "the body had left its start";
   s.start(kVictim);
-  const nlohmann::json r = s.finish();
+  const RunReport r = s.finish();
   expectSafe(r);
   const std::string log_victim = readFile(s.log(kVictim));
   std::smatch m;
@@ -179,7 +181,7 @@ TEST(Faults, KilledVehicleIsAvoidedAndRejoinsFromItsBody) {
         std::string::npos);
   }
   EXPECT_FALSE(std::filesystem::exists(s.bodyFile(kVictim))) << "removed once it landed";
-  EXPECT_FALSE(r["per_vehicle"][std::to_string(kVictim)]["lost"].get<bool>());
+  EXPECT_FALSE(r.per_vehicle.at(swarm::VehicleId(kVictim)).lost);
 }
 
 TEST(Faults, VehicleWithClockOffsetIsDetectedAndTheSwarmStaysSafe) {
@@ -189,10 +191,10 @@ TEST(Faults, VehicleWithClockOffsetIsDetectedAndTheSwarmStaysSafe) {
     s.start(id, id == 4 ? std::vector<std::string>{"--clock-offset-s", "2.0"}
                         : std::vector<std::string>{});
   }
-  const nlohmann::json r = s.finish();
+  const RunReport r = s.finish();
   expectSafe(r);
-  EXPECT_EQ(r["clock_offset_suspects"], nlohmann::json::array({4}));
-  EXPECT_NEAR(r["per_vehicle"]["4"]["clock_offset_s"].get<double>(), -2.0, 0.1);
+  EXPECT_EQ(r.clock_offset_suspects, std::vector<swarm::VehicleId>{swarm::VehicleId(4)});
+  EXPECT_NEAR(r.per_vehicle.at(swarm::VehicleId(4)).clock_offset_s.value(), -2.0, 0.1);
   for (int id : {1, 2, 3, 5}) {
     EXPECT_NE(readFile(s.log(id)).find("CLOCK OFFSET: vehicle 4"), std::string::npos)
         << "vehicle " << id;

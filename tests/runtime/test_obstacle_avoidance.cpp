@@ -11,14 +11,14 @@
 #include <sstream>
 #include <thread>
 
-#include "process.h"
 #include "runtime_test_util.h"
+#include "swarm/process/child_process.h"
 #include "swarm/spline/bspline.h"
 
 namespace {
 
 using swarm::Vec3;
-using swarm::launch::ChildProcess;
+using swarm::process::ChildProcess;
 using swarm::test::readFile;
 using swarm::test::waitFor;
 
@@ -43,7 +43,7 @@ int launch(const std::string& scenario, const std::string& dir, int domain, doub
       scenario.find('/') == std::string::npos ? kScenarios + scenario : scenario;
   ChildProcess p(
       {kBin + "/swarm_launch", path, "--out", dir, "--domain", std::to_string(domain), "--plain"},
-      dir + "/launch.out", dir + "/launch.err", false);
+      swarm::process::ChildOptions{dir + "/launch.out", dir + "/launch.err"});
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (std::chrono::steady_clock::now() < deadline) {
     if (auto s = p.poll()) return *s;
@@ -110,21 +110,20 @@ int spliceJoints(const BSpline& c, double* v_jump, double* a_jump) {
 /// What every obstacle test asserts: all arrive, nothing collides, clearance from every
 /// obstacle at least the safety distance, splices smooth in the published curves and the flown
 /// states.
-void expectSafeWithSmoothSplices(const nlohmann::json& r, const Flights& f, int vehicles,
+void expectSafeWithSmoothSplices(const swarm::monitor::RunReport& r, const Flights& f, int vehicles,
                                  double a_max) {
-  EXPECT_EQ(r["arrived"], vehicles);
-  EXPECT_EQ(r["collisions"], 0);
-  EXPECT_EQ(r["separation_violations"], 0);
-  EXPECT_GE(r["min_separation_m"].get<double>(), r["required_separation_m"].get<double>());
-  const double d_safe = r["safety_distance_m"].get<double>();
-  EXPECT_GE(r["min_obstacle_clearance_m"].get<double>(), d_safe);
-  for (const auto& [id, c] : r["obstacle_clearance_m"].items()) {
-    EXPECT_GE(c.get<double>(), d_safe) << "obstacle " << id;
+  EXPECT_EQ(r.arrived, vehicles);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_EQ(r.separation_violations, 0);
+  EXPECT_GE(r.min_separation_m.value(), r.required_separation_m);
+  const double d_safe = r.safety_distance_m;
+  EXPECT_GE(r.min_obstacle_clearance_m.value(), d_safe);
+  for (const auto& [id, c] : r.obstacle_clearance_m) {
+    EXPECT_GE(c.value(), d_safe) << "obstacle " << id;
   }
-  for (const auto& [id, v] : r["per_vehicle"].items()) {
-    EXPECT_LE(v["max_flown_acceleration_mps2"].get<double>(),
-              a_max + kFlownAccelerationToleranceMps2)
-        << "vehicle " << id;
+  for (const auto& [id, v] : r.per_vehicle) {
+    EXPECT_LE(v.max_flown_acceleration_mps2.value(), a_max + kFlownAccelerationToleranceMps2)
+        << "vehicle " << id.value();
   }
   for (const auto& [id, ts] : f.committed) {
     double vj = 0, aj = 0;
@@ -137,10 +136,10 @@ void expectSafeWithSmoothSplices(const nlohmann::json& r, const Flights& f, int 
 TEST(ObstacleAvoidance, NewStaticObstacleOnlyVehicleOneReplansDigestsStayEqual) {
   const std::string dir = freshDir("new_obstacle5");
   ASSERT_EQ(launch("new_obstacle5.yaml", dir, 55, 300), 0) << readFile(dir + "/launch.err");
-  const nlohmann::json r = nlohmann::json::parse(readFile(dir + "/report.json"));
+  const swarm::monitor::RunReport r = swarm::monitor::loadRunReport(dir + "/report.json");
   const Flights f = readFlights(dir);
   expectSafeWithSmoothSplices(r, f, 5, 1.0);
-  EXPECT_TRUE(r["roadmap_digests_equal"].get<bool>());
+  EXPECT_TRUE(r.roadmap_digests_equal);
   // Every vehicle applied the obstacle: the final digests agree and differ from the first.
   std::set<std::string> finals;
   for (const auto& [id, ts] : f.committed) finals.insert(ts.back()["roadmap_digest"]);
@@ -171,10 +170,10 @@ TEST(ObstacleAvoidance, SensedStaticObstacleIsDetectedAndSharedByTheVehicleItsel
   std::ofstream(scenario) << yaml;
   ASSERT_EQ(launch(scenario, dir, 58, 300), 0) << readFile(dir + "/launch.err");
   EXPECT_FALSE(std::filesystem::exists(dir + "/obstacles.log")) << "no injector in sensed mode";
-  const nlohmann::json r = nlohmann::json::parse(readFile(dir + "/report.json"));
+  const swarm::monitor::RunReport r = swarm::monitor::loadRunReport(dir + "/report.json");
   const Flights f = readFlights(dir);
   expectSafeWithSmoothSplices(r, f, 5, 1.0);
-  EXPECT_TRUE(r["roadmap_digests_equal"].get<bool>());
+  EXPECT_TRUE(r.roadmap_digests_equal);
   const std::string v1 = readFile(dir + "/vehicle_1.log");
   EXPECT_NE(v1.find("sensed obstacle 100"), std::string::npos);
   EXPECT_NE(v1.find("roadmap detour"), std::string::npos);
@@ -185,11 +184,10 @@ TEST(ObstacleAvoidance, SensedStaticObstacleIsDetectedAndSharedByTheVehicleItsel
 TEST(ObstacleAvoidance, CrossingDynamicObstacleIsPassedByTimeScalingAlone) {
   const std::string dir = freshDir("crossing5");
   ASSERT_EQ(launch("crossing5.yaml", dir, 56, 300), 0) << readFile(dir + "/launch.err");
-  const nlohmann::json r = nlohmann::json::parse(readFile(dir + "/report.json"));
+  const swarm::monitor::RunReport r = swarm::monitor::loadRunReport(dir + "/report.json");
   const Flights f = readFlights(dir);
   expectSafeWithSmoothSplices(r, f, 5, 1.0);
-  EXPECT_GE(r["min_dynamic_obstacle_clearance_m"].get<double>(),
-            r["safety_distance_m"].get<double>());
+  EXPECT_GE(r.min_dynamic_obstacle_clearance_m.value(), r.safety_distance_m);
   int retimed = 0;
   for (const auto& [id, ts] : f.committed) {
     const BSpline first = curveOf(ts.front());
@@ -207,11 +205,10 @@ TEST(ObstacleAvoidance, CrossingDynamicObstacleIsPassedByTimeScalingAlone) {
 TEST(ObstacleAvoidance, HeadOnDynamicObstacleIsAvoidedByADetour) {
   const std::string dir = freshDir("headon_dynamic");
   ASSERT_EQ(launch("headon_dynamic.yaml", dir, 57, 300), 0) << readFile(dir + "/launch.err");
-  const nlohmann::json r = nlohmann::json::parse(readFile(dir + "/report.json"));
+  const swarm::monitor::RunReport r = swarm::monitor::loadRunReport(dir + "/report.json");
   const Flights f = readFlights(dir);
   expectSafeWithSmoothSplices(r, f, 2, 1.0);
-  EXPECT_GE(r["min_dynamic_obstacle_clearance_m"].get<double>(),
-            r["safety_distance_m"].get<double>());
+  EXPECT_GE(r.min_dynamic_obstacle_clearance_m.value(), r.safety_distance_m);
   EXPECT_GT(pathDeviation(curveOf(f.committed.at(1).front()), curveOf(f.committed.at(1).back())),
             0.5);
   EXPECT_LT(pathDeviation(curveOf(f.committed.at(2).front()), curveOf(f.committed.at(2).back())),

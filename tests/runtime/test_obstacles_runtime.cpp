@@ -12,12 +12,12 @@
 #include <sstream>
 #include <thread>
 
-#include "process.h"
 #include "runtime_test_util.h"
+#include "swarm/process/child_process.h"
 
 namespace {
 
-using swarm::launch::ChildProcess;
+using swarm::process::ChildProcess;
 using swarm::test::readFile;
 using swarm::test::waitFor;
 
@@ -51,7 +51,7 @@ TEST(ObstaclesRuntime, RecordedObstaclesFollowTheScript) {
   const std::string domain = "50";
   ChildProcess monitor({kBin + "/swarm_monitor", "--config", scenario, "--out", dir, "--domain",
                         domain, "--timeout", "90"},
-                       "", dir + "/monitor.log", true);
+                       swarm::process::ChildOptions{"", dir + "/monitor.log"});
   bool ready = false;
   for (int i = 0; i < 600 && !ready && !monitor.poll(); ++i) {
     for (const std::string& l : monitor.readLines()) ready |= l == "ready";
@@ -60,9 +60,9 @@ TEST(ObstaclesRuntime, RecordedObstaclesFollowTheScript) {
   ASSERT_TRUE(ready) << readFile(dir + "/monitor.log");
   ChildProcess obstacles(
       {kBin + "/swarm_obstacles", "--config", scenario, "--domain", domain, "--log-level", "info"},
-      dir + "/obstacles.out", dir + "/obstacles.log", false);
+      swarm::process::ChildOptions{dir + "/obstacles.out", dir + "/obstacles.log"});
   ChildProcess agent({kBin + "/swarm_agent", "--config", scenario, "--id", "1", "--domain", domain},
-                     dir + "/vehicle_1.out", dir + "/vehicle_1.log", false);
+                     swarm::process::ChildOptions{dir + "/vehicle_1.out", dir + "/vehicle_1.log"});
   EXPECT_EQ(waitFor(agent, 90), 0) << readFile(dir + "/vehicle_1.log");
   EXPECT_EQ(waitFor(obstacles, 30), 0) << "it exits by itself once every obstacle vanished\n"
                                        << readFile(dir + "/obstacles.log");
@@ -123,25 +123,25 @@ TEST(ObstaclesRuntime, RecordedObstaclesFollowTheScript) {
   EXPECT_EQ(dynamic_withdrawn, 1);
   EXPECT_EQ(static_withdrawn, 1);
 
-  const nlohmann::json r = nlohmann::json::parse(readFile(dir + "/report.json"));
-  EXPECT_EQ(r["arrived"], 1);
-  EXPECT_EQ(r["collisions"], 0);
-  EXPECT_NEAR(r["launch_epoch_s"].get<double>(), epoch, 1e-9);
-  const double d_safe = r["safety_distance_m"].get<double>();
-  EXPECT_GE(r["min_obstacle_clearance_m"].get<double>(), d_safe);
+  const swarm::monitor::RunReport r = swarm::monitor::loadRunReport(dir + "/report.json");
+  EXPECT_EQ(r.arrived, 1);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_NEAR(r.launch_epoch_s.value(), epoch, 1e-9);
+  const double d_safe = r.safety_distance_m;
+  EXPECT_GE(r.min_obstacle_clearance_m.value(), d_safe);
   // The vehicle flew while both existed, so both have a clearance.
-  EXPECT_GE(r["min_dynamic_obstacle_clearance_m"].get<double>(), d_safe);
-  EXPECT_GE(r["obstacle_clearance_m"]["10"].get<double>(), d_safe);
-  EXPECT_GE(r["obstacle_clearance_m"]["11"].get<double>(), d_safe);
-  EXPECT_EQ(r["dropped_messages"]["total"], 0);
-  EXPECT_TRUE(r["clock_offset_suspects"].empty());
+  EXPECT_GE(r.min_dynamic_obstacle_clearance_m.value(), d_safe);
+  EXPECT_GE(r.obstacle_clearance_m.at(10).value(), d_safe);
+  EXPECT_GE(r.obstacle_clearance_m.at(11).value(), d_safe);
+  EXPECT_EQ(r.dropped_messages.total, 0u);
+  EXPECT_TRUE(r.clock_offset_suspects.empty());
 }
 
 TEST(ObstaclesRuntime, SensedScenarioPublishesNothing) {
   const std::string dir = freshDir("sensed");
   ChildProcess p(
       {kBin + "/swarm_obstacles", "--config", kHere + "obstacles_sensed.yaml", "--domain", "51"},
-      dir + "/obstacles.out", dir + "/obstacles.log", false);
+      swarm::process::ChildOptions{dir + "/obstacles.out", dir + "/obstacles.log"});
   EXPECT_EQ(waitFor(p, 30), 0);
   EXPECT_NE(readFile(dir + "/obstacles.log").find("sensing.mode is sensed"), std::string::npos)
       << readFile(dir + "/obstacles.log");
@@ -154,7 +154,7 @@ TEST(ObstaclesRuntime, BrokenScenarioIsBadInputNamingTheField) {
   yaml.replace(yaml.find(good), good.size(), "vanish_at_s: 0.5");
   std::ofstream(dir + "/broken.yaml") << yaml;
   ChildProcess p({kBin + "/swarm_obstacles", "--config", dir + "/broken.yaml", "--domain", "52"},
-                 dir + "/obstacles.out", dir + "/obstacles.log", false);
+                 swarm::process::ChildOptions{dir + "/obstacles.out", dir + "/obstacles.log"});
   EXPECT_EQ(waitFor(p, 30), 3);
   const std::string err = readFile(dir + "/obstacles.log");
   EXPECT_NE(err.find("scripted_obstacles[0].vanish_at_s"), std::string::npos) << err;

@@ -10,12 +10,12 @@
 #include <sstream>
 #include <thread>
 
-#include "process.h"
 #include "runtime_test_util.h"
+#include "swarm/process/child_process.h"
 
 namespace {
 
-using swarm::launch::ChildProcess;
+using swarm::process::ChildProcess;
 using swarm::test::readFile;
 using swarm::test::waitFor;
 
@@ -26,14 +26,14 @@ std::string freshDir(const std::string& name) {
 const std::string kBin = SWARM_BIN_DIR;
 const std::string kScenarios = std::string(SWARM_SOURCE_DIR) + "/configs/scenarios/";
 
-nlohmann::json readReport(const std::string& dir) {
-  return nlohmann::json::parse(readFile(dir + "/report.json"));
+swarm::monitor::RunReport readReport(const std::string& dir) {
+  return swarm::monitor::loadRunReport(dir + "/report.json");
 }
 
 int launch(const std::string& scenario, const std::string& dir, int domain, double timeout_s) {
   ChildProcess p({kBin + "/swarm_launch", kScenarios + scenario, "--out", dir, "--domain",
                   std::to_string(domain), "--plain"},
-                 dir + "/launch.out", dir + "/launch.err", false);
+                 swarm::process::ChildOptions{dir + "/launch.out", dir + "/launch.err"});
   return waitFor(p, timeout_s);
 }
 
@@ -51,32 +51,31 @@ int rescaledVehicles(const std::string& dir, int vehicles) {
   return n;
 }
 
-void expectSafeCompletion(const nlohmann::json& r, int vehicles) {
-  EXPECT_EQ(r["vehicles"], vehicles);
-  EXPECT_EQ(r["arrived"], vehicles);
-  EXPECT_EQ(r["collisions"], 0);
-  EXPECT_EQ(r["separation_violations"], 0);
-  EXPECT_GE(r["min_separation_m"].get<double>(), r["required_separation_m"].get<double>());
-  EXPECT_TRUE(r["roadmap_digests_equal"].get<bool>());
-  EXPECT_GE(r["min_obstacle_clearance_m"].get<double>(), r["safety_distance_m"].get<double>());
+void expectSafeCompletion(const swarm::monitor::RunReport& r, int vehicles) {
+  EXPECT_EQ(r.vehicles, static_cast<std::uint64_t>(vehicles));
+  EXPECT_EQ(r.arrived, vehicles);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_EQ(r.separation_violations, 0);
+  EXPECT_GE(r.min_separation_m.value(), r.required_separation_m);
+  EXPECT_TRUE(r.roadmap_digests_equal);
+  EXPECT_GE(r.min_obstacle_clearance_m.value(), r.safety_distance_m);
 }
 
 TEST(SwarmRuntime, Corridor5AllArriveSafelyWithRescaledKnots) {
   const std::string dir = freshDir("corridor5");
   ASSERT_EQ(launch("corridor5.yaml", dir, 41, 300), 0) << readFile(dir + "/launch.err");
-  const nlohmann::json r = readReport(dir);
+  const swarm::monitor::RunReport r = readReport(dir);
   expectSafeCompletion(r, 5);
   EXPECT_GE(rescaledVehicles(dir, 5), 1) << "the scenario must really contain conflicts";
   // Only control points and knots on the wire: at least 50x smaller than 50 Hz positions.
-  EXPECT_GE(r["dense_equivalent_bytes_mean"].get<double>(),
-            50.0 * r["trajectory_bytes_mean"].get<double>());
+  EXPECT_GE(r.dense_equivalent_bytes_mean, 50.0 * r.trajectory_bytes_mean);
   EXPECT_NE(readFile(dir + "/launch.out").find("5/5 arrived"), std::string::npos);
 }
 
 TEST(SwarmRuntime, HeadOnTunnelOneVehicleWaits) {
   const std::string dir = freshDir("headon2");
   ASSERT_EQ(launch("headon2.yaml", dir, 42, 300), 0) << readFile(dir + "/launch.err");
-  const nlohmann::json r = readReport(dir);
+  const swarm::monitor::RunReport r = readReport(dir);
   expectSafeCompletion(r, 2);
   EXPECT_GE(rescaledVehicles(dir, 2), 1);
 }
@@ -84,7 +83,7 @@ TEST(SwarmRuntime, HeadOnTunnelOneVehicleWaits) {
 TEST(SwarmRuntime, Swarm16AllArriveSafely) {
   const std::string dir = freshDir("swarm16");
   ASSERT_EQ(launch("swarm16.yaml", dir, 43, 500), 0) << readFile(dir + "/launch.err");
-  const nlohmann::json r = readReport(dir);
+  const swarm::monitor::RunReport r = readReport(dir);
   expectSafeCompletion(r, 16);
   EXPECT_GE(rescaledVehicles(dir, 16), 1);
 }
@@ -117,15 +116,15 @@ struct ManualSwarm {
     monitor = std::make_unique<ChildProcess>(
         std::vector<std::string>{kBin + "/swarm_monitor", "--config", scenario_path, "--out", dir,
                                  "--domain", std::to_string(domain), "--timeout", "200"},
-        dir + "/monitor.out", dir + "/monitor.log", false);
+        swarm::process::ChildOptions{dir + "/monitor.out", dir + "/monitor.log"});
   }
   ChildProcess& start(int id, const std::string& config = "") {
     const std::string cfg = config.empty() ? scenario_path : config;
     agents.push_back(std::make_unique<ChildProcess>(
         std::vector<std::string>{kBin + "/swarm_agent", "--config", cfg, "--id", std::to_string(id),
                                  "--domain", std::to_string(domain), "--log-level", "debug"},
-        dir + "/vehicle_" + std::to_string(id) + ".out",
-        dir + "/vehicle_" + std::to_string(id) + ".log", false));
+        swarm::process::ChildOptions{dir + "/vehicle_" + std::to_string(id) + ".out",
+                                     dir + "/vehicle_" + std::to_string(id) + ".log"}));
     return *agents.back();
   }
 };
@@ -155,9 +154,9 @@ TEST(SwarmRuntime, LateJoinerReceivesEveryTrajectoryAndFitsIn) {
               std::string::npos)
         << "late joiner never received vehicle " << id;
   }
-  const nlohmann::json r = readReport(dir);
+  const swarm::monitor::RunReport r = readReport(dir);
   expectSafeCompletion(r, 5);
-  EXPECT_GT(r["per_vehicle"]["5"]["knots_final"].size(), 0u);
+  EXPECT_GT(r.per_vehicle.at(swarm::VehicleId(5)).timing.value().knots_final.size(), 0u);
 }
 
 TEST(SwarmRuntime, VehicleWithDifferentSeedIsDetected) {
@@ -175,12 +174,12 @@ TEST(SwarmRuntime, VehicleWithDifferentSeedIsDetected) {
     EXPECT_NE(log.find("ROADMAP DIGEST MISMATCH: vehicle 5"), std::string::npos)
         << "vehicle " << id;
   }
-  const nlohmann::json r = readReport(dir);
-  EXPECT_FALSE(r["roadmap_digests_equal"].get<bool>());
-  EXPECT_EQ(r["roadmap_digests"].size(), 2u);
-  EXPECT_EQ(r["arrived"], 5);
-  EXPECT_EQ(r["collisions"], 0);
-  EXPECT_EQ(r["separation_violations"], 0);
+  const swarm::monitor::RunReport r = readReport(dir);
+  EXPECT_FALSE(r.roadmap_digests_equal);
+  EXPECT_EQ(r.roadmap_digests.size(), 2u);
+  EXPECT_EQ(r.arrived, 5);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_EQ(r.separation_violations, 0);
 }
 
 }  // namespace

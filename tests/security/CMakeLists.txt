@@ -6,7 +6,7 @@ target_link_libraries(swarm_intruder PRIVATE swarm_dds swarm_dds_test_support sw
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(test_security test_security.cpp)
-target_link_libraries(test_security PRIVATE swarm_process swarm_dds swarm_dds_test_support
+target_link_libraries(test_security PRIVATE swarm_process swarm_run_report swarm_dds swarm_dds_test_support
                       nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_security PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                  SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

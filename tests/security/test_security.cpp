@@ -15,13 +15,13 @@
 #include <unistd.h>
 
 #include "../runtime/runtime_test_util.h"
-#include "process.h"
 #include "support/synthetic.h"
 #include "swarm/dds/fast_dds_transport.h"
+#include "swarm/process/child_process.h"
 
 namespace {
 
-using swarm::launch::ChildProcess;
+using swarm::process::ChildProcess;
 using swarm::test::readFile;
 using swarm::test::waitFor;
 
@@ -56,7 +56,8 @@ nlohmann::json lastEvent(const std::string& path, const std::string& event) {
 /// Runs argv to completion (stdout and stderr into dir/name.out and .err); returns its status.
 int run(const std::vector<std::string>& argv, const std::string& dir, const std::string& name,
         double timeout_s) {
-  ChildProcess p(argv, dir + "/" + name + ".out", dir + "/" + name + ".err", false);
+  ChildProcess p(
+      argv, swarm::process::ChildOptions{dir + "/" + name + ".out", dir + "/" + name + ".err"});
   return waitFor(p, timeout_s);
 }
 
@@ -65,8 +66,8 @@ std::unique_ptr<ChildProcess> intruder(const std::string& dir, const std::string
                                        std::vector<std::string> args) {
   std::vector<std::string> argv = {kBin + "/swarm_intruder", "--domain", std::to_string(domain)};
   argv.insert(argv.end(), args.begin(), args.end());
-  return std::make_unique<ChildProcess>(argv, dir + "/" + name + ".out", dir + "/" + name + ".err",
-                                        false);
+  return std::make_unique<ChildProcess>(
+      argv, swarm::process::ChildOptions{dir + "/" + name + ".out", dir + "/" + name + ".err"});
 }
 
 /// Certificates shared by every test: the swarm's, a foreign CA's and a read-only variant.
@@ -118,20 +119,20 @@ class Security : public ::testing::Test {
     return std::make_unique<ChildProcess>(
         std::vector<std::string>{kBin + "/swarm_launch", kCorridor5, "--out", dir, "--domain",
                                  std::to_string(domain), "--plain", "--security-dir", swarm()},
-        dir + "/launch.out", dir + "/launch.err", false);
+        swarm::process::ChildOptions{dir + "/launch.out", dir + "/launch.err"});
   }
 
   static inline std::string root_;
 };
 
-void expectAllArrivedSafely(const nlohmann::json& r) {
-  EXPECT_EQ(r["vehicles"], 5);
-  EXPECT_EQ(r["arrived"], 5);
-  EXPECT_EQ(r["collisions"], 0);
-  EXPECT_EQ(r["separation_violations"], 0);
-  EXPECT_TRUE(r["roadmap_digests_equal"].get<bool>());
-  EXPECT_EQ(r["rejected_messages"], 0);
-  EXPECT_EQ(r["undecodable_messages"], 0);
+void expectAllArrivedSafely(const swarm::monitor::RunReport& r) {
+  EXPECT_EQ(r.vehicles, 5u);
+  EXPECT_EQ(r.arrived, 5);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_EQ(r.separation_violations, 0);
+  EXPECT_TRUE(r.roadmap_digests_equal);
+  EXPECT_EQ(r.rejected_messages, 0u);
+  EXPECT_EQ(r.undecodable_messages, 0u);
 }
 
 /// The secured swarm completes while an unsecured eavesdropper on its domain, subscribed to
@@ -145,9 +146,9 @@ TEST_F(Security, SecuredCorridor5SwarmCompletes) {
   ASSERT_EQ(waitFor(*p, 300), 0) << readFile(dir + "/launch.err");
   EXPECT_EQ(waitFor(*eavesdropper, kIntruderSeconds + 60), 0)
       << readFile(dir + "/eavesdropper.err");
-  const nlohmann::json r = nlohmann::json::parse(readFile(dir + "/report.json"));
+  const swarm::monitor::RunReport r = swarm::monitor::loadRunReport(dir + "/report.json");
   expectAllArrivedSafely(r);
-  EXPECT_GT(r["trajectory_messages"].get<int>(), 0);
+  EXPECT_GT(r.trajectory_messages, 0u);
   EXPECT_EQ(lastEvent(dir + "/eavesdropper.out", "reader")["created"], true);
   EXPECT_EQ(lastEvent(dir + "/eavesdropper.out", "done")["received"], 0);
   // Fast DDS logs security errors (a failed handshake, a refused endpoint) on stdout.
@@ -198,7 +199,7 @@ TEST_F(Security, IntrudersCannotInjectTrajectories) {
     EXPECT_EQ(done["max_matched"], 0) << name << " matched a reader of the secured swarm";
   }
 
-  const nlohmann::json r = nlohmann::json::parse(readFile(dir + "/report.json"));
+  const swarm::monitor::RunReport r = swarm::monitor::loadRunReport(dir + "/report.json");
   expectAllArrivedSafely(r);
   for (const auto& j : jsonLines(dir + "/recording.jsonl")) {
     EXPECT_FALSE(j.value("type", "") == "trajectory" && j.value("revision", 0u) >= 1000000u)

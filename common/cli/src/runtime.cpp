@@ -7,7 +7,10 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <iostream>
 #include <stdexcept>
+
+#include "swarm/config/scenario.h"
 
 namespace swarm::cli {
 namespace {
@@ -50,5 +53,20 @@ void installStopHandlers() {
 }
 
 bool stopRequested() { return g_stop.load(); }
+
+int runGuarded(const std::string& tool, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const config::ScenarioError& e) {
+    std::cerr << tool << ": " << e.what() << std::endl;
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << tool << ": " << e.what() << std::endl;
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << tool << ": internal error: " << e.what() << std::endl;
+    return kExitInternal;
+  }
+}
 
 }  // namespace swarm::cli

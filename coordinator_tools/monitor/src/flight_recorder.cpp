@@ -17,14 +17,9 @@ constexpr std::size_t kDensePointBytes = 24;
 
 nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
-/// A finite value, or null (a minimum over nothing is +inf).
-nlohmann::json finiteOrNull(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
-/// The value, or null when absent.
-nlohmann::json orNull(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+/// A finite value, or nothing (a minimum over nothing is +inf).
+std::optional<double> finiteOrNone(double v) {
+  return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
 }
 
 /// Median of a non-empty sample (the upper one of the middle pair for even sizes).
@@ -470,62 +465,58 @@ std::map<VehicleId, double> FlightRecorder::clockOffsets() const {
   return offsets;
 }
 
-nlohmann::json FlightRecorder::report(double now_s) const {
-  nlohmann::json j;
-  j["scenario"] = scenario_.name;
-  j["vehicles"] = expected_.size();
-  int arrived = 0;
-  std::vector<std::uint32_t> failed;
+RunReport FlightRecorder::report(double now_s) const {
+  RunReport j;
+  j.scenario = scenario_.name;
+  j.vehicles = expected_.size();
   std::set<std::string> digests;
   std::optional<double> first_launch, last_arrival;
-  nlohmann::json per = nlohmann::json::object();
-  std::uint64_t state_messages = 0;
   const std::map<VehicleId, double> offsets = clockOffsets();
   for (const auto& [id, r] : vehicles_) {
-    state_messages += r.state_messages;
+    j.state_messages += r.state_messages;
     if (r.trajectory) digests.insert(r.trajectory->roadmap_digest);
     const bool done = r.last_state && r.last_state->phase == msg::Phase::kArrived;
-    arrived += done && expected_.count(id);
+    j.arrived += done && expected_.count(id);
     if ((r.last_state && r.last_state->phase == msg::Phase::kFailed) ||
         (r.trajectory && r.trajectory->status == msg::TrajectoryStatus::kFailed)) {
-      failed.push_back(id.value());
+      j.failed.push_back(id);
     }
     if (r.launch_wall_s)
       first_launch = std::min(first_launch.value_or(*r.launch_wall_s), *r.launch_wall_s);
     if (r.arrival_wall_s)
       last_arrival = std::max(last_arrival.value_or(*r.arrival_wall_s), *r.arrival_wall_s);
-    nlohmann::json v;
-    v["trajectory_messages"] = r.trajectory_messages;
-    v["state_messages"] = r.state_messages;
-    v["timing_revisions"] = r.timing_revisions;
-    v["phase"] = r.last_state ? msg::toString(r.last_state->phase) : "unknown";
-    v["lost"] = r.lost;
-    v["max_flown_acceleration_mps2"] = orNull(r.max_flown_acceleration_mps2);
-    v["max_flown_speed_mps"] = orNull(r.max_flown_speed_mps);
+    VehicleReport v;
+    v.trajectory_messages = r.trajectory_messages;
+    v.state_messages = r.state_messages;
+    v.timing_revisions = r.timing_revisions;
+    v.phase = r.last_state ? msg::toString(r.last_state->phase) : "unknown";
+    v.lost = r.lost;
+    v.max_flown_acceleration_mps2 = r.max_flown_acceleration_mps2;
+    v.max_flown_speed_mps = r.max_flown_speed_mps;
     const auto offset = offsets.find(id);
-    v["clock_offset_s"] =
-        orNull(offset != offsets.end() ? std::optional<double>(offset->second) : std::nullopt);
+    if (offset != offsets.end()) v.clock_offset_s = offset->second;
     if (r.first_trajectory && r.trajectory &&
         r.trajectory->status != msg::TrajectoryStatus::kFailed) {
-      v["knots_initial"] = r.first_trajectory->knots;
-      v["knots_final"] = r.trajectory->knots;
+      TimingChange t;
+      t.knots_initial = r.first_trajectory->knots;
+      t.knots_final = r.trajectory->knots;
       const double d0 = r.first_trajectory->knots.back() - r.first_trajectory->knots.front();
       const double d1 = r.trajectory->knots.back() - r.trajectory->knots.front();
-      v["stretch_factor"] = d0 > 0.0 ? d1 / d0 : 1.0;
-      v["delay_s"] = r.trajectory->knots.front() - r.first_trajectory->knots.front();
-      v["rescaled"] = r.trajectory->knots != r.first_trajectory->knots;
-      v["duration_s"] = d1;
-      v["roadmap_digest"] = r.trajectory->roadmap_digest;
+      t.stretch_factor = d0 > 0.0 ? d1 / d0 : 1.0;
+      t.delay_s = r.trajectory->knots.front() - r.first_trajectory->knots.front();
+      t.rescaled = r.trajectory->knots != r.first_trajectory->knots;
+      t.duration_s = d1;
+      t.roadmap_digest = r.trajectory->roadmap_digest;
+      v.timing = std::move(t);
     }
     if (r.arrival_wall_s && r.launch_wall_s) {
-      v["arrival_time_s"] = (*r.arrival_wall_s - *r.launch_wall_s) * scenario_.runtime.time_scale;
+      v.arrival_time_s = (*r.arrival_wall_s - *r.launch_wall_s) * scenario_.runtime.time_scale;
     }
-    per[std::to_string(id.value())] = v;
+    j.per_vehicle[id] = std::move(v);
   }
   const double r_u = env::vehicleRadius(scenario_.limits);
   double min_sep = std::numeric_limits<double>::infinity();
   int contacts = 0, violations = 0;
-  nlohmann::json worst = nullptr;
   // A suspect's states are read on the swarm's clock: sample times shifted by its offset.
   std::map<VehicleId, std::vector<Sample>> tracks;
   for (const auto& [id, r] : vehicles_) {
@@ -544,80 +535,64 @@ nlohmann::json FlightRecorder::report(double now_s) const {
       if (d < 2.0 * r_u) ++contacts;
       if (d < min_sep) {
         min_sep = d;
-        worst = {{"vehicles", {a->first.value(), b->first.value()}}, {"time_s", at}};
+        j.min_separation_at = ClosestApproach{{a->first, b->first}, at};
       }
     }
   }
-  j["arrived"] = arrived;
-  j["failed"] = failed;
   const Clearances clear = clearances();
-  j["collisions"] = contacts + static_cast<int>(clear.contact_samples > 0);
-  j["vehicle_contacts"] = contacts;
-  j["obstacle_contact_samples"] = clear.contact_samples;
-  j["separation_violations"] = violations;
-  j["min_separation_m"] =
-      std::isfinite(min_sep) ? nlohmann::json(min_sep) : nlohmann::json(nullptr);
-  j["min_separation_at"] = worst;
-  j["required_separation_m"] = scenario_.separation_m;
-  j["min_obstacle_clearance_m"] = finiteOrNull(clear.all_m);
-  j["min_static_obstacle_clearance_m"] = finiteOrNull(clear.static_m);
-  j["min_dynamic_obstacle_clearance_m"] = finiteOrNull(clear.dynamic_m);
-  nlohmann::json per_obstacle = nlohmann::json::object();
-  for (const auto& [id, d] : clear.scripted_m) per_obstacle[std::to_string(id)] = finiteOrNull(d);
-  j["obstacle_clearance_m"] = per_obstacle;
-  j["launch_epoch_s"] = orNull(epoch_.wallTime_s());
-  j["safety_distance_m"] = world_.safetyDistance();
-  j["roadmap_digests_equal"] =
+  j.collisions = contacts + static_cast<int>(clear.contact_samples > 0);
+  j.vehicle_contacts = contacts;
+  j.obstacle_contact_samples = clear.contact_samples;
+  j.separation_violations = violations;
+  j.min_separation_m = finiteOrNone(min_sep);
+  j.required_separation_m = scenario_.separation_m;
+  j.min_obstacle_clearance_m = finiteOrNone(clear.all_m);
+  j.min_static_obstacle_clearance_m = finiteOrNone(clear.static_m);
+  j.min_dynamic_obstacle_clearance_m = finiteOrNone(clear.dynamic_m);
+  for (const auto& [id, d] : clear.scripted_m) j.obstacle_clearance_m[id] = finiteOrNone(d);
+  j.launch_epoch_s = epoch_.wallTime_s();
+  j.safety_distance_m = world_.safetyDistance();
+  j.roadmap_digests_equal =
       digests.size() <= 1 && (digests.empty() || *digests.begin() == world_.digest());
-  j["roadmap_digests"] = std::vector<std::string>(digests.begin(), digests.end());
-  j["agreement_time_s"] = first_trajectory_s_ && last_timing_change_s_
-                              ? nlohmann::json(*last_timing_change_s_ - *first_trajectory_s_)
-                              : nlohmann::json(nullptr);
-  j["makespan_s"] =
-      first_launch && last_arrival
-          ? nlohmann::json((*last_arrival - *first_launch) * scenario_.runtime.time_scale)
-          : nlohmann::json(nullptr);
-  j["makespan_wall_s"] = first_launch && last_arrival
-                             ? nlohmann::json(*last_arrival - *first_launch)
-                             : nlohmann::json(nullptr);
-  j["trajectory_messages"] = trajectory_messages_;
-  j["trajectory_bytes_mean"] =
-      trajectory_messages_ ? double(trajectory_bytes_) / trajectory_messages_ : 0.0;
-  j["dense_equivalent_bytes_mean"] =
-      trajectory_messages_ ? double(dense_bytes_) / trajectory_messages_ : 0.0;
-  j["state_messages"] = state_messages;
-  j["rejected_messages"] = rejected_;
-  j["undecodable_messages"] = undecodable_;
-  j["unknown_vehicle_messages"] = unknown_vehicle_;
-  j["dropped_messages"] = {{"total", dropped_},
-                           {"by_kind", dropped_by_kind_},
-                           {"by_reason", dropped_by_reason_},
-                           {"by_sender", dropped_by_sender_}};
-  nlohmann::json suspects = nlohmann::json::array();
-  for (const auto& [id, off] : offsets) {
-    if (std::abs(off) > options_.clock_offset_tolerance_s) suspects.push_back(id.value());
+  j.roadmap_digests = std::vector<std::string>(digests.begin(), digests.end());
+  if (first_trajectory_s_ && last_timing_change_s_) {
+    j.agreement_time_s = *last_timing_change_s_ - *first_trajectory_s_;
   }
-  j["clock_offset_suspects"] = suspects;
-  j["clock_offset_tolerance_s"] = options_.clock_offset_tolerance_s;
-  j["monitor_wall_s"] = now_s - start_time_s_;
-  j["per_vehicle"] = per;
+  if (first_launch && last_arrival) {
+    j.makespan_s = (*last_arrival - *first_launch) * scenario_.runtime.time_scale;
+    j.makespan_wall_s = *last_arrival - *first_launch;
+  }
+  j.trajectory_messages = trajectory_messages_;
+  j.trajectory_bytes_mean =
+      trajectory_messages_ ? double(trajectory_bytes_) / trajectory_messages_ : 0.0;
+  j.dense_equivalent_bytes_mean =
+      trajectory_messages_ ? double(dense_bytes_) / trajectory_messages_ : 0.0;
+  j.rejected_messages = rejected_;
+  j.undecodable_messages = undecodable_;
+  j.unknown_vehicle_messages = unknown_vehicle_;
+  j.dropped_messages = {dropped_, dropped_by_kind_, dropped_by_reason_, dropped_by_sender_};
+  for (const auto& [id, off] : offsets) {
+    if (std::abs(off) > options_.clock_offset_tolerance_s) j.clock_offset_suspects.push_back(id);
+  }
+  j.clock_offset_tolerance_s = options_.clock_offset_tolerance_s;
+  j.monitor_wall_s = now_s - start_time_s_;
   return j;
 }
 
-nlohmann::json FlightRecorder::finish(double now_s) {
-  nlohmann::json r = report(now_s);
-  for (const auto& id : r["clock_offset_suspects"]) {
-    const double off = r["per_vehicle"][std::to_string(id.get<std::uint32_t>())]["clock_offset_s"];
+RunReport FlightRecorder::finish(double now_s) {
+  const RunReport r = report(now_s);
+  for (VehicleId id : r.clock_offset_suspects) {
+    const double off = r.per_vehicle.at(id).clock_offset_s.value();
     out_ << nlohmann::json{{"type", "event"},
                            {"recv_time_s", now_s},
                            {"what", "clock_offset_suspect"},
-                           {"vehicle", id},
+                           {"vehicle", id.value()},
                            {"clock_offset_s", off},
                            {"tolerance_s", options_.clock_offset_tolerance_s}}
                 .dump()
          << '\n';
     if (log_) {
-      log_("warn", "vehicle " + std::to_string(id.get<std::uint32_t>()) + ": clock offset " +
+      log_("warn", "vehicle " + std::to_string(id.value()) + ": clock offset " +
                        std::to_string(off) + " s exceeds the tolerance of " +
                        std::to_string(options_.clock_offset_tolerance_s) + " s");
     }

@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
   net.addTo(app);
   swarm::cli::addCommonFlags(app, log_level);
   CLI11_PARSE(app, argc, argv);
-  try {
+  return swarm::cli::runGuarded("swarm_monitor", [&]() -> int {
     swarm::cli::initLogging("monitor", log_level);
     const swarm::config::Scenario scenario = swarm::config::loadScenario(config_path);
     if (timeout_s <= 0.0) timeout_s = scenario.runtime.timeout_s + 30.0;
@@ -127,23 +127,13 @@ int main(int argc, char** argv) {
       }
       std::this_thread::sleep_for(kLoopPeriod);
     }
-    nlohmann::json report = recorder.finish(swarm::cli::wallClockNow());
-    report["timed_out"] = timed_out;
-    std::ofstream(out_dir + "/report.json") << report.dump(2) << '\n';
+    swarm::monitor::RunReport report = recorder.finish(swarm::cli::wallClockNow());
+    report.timed_out = timed_out;
+    std::ofstream(out_dir + "/report.json") << nlohmann::json(report).dump(2) << '\n';
     std::cout << "report " << out_dir << "/report.json" << std::endl;
-    const bool ok = !timed_out && report["arrived"] == report["vehicles"] &&
-                    report["collisions"] == 0 && report["separation_violations"] == 0;
+    const bool ok = !timed_out && report.succeeded();
     if (timed_out)
       swarm::cli::logLine("error", "timed out after " + std::to_string(timeout_s) + " s");
     return ok ? ExitCode::kExitOk : ExitCode::kExitFailure;
-  } catch (const swarm::config::ScenarioError& e) {
-    std::cerr << "swarm_monitor: " << e.what() << std::endl;
-    return ExitCode::kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "swarm_monitor: " << e.what() << std::endl;
-    return ExitCode::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "swarm_monitor: internal error: " << e.what() << std::endl;
-    return ExitCode::kExitInternal;
-  }
+  });
 }

@@ -80,15 +80,12 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? ExitCode::kExitOk : ExitCode::kExitBadInput;
   }
-  try {
+  return swarm::cli::runGuarded("swarm_report", [&]() -> int {
     swarm::cli::initLogging("swarm_report", log_level);
     if (out_dir.empty() && mcap.empty()) {
       swarm::cli::logLine("error", "nothing to do: give --out DIR and/or --mcap FILE");
       return ExitCode::kExitBadInput;
     }
     return run(recording_path, out_dir, mcap);
-  } catch (const std::exception& e) {
-    swarm::cli::logLine("error", std::string("swarm_report: ") + e.what());
-    return ExitCode::kExitInternal;
-  }
+  });
 }

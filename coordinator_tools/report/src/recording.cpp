@@ -138,7 +138,11 @@ LoadResult loadRecording(const std::string& path) {
       } else if (type == "event") {
         rec.events.push_back(std::move(j));
       } else if (type == "summary") {
-        rec.report = field(j, "report");
+        try {
+          rec.report = field(j, "report").get<monitor::RunReport>();
+        } catch (const monitor::RunReportError& e) {
+          throw LineError{e.what()};
+        }
       } else if (type == "header") {
         throw LineError{"a second header"};
       } else {

@@ -89,7 +89,7 @@ nlohmann::json buildReportData(const Recording& rec, const ReportOptions& option
   data["dynamic_obstacles"] = rec.obstacles;
   data["roadmap"] = h.value("roadmap", nlohmann::json{{"nodes", nlohmann::json::array()},
                                                       {"edges", nlohmann::json::array()}});
-  data["report"] = rec.report;
+  data["report"] = rec.report ? nlohmann::json(*rec.report) : nlohmann::json(nullptr);
 
   double t_min = std::numeric_limits<double>::infinity();
   double t_max = -t_min;
@@ -99,9 +99,6 @@ nlohmann::json buildReportData(const Recording& rec, const ReportOptions& option
   }
   if (tracks.empty()) t_min = t_max = t0;
 
-  const nlohmann::json per = rec.report.is_object() && rec.report.contains("per_vehicle")
-                                 ? rec.report["per_vehicle"]
-                                 : nlohmann::json::object();
   nlohmann::json vehicles = nlohmann::json::array();
   for (const auto& v : h["vehicles"]) {
     const int id = v["id"].get<int>();
@@ -128,11 +125,18 @@ nlohmann::json buildReportData(const Recording& rec, const ReportOptions& option
     out["final"] = last ? sampleRevision(*last, options.spline_samples) : nlohmann::json();
     out["state_messages"] = state_count;
     out["trajectory_messages"] = traj_count;
-    const std::string key = std::to_string(id);
-    const nlohmann::json pv = per.contains(key) ? per[key] : nlohmann::json::object();
-    out["arrival_time_s"] = pv.value("arrival_time_s", nlohmann::json());
-    out["phase"] = pv.value("phase", it != tracks.end() ? it->second.back().phase : "");
-    out["stretch_factor"] = pv.value("stretch_factor", nlohmann::json());
+    // The report's entry when the run was summarised (a vehicle the monitor never heard has
+    // none); otherwise the last phase its states showed.
+    const monitor::VehicleReport* pv = nullptr;
+    if (rec.report) {
+      const auto entry = rec.report->per_vehicle.find(VehicleId(static_cast<std::uint32_t>(id)));
+      if (entry != rec.report->per_vehicle.end()) pv = &entry->second;
+    }
+    out["arrival_time_s"] =
+        pv && pv->arrival_time_s ? nlohmann::json(*pv->arrival_time_s) : nlohmann::json(nullptr);
+    out["phase"] = pv ? pv->phase : it != tracks.end() ? it->second.back().phase : "";
+    out["stretch_factor"] =
+        pv && pv->timing ? nlohmann::json(pv->timing->stretch_factor) : nlohmann::json(nullptr);
     vehicles.push_back(out);
   }
   data["vehicles"] = vehicles;

@@ -1,6 +1,7 @@
 #pragma once
 /// What every executable shares: the log facade, the wall clock, exit codes, common flags.
 
+#include <functional>
 #include <string>
 
 namespace CLI {
@@ -35,5 +36,12 @@ void addCommonFlags(CLI::App& app, std::string& log_level);
 void installStopHandlers();
 /// True after SIGINT or SIGTERM.
 bool stopRequested();
+
+/// Runs a tool's body and maps what escapes it to the documented exit codes, so every main()
+/// reports errors the same way: config::ScenarioError and std::invalid_argument (bad scenario,
+/// options or flags) print "<tool>: <what>" and return kExitBadInput; any other std::exception
+/// prints "<tool>: internal error: <what>" and returns kExitInternal. Messages go to stderr
+/// directly (the log facade may be what failed). Otherwise returns what body returns.
+int runGuarded(const std::string& tool, const std::function<int()>& body);
 
 }  // namespace swarm::cli

@@ -14,6 +14,7 @@
 #include "swarm/agent/transport.h"
 #include "swarm/config/scenario.h"
 #include "swarm/env/obstacle_script.h"
+#include "swarm/monitor/run_report.h"
 #include "swarm/plan/pipeline.h"
 
 namespace swarm::monitor {
@@ -99,9 +100,9 @@ class FlightRecorder {
   Progress progress(double now_s) const;
   /// The report (see docs/recording-format.md for every field); also written as the summary
   /// line by finish().
-  nlohmann::json report(double now_s) const;
+  RunReport report(double now_s) const;
   /// Writes an event line per clock offset suspect, then the summary line; returns the report.
-  nlohmann::json finish(double now_s);
+  RunReport finish(double now_s);
 
  private:
   struct VehicleRecord {

@@ -3,10 +3,12 @@
 
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "swarm/core/types.h"
+#include "swarm/monitor/run_report.h"
 
 namespace swarm::report {
 
@@ -39,9 +41,9 @@ struct Recording {
   nlohmann::json header;
   std::vector<TrajectoryRevision> trajectories;
   std::vector<StateSample> states;
-  std::vector<nlohmann::json> obstacles;  ///< `obstacle` lines, unchanged
-  std::vector<nlohmann::json> events;     ///< `event` lines, unchanged
-  nlohmann::json report;                  ///< the summary's report; null when absent
+  std::vector<nlohmann::json> obstacles;     ///< `obstacle` lines, unchanged
+  std::vector<nlohmann::json> events;        ///< `event` lines, unchanged
+  std::optional<monitor::RunReport> report;  ///< the summary's report; none when cut short
   std::vector<int> vehicleIds() const;
 };
 
