@@ -161,8 +161,7 @@ int ChildProcess::terminate(double grace_s) {
   if (poll()) return *status_;
   if (grace_s > 0.0) {
     signal(SIGTERM);
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
     while (std::chrono::steady_clock::now() < deadline) {
       if (poll()) return *status_;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
