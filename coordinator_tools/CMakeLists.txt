@@ -4,6 +4,7 @@
 add_library(swarm_run_report monitor/src/run_report.cpp)
 target_include_directories(swarm_run_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/monitor/include)
 target_link_libraries(swarm_run_report PUBLIC swarm_common nlohmann_json::nlohmann_json)
+swarm_forbid_dds(swarm_run_report ${CMAKE_CURRENT_SOURCE_DIR}/monitor/include)
 
 add_library(swarm_monitor_core monitor/src/flight_recorder.cpp)
 target_include_directories(swarm_monitor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/monitor/include)
