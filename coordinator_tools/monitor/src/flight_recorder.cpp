@@ -12,6 +12,8 @@ namespace {
 
 /// Rate of the dense equivalent the report compares against (positions per simulated second).
 constexpr double kDenseRateHz = 50.0;
+/// The referee's clock estimate spans the whole run (wall seconds, far beyond any run).
+constexpr double kWholeRunS = 1e9;
 /// Bytes of one position in the dense equivalent (three doubles).
 constexpr std::size_t kDensePointBytes = 24;
 
@@ -330,7 +332,15 @@ void FlightRecorder::onState(const msg::VehicleState& s, double now_s) {
   VehicleRecord& r = vehicles_[s.vehicle];
   ++r.state_messages;
   if (!r.samples.empty() && s.time_s <= r.samples.back().t_s) return;  // reordered or repeated
-  r.recv_minus_sent_s.push_back(now_s - s.time_s);
+  if (!r.clock) {
+    agent::ClockOffsetOptions clock;
+    clock.tolerance_s = options_.clock_offset_tolerance_s;
+    clock.min_samples = options_.clock_offset_min_states;
+    clock.latency_floor_s = std::min(clock.latency_floor_s, clock.tolerance_s / 2.0);
+    clock.window_s = kWholeRunS;
+    r.clock.emplace(clock);
+  }
+  r.clock->add(s.time_s, now_s);
   if (s.phase == msg::Phase::kFlying) {
     // velocity_mps is metres per wall second (curve derivative × time scale); in simulated
     // units v = v_wall / k and Δt = Δt_wall · k, so a = |Δv_wall| / (k² Δt_wall).
@@ -451,9 +461,7 @@ FlightRecorder::Clearances FlightRecorder::clearances() const {
 std::map<VehicleId, double> FlightRecorder::clockOffsets() const {
   std::map<VehicleId, double> offsets;
   for (const auto& [id, r] : vehicles_) {
-    if (r.recv_minus_sent_s.size() >= options_.clock_offset_min_states) {
-      offsets[id] = median(r.recv_minus_sent_s);
-    }
+    if (r.clock && r.clock->estimate_s()) offsets[id] = *r.clock->estimate_s();
   }
   if (offsets.empty()) return offsets;
   // The median vehicle is the reference: the majority of clocks is assumed synchronised, so a

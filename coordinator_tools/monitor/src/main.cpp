@@ -7,6 +7,7 @@
 #include <memory>
 #include <thread>
 
+#include "swarm/agent/rejoin_policy.h"
 #include "swarm/cli/runtime.h"
 #include "swarm/dds/fast_dds_transport.h"
 #include "swarm/dds/ros2_mirror.h"
@@ -23,9 +24,6 @@ constexpr std::chrono::milliseconds kLoopPeriod{10};
 constexpr double kProgressPeriodS = 0.5;
 /// Wall seconds to keep listening after everyone is done, for the last states in flight.
 constexpr double kDrainS = 0.3;
-/// How long a vehicle the others hear may stay unheard here before the monitor rejoins the
-/// domain (as a vehicle does, agent/src/vehicle.cpp).
-constexpr double kRejoinAfterS = 5.0;
 
 nlohmann::json progressJson(const swarm::monitor::Progress& p) {
   nlohmann::json j;
@@ -91,7 +89,8 @@ int main(int argc, char** argv) {
         referee, swarm::cli::logLine);
     std::cout << "ready" << std::endl;
     swarm::cli::installStopHandlers();
-    double next_progress = start, done_at = 0.0, unheard_since = 0.0;
+    double next_progress = start, done_at = 0.0;
+    swarm::agent::RejoinPolicy rejoin;
     bool timed_out = false;
     while (!swarm::cli::stopRequested()) {
       const double now = swarm::cli::wallClockNow();
@@ -101,9 +100,7 @@ int main(int argc, char** argv) {
       // A vehicle the others hear but the monitor does not: a discovery or handshake that never
       // completed. Join again as a new participant.
       if (const auto unheard = recorder.heardOnlyByVehicles()) {
-        if (unheard_since == 0.0) unheard_since = now;
-        if (now - unheard_since >= kRejoinAfterS) {
-          unheard_since = now;
+        if (rejoin.due(now, true)) {
           if (transport->rejoin()) {
             swarm::cli::logLine("warn", "vehicle " + std::to_string(unheard->value()) +
                                             " is heard by the vehicles but not by the monitor: "
@@ -111,7 +108,7 @@ int main(int argc, char** argv) {
           }
         }
       } else {
-        unheard_since = 0.0;
+        rejoin.reset();
       }
       if (progress && now >= next_progress) {
         std::cout << "progress " << progressJson(recorder.progress(now)).dump() << std::endl;

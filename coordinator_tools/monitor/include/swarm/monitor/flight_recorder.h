@@ -11,6 +11,7 @@
 #include <set>
 #include <string>
 
+#include "swarm/agent/clock_offset.h"
 #include "swarm/agent/transport.h"
 #include "swarm/config/scenario.h"
 #include "swarm/env/obstacle_script.h"
@@ -33,7 +34,7 @@ struct MonitorOptions {
   /// loaded host (tens of milliseconds), yet small enough to flag an offset before it eats
   /// into the guard.
   double clock_offset_tolerance_s = 0.25;
-  /// States a vehicle must have sent before its offset is estimated (a median of fewer is noise).
+  /// States a vehicle must have sent before its offset is estimated (fewer are noise).
   std::size_t clock_offset_min_states = 5;
   /// Wall seconds between two log/event lines about dropped messages from one sender; the
   /// counts in the report stay exact, so a flood of bad messages cannot flood the recording.
@@ -73,9 +74,12 @@ struct Sample {
 /// env/obstacle_script.h from the epoch the committed trajectories give), never against what
 /// the vehicles were told.
 ///
-/// Clock offset estimator: per vehicle, the median over its states of (receive time − the
-/// state's time_s), minus the median of those medians over all vehicles, so the network latency
-/// and the monitor's own clock error, common to everyone, cancel. Limits: it measures offsets
+/// Clock offset estimator: per vehicle, the vehicles' own estimator (agent::ClockOffsetEstimator:
+/// the minimum over its states of receive time − the state's time_s, which load and queueing
+/// cannot raise) over the whole run, minus the median of those estimates over all vehicles, so
+/// the least latency and the monitor's own clock error, common to everyone, cancel. The referee
+/// flags at clock_offset_tolerance_s, below the vehicles' shifting tolerance, so an offset is
+/// reported before vehicles start reading a peer shifted. Limits: it measures offsets
 /// RELATIVE to the median vehicle (a majority of synchronised clocks is assumed, so a single
 /// clock ahead or behind is flagged alone); an
 /// offset shared by all vehicles is invisible; a vehicle behind a consistently slower link
@@ -116,8 +120,8 @@ class FlightRecorder {
     std::optional<double> launch_wall_s;
     std::optional<double> arrival_wall_s;
     bool lost = false;
-    /// Receive time − state time_s of every accepted state (clock offset estimate).
-    std::vector<double> recv_minus_sent_s;
+    /// One-way delays of every accepted state (clock offset estimate); empty until the first.
+    std::optional<agent::ClockOffsetEstimator> clock;
     /// Largest |Δv|/Δt and |v| between/over consecutive flying states, simulated units.
     std::optional<double> max_flown_acceleration_mps2;
     std::optional<double> max_flown_speed_mps;
