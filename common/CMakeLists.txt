@@ -27,6 +27,6 @@ add_subdirectory(cli)
 
 # The vehicle's planning pipeline: the global planner of the scenario (shared-seed PRM or a grid
 # planner), shortening and the timed spline.
-add_library(swarm_plan plan/pipeline.cpp plan/replan.cpp)
+add_library(swarm_plan plan/pipeline.cpp plan/replan.cpp plan/validity.cpp)
 target_link_libraries(swarm_plan PUBLIC swarm_common swarm_grid)
 swarm_forbid_dds(swarm_plan ${CMAKE_CURRENT_SOURCE_DIR}/include/swarm/plan)

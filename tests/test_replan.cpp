@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+#include <vector>
+
 #include "swarm/config/scenario.h"
 #include "swarm/plan/replan.h"
 
@@ -26,7 +29,8 @@ struct Replanning : ::testing::Test {
   Replanning()
       : scenario(config::parseScenario(kHall, "hall.yaml")),
         world(scenario),
-        plan_options(planOptionsFor(scenario)) {
+        plan_options(planOptionsFor(scenario)),
+        validity(world, plan_options) {
     VehiclePlan p = planVehicle(world, Vec3(2, 6, 3), Vec3(28, 6, 3), plan_options);
     EXPECT_EQ(p.status, PlanStatus::kOk);
     curve = *p.spline;
@@ -89,6 +93,7 @@ struct Replanning : ::testing::Test {
   config::Scenario scenario;
   World world;
   PlanOptions plan_options;
+  WorldValidity validity;
   spline::BSpline curve;
   std::vector<Vec3> route;
   std::vector<double> route_times;
@@ -97,8 +102,9 @@ struct Replanning : ::testing::Test {
 
 TEST_F(Replanning, RetimingKeepsThePathAndIsSmoothAtTheSplice) {
   const double ts = 0.4 * curve.duration();
-  const std::optional<Replan> r = retimed(input(ts), 2.0, world, plan_options, options);
-  ASSERT_TRUE(r);
+  const ReplanResult res = retimed(input(ts), 2.0, validity, plan_options, options);
+  ASSERT_EQ(res.status, ReplanStatus::kOk);
+  const Replan* r = &res.replan;
   expectSplicedFrom(*r);
   EXPECT_LT(geometryDeviation(*r), 0.02);
   EXPECT_GT(r->curve.tEnd() - ts, 1.5 * (curve.tEnd() - ts));
@@ -118,11 +124,12 @@ TEST_F(Replanning, CrossingObstacleIsPassedBySlowingDown) {
   threats.moving.push_back(
       movingSphere(Vec3(15, 0.5, 3), Vec3(0, 0.5, 0), kStart + t_at_15 - 11.0, 0.3));
   std::string why;
-  ASSERT_FALSE(trajectoryClear(curve, kStart, ts, threats, world, plan_options, &why));
-  const std::optional<Replan> r = avoidMoving(input(ts), threats, world, plan_options, options);
-  ASSERT_TRUE(r);
+  ASSERT_FALSE(trajectoryClear(curve, kStart, ts, threats, validity, &why));
+  const ReplanResult res = avoidMoving(input(ts), threats, validity, plan_options, options);
+  ASSERT_EQ(res.status, ReplanStatus::kOk);
+  const Replan* r = &res.replan;
   EXPECT_EQ(r->kind, ReplanKind::kTimeScaled) << r->note;
-  EXPECT_TRUE(trajectoryClear(r->curve, kStart, ts, threats, world, plan_options, &why)) << why;
+  EXPECT_TRUE(trajectoryClear(r->curve, kStart, ts, threats, validity, &why)) << why;
   expectSplicedFrom(*r);
   EXPECT_LT(geometryDeviation(*r), 0.02);
 }
@@ -132,12 +139,13 @@ TEST_F(Replanning, HeadOnObstacleIsAvoidedByADetour) {
   const double ts = 0.1 * curve.duration();
   Threats threats;
   threats.moving.push_back(movingSphere(Vec3(28, 6, 3), Vec3(-0.5, 0, 0), kStart + ts, 0.3));
-  ASSERT_FALSE(trajectoryClear(curve, kStart, ts, threats, world, plan_options));
-  const std::optional<Replan> r = avoidMoving(input(ts), threats, world, plan_options, options);
-  ASSERT_TRUE(r);
+  ASSERT_FALSE(trajectoryClear(curve, kStart, ts, threats, validity));
+  const ReplanResult res = avoidMoving(input(ts), threats, validity, plan_options, options);
+  ASSERT_EQ(res.status, ReplanStatus::kOk);
+  const Replan* r = &res.replan;
   EXPECT_EQ(r->kind, ReplanKind::kDetour) << r->note;
   std::string why;
-  EXPECT_TRUE(trajectoryClear(r->curve, kStart, ts, threats, world, plan_options, &why)) << why;
+  EXPECT_TRUE(trajectoryClear(r->curve, kStart, ts, threats, validity, &why)) << why;
   expectSplicedFrom(*r);
   EXPECT_GT(geometryDeviation(*r), 0.5);
 }
@@ -147,25 +155,96 @@ TEST_F(Replanning, NewStaticObstacleGetsARoadmapDetour) {
   const std::string before = world.digest();
   world.applyStaticObstacle(env::Sphere{Vec3(18, 6, 3), 1.0});
   EXPECT_NE(world.digest(), before);
-  ASSERT_TRUE(routeBlocked(input(ts), world, plan_options));
-  const std::optional<Replan> r = avoidStatic(input(ts), Threats{}, world, plan_options, options);
-  ASSERT_TRUE(r);
+  ASSERT_TRUE(routeBlocked(input(ts), validity));
+  const ReplanResult res = avoidStatic(input(ts), Threats{}, validity, plan_options, options);
+  ASSERT_EQ(res.status, ReplanStatus::kOk);
+  const Replan* r = &res.replan;
   EXPECT_EQ(r->kind, ReplanKind::kRoadmapDetour);
   std::string why;
-  EXPECT_TRUE(trajectoryClear(r->curve, kStart, ts, Threats{}, world, plan_options, &why)) << why;
+  EXPECT_TRUE(trajectoryClear(r->curve, kStart, ts, Threats{}, validity, &why)) << why;
   expectSplicedFrom(*r);
 }
 
 TEST_F(Replanning, StopOnPathComesToRestOnThePath) {
   const double ts = 0.5 * curve.duration();
-  const std::optional<Replan> r = stopOnPath(input(ts), world, plan_options, options);
-  ASSERT_TRUE(r);
+  const ReplanResult res = stopOnPath(input(ts), validity, plan_options, options);
+  ASSERT_EQ(res.status, ReplanStatus::kOk);
+  const Replan* r = &res.replan;
   const double te = r->curve.tEnd();
   EXPECT_LT(r->curve.derivative(te, 1).norm(), 1e-9);
   EXPECT_LT(geometryDeviation(*r), 0.02);
   for (int k = 0; k <= 2; ++k) {
     EXPECT_LT((r->curve.derivative(ts + 1e-7, k) - curve.derivative(ts, k)).norm(), 1e-4);
   }
+}
+
+TEST_F(Replanning, NothingAheadOfTheEndIsRetimed) {
+  const ReplanResult r = retimed(input(curve.tEnd() + 1.0), 2.0, validity, plan_options, options);
+  EXPECT_EQ(r.status, ReplanStatus::kNothingAhead);
+  EXPECT_FALSE(r.ok());
+}
+
+TEST_F(Replanning, ARouteOfOnePointCannotBeFitted) {
+  const double ts = 0.3 * curve.duration();
+  const ReplanResult r = spliceThrough(input(ts), {curve.eval(ts)}, {}, validity, plan_options);
+  EXPECT_EQ(r.status, ReplanStatus::kLimitsUnreachable);
+}
+
+/// A world in which no curve is ever free (points and segments are): the splice cannot be
+/// densified clear, which only a checker other than World's can show.
+struct NoCurveIsFree final : ValidityChecker {
+  bool inBounds(const Vec3&) const override { return true; }
+  bool pointFree(const Vec3&) const override { return true; }
+  bool segmentFree(const Vec3&, const Vec3&) const override { return true; }
+  bool curveFree(const spline::BSpline&, const std::vector<double>&,
+                 std::size_t* failed_interval) const override {
+    if (failed_interval) *failed_interval = 0;
+    return false;
+  }
+  std::optional<std::vector<Vec3>> route(const Vec3& from, const Vec3& to) const override {
+    return std::vector<Vec3>{from, to};
+  }
+  std::vector<Vec3> shortened(const std::vector<Vec3>& w) const override { return w; }
+};
+
+TEST_F(Replanning, ASpliceThatNeverClearsTheMapSaysSo) {
+  const ReplanResult r =
+      retimed(input(0.4 * curve.duration()), 2.0, NoCurveIsFree{}, plan_options, options);
+  EXPECT_EQ(r.status, ReplanStatus::kSpliceNotFree);
+}
+
+TEST_F(Replanning, AnObstructionOnTheVehicleLeavesNoClearDetour) {
+  const double ts = 0.3 * curve.duration();
+  Threats threats;
+  threats.moving.push_back(movingSphere(curve.eval(ts), Vec3::Zero(), kStart, 3.0));
+  const ReplanResult r = avoidMoving(input(ts), threats, validity, plan_options, options);
+  EXPECT_EQ(r.status, ReplanStatus::kNoClearDetour);
+  EXPECT_STREQ(toString(r.status), "no_clear_detour");
+}
+
+TEST_F(Replanning, AWallAcrossTheHallMakesTheRouteUnrepairable) {
+  const double ts = 0.2 * curve.duration();
+  world.applyStaticObstacle(env::Box{Vec3(20, 0, 0), Vec3(21, 12, 6)});
+  ASSERT_TRUE(routeBlocked(input(ts), validity));
+  const ReplanResult r = avoidStatic(input(ts), Threats{}, validity, plan_options, options);
+  EXPECT_EQ(r.status, ReplanStatus::kRouteUnrepairable);
+  const ReplanResult resume = resumeToGoal(input(ts), Threats{}, validity, plan_options, options);
+  EXPECT_EQ(resume.status, ReplanStatus::kRouteUnrepairable);
+}
+
+TEST_F(Replanning, ADetourThatTimingCannotClearIsStillObstructed) {
+  const double ts = 0.2 * curve.duration();
+  world.applyStaticObstacle(env::Sphere{Vec3(18, 6, 3), 1.0});
+  Threats threats;  // parked on the goal for longer than any slow-down lasts
+  threats.moving.push_back(movingSphere(Vec3(28, 6, 3), Vec3::Zero(), kStart, 0.5));
+  const ReplanResult r = avoidStatic(input(ts), threats, validity, plan_options, options);
+  EXPECT_EQ(r.status, ReplanStatus::kStillObstructed);
+}
+
+TEST_F(Replanning, ResumingFromTheGoalIsAtGoal) {
+  ReplanInput in = input(curve.tEnd() + 1.0);
+  const ReplanResult r = resumeToGoal(in, Threats{}, validity, plan_options, options);
+  EXPECT_EQ(r.status, ReplanStatus::kAtGoal);
 }
 
 TEST_F(Replanning, SameObstacleOnEveryVehicleGivesTheSameDigest) {

@@ -767,34 +767,37 @@ void Vehicle::checkFlight(double now_s) {
   in.goal_m = scenario_.vehicle(id_)->goal_m;
   const bool parked =
       t_rel >= flight_->tEnd() && (flight_->eval(flight_->tEnd()) - in.goal_m).norm() >= kAtGoalM;
-  const bool blocked = plan::routeBlocked(in, world_, opts);
+  const plan::WorldValidity validity(world_, opts);
+  const bool blocked = plan::routeBlocked(in, validity);
   std::string why = blocked ? "new static obstacle on the route" : "";
   const bool clear =
-      !blocked && plan::trajectoryClear(*flight_, start_sim, t_rel, trigger, world_, opts, &why);
+      !blocked && plan::trajectoryClear(*flight_, start_sim, t_rel, trigger, validity, &why);
   if (clear && !parked) return;
-  std::optional<plan::Replan> r;
+  plan::ReplanResult result;
   if (clear) {
-    r = plan::resumeToGoal(in, validate, world_, opts, replan_options_);
+    result = plan::resumeToGoal(in, validate, validity, opts, replan_options_);
     why = "parked short of the goal";
   } else if (blocked) {
-    r = plan::avoidStatic(in, validate, world_, opts, replan_options_);
+    result = plan::avoidStatic(in, validate, validity, opts, replan_options_);
   } else {
-    r = plan::avoidMoving(in, validate, world_, opts, replan_options_);
+    result = plan::avoidMoving(in, validate, validity, opts, replan_options_);
   }
-  if (!r && !parked) {
+  if (!result.ok() && !parked) {
     // Nothing is clear: brake on the path if that meets the conflict later than flying on.
-    std::optional<plan::Replan> stop = plan::stopOnPath(in, world_, opts, replan_options_);
+    plan::ReplanResult stop = plan::stopOnPath(in, validity, opts, replan_options_);
     const double now_conflict =
-        plan::firstConflictTime(*flight_, start_sim, in.splice_time_s, validate, world_, opts);
-    if (stop && plan::firstConflictTime(stop->curve, start_sim, in.splice_time_s, validate, world_,
-                                        opts) > now_conflict) {
-      stop->note = "nothing clear, braking";
-      r = std::move(stop);
+        plan::firstConflictTime(*flight_, start_sim, in.splice_time_s, validate, validity);
+    if (stop.ok() && plan::firstConflictTime(stop.replan.curve, start_sim, in.splice_time_s,
+                                             validate, validity) > now_conflict) {
+      stop.replan.note = "nothing clear, braking";
+      result = std::move(stop);
     } else {
-      log_("warn", "no clear trajectory from the splice (" + why + "); keeping the current one");
+      log_("warn", "no clear trajectory from the splice (" + why + ": " +
+                       plan::toString(result.status) + "); keeping the current one");
     }
   }
-  if (!r) return;
+  if (!result.ok()) return;
+  plan::Replan* r = &result.replan;
   setFlight(std::move(r->curve), std::move(r->route), std::move(r->route_times));
   ++replans_;
   publishTrajectory(*flight_, msg::TrajectoryStatus::kCommitted);

@@ -83,13 +83,14 @@ nlohmann::json replanStep(const std::string& scenario_path, int repeats) {
   in.route_times = swarm::plan::waypointTimes(*p.spline);
   in.goal_m = v.goal_m;
   const swarm::plan::ReplanOptions ro;
+  const swarm::plan::WorldValidity validity(world, opts);
   double splice_ms = 0.0, fresh_ms = 0.0;
   int ok = 0;
   for (int i = 0; i < repeats; ++i) {
     t0 = std::chrono::steady_clock::now();
-    const auto r = swarm::plan::avoidStatic(in, {}, world, opts, ro);
+    const auto r = swarm::plan::avoidStatic(in, {}, validity, opts, ro);
     splice_ms += msSince(t0);
-    ok += r.has_value();
+    ok += r.ok();
     t0 = std::chrono::steady_clock::now();
     const swarm::plan::VehiclePlan fresh =
         swarm::plan::planVehicle(world, p.spline->eval(in.splice_time_s), v.goal_m, opts);

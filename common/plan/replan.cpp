@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "swarm/core/format.h"
 
@@ -95,45 +96,50 @@ spline::BSpline headOf(const spline::BSpline& current, double t_s) {
       spline::BSpline::constant(current.eval(current.tEnd()), current.tEnd(), t_s));
 }
 
-/// A free route between two points with the scenario's global planner, shortened.
-std::optional<std::vector<Vec3>> globalRoute(const World& world, const Vec3& from, const Vec3& to,
-                                             const PlanOptions& plan) {
-  std::vector<Vec3> w;
-  if (world.grid()) {
-    const grid::GridPlanResult g =
-        grid::planOnGrid(world.planner(), *world.grid(), from, to, plan.grid);
-    if (g.status != PlanStatus::kOk) return std::nullopt;
-    w = g.waypoints;
-  } else {
-    const roadmap::QueryResult q =
-        roadmap::queryPath(world.roadmap(), world.nodeIndex(), world.map(), world.safetyDistance(),
-                           from, to, plan.query);
-    if (q.status != PlanStatus::kOk) return std::nullopt;
-    w = q.waypoints;
-  }
-  return roadmap::shortenPath(w, world.map(), world.safetyDistance());
-}
-
 /// Makes `r` clear of the moving obstructions by the same-path slow-downs, if it is not already.
-std::optional<Replan> clearedByTiming(Replan r, const ReplanInput& in, const Threats& threats,
-                                      const World& world, const PlanOptions& plan,
-                                      const ReplanOptions& options) {
-  if (trajectoryClear(r.curve, in.start_sim_s, in.splice_time_s, threats, world, plan)) return r;
+ReplanResult clearedByTiming(Replan r, const ReplanInput& in, const Threats& threats,
+                             const ValidityChecker& validity, const PlanOptions& plan,
+                             const ReplanOptions& options) {
+  if (trajectoryClear(r.curve, in.start_sim_s, in.splice_time_s, threats, validity)) {
+    return {ReplanStatus::kOk, std::move(r)};
+  }
   ReplanInput again = in;
   again.current = &r.curve;
   for (double f : options.slow_factors) {
-    std::optional<Replan> slow = retimed(again, f, world, plan, options);
-    if (slow &&
-        trajectoryClear(slow->curve, in.start_sim_s, in.splice_time_s, threats, world, plan)) {
-      slow->kind = r.kind;
-      slow->note = r.note + ", slowed by " + std::to_string(f);
+    ReplanResult slow = retimed(again, f, validity, plan, options);
+    if (slow.ok() &&
+        trajectoryClear(slow.replan.curve, in.start_sim_s, in.splice_time_s, threats, validity)) {
+      slow.replan.kind = r.kind;
+      slow.replan.note = r.note + ", slowed by " + std::to_string(f);
       return slow;
     }
   }
-  return std::nullopt;
+  return {ReplanStatus::kStillObstructed, {}};
 }
 
 }  // namespace
+
+const char* toString(ReplanStatus s) {
+  switch (s) {
+    case ReplanStatus::kOk:
+      return "ok";
+    case ReplanStatus::kNothingAhead:
+      return "nothing_ahead";
+    case ReplanStatus::kLimitsUnreachable:
+      return "limits_unreachable";
+    case ReplanStatus::kSpliceNotFree:
+      return "splice_not_free";
+    case ReplanStatus::kNoClearDetour:
+      return "no_clear_detour";
+    case ReplanStatus::kRouteUnrepairable:
+      return "route_unrepairable";
+    case ReplanStatus::kStillObstructed:
+      return "still_obstructed";
+    case ReplanStatus::kAtGoal:
+      return "at_goal";
+  }
+  return "?";
+}
 
 const char* toString(ReplanKind k) {
   switch (k) {
@@ -162,16 +168,14 @@ CurveState stateAt(const spline::BSpline& curve, double t_s) {
 }
 
 bool trajectoryClear(const spline::BSpline& curve, double start_sim_s, double from_s,
-                     const Threats& threats, const World& world, const PlanOptions& plan,
-                     std::string* why) {
+                     const Threats& threats, const ValidityChecker& validity, std::string* why) {
   const spline::BSpline piece =
       from_s <= curve.tBegin()
           ? curve
           : (from_s < curve.tEnd()
                  ? curve.tailFrom(from_s)
                  : spline::BSpline::constant(curve.eval(curve.tEnd()), from_s, from_s + 1.0));
-  if (!curveFree(piece, {piece.tBegin(), piece.tEnd()}, world.map(), world.safetyDistance(),
-                 plan.curve_check_tolerance_m)) {
+  if (!validity.curveFree(piece, {piece.tBegin(), piece.tEnd()})) {
     if (why) *why = "static obstacle";
     return false;
   }
@@ -188,7 +192,7 @@ bool trajectoryClear(const spline::BSpline& curve, double start_sim_s, double fr
 }
 
 double firstConflictTime(const spline::BSpline& curve, double start_sim_s, double from_s,
-                         const Threats& threats, const World& world, const PlanOptions& plan) {
+                         const Threats& threats, const ValidityChecker& validity) {
   const spline::BSpline piece =
       from_s <= curve.tBegin()
           ? curve
@@ -198,7 +202,7 @@ double firstConflictTime(const spline::BSpline& curve, double start_sim_s, doubl
   double first = std::numeric_limits<double>::infinity();
   const double v_bound = std::max(piece.derivativeCurve().hullNormBound(), 1e-9);
   for (double t = piece.tBegin(); t <= piece.tEnd(); t += 0.05 / v_bound + 1e-3) {
-    if (!world.map().isFree(piece.eval(t), world.safetyDistance())) {
+    if (!validity.pointFree(piece.eval(t))) {
       first = t;
       break;
     }
@@ -213,28 +217,27 @@ double firstConflictTime(const spline::BSpline& curve, double start_sim_s, doubl
   return first;
 }
 
-std::optional<Replan> spliceThrough(const ReplanInput& in, std::vector<Vec3> route,
-                                    std::vector<double> min_durations_s, const World& world,
-                                    const PlanOptions& plan) {
+ReplanResult spliceThrough(const ReplanInput& in, std::vector<Vec3> route,
+                           std::vector<double> min_durations_s, const ValidityChecker& validity,
+                           const PlanOptions& plan) {
   const double t_s = in.splice_time_s;
   const CurveState st = stateAt(*in.current, t_s);
   route.front() = st.p_m;
-  if (route.size() < 2) return std::nullopt;
+  if (route.size() < 2) return {ReplanStatus::kLimitsUnreachable, {}};
   const spline::BSpline head = headOf(*in.current, t_s);
   const spline::EndState start{st.v_mps, st.a_mps2};
   for (int round = 0; round <= plan.max_densify_rounds; ++round) {
     std::optional<spline::BSpline> tail =
         spline::fitTimedSplineWithDurations(route, min_durations_s, plan.fit, t_s, start, {});
-    if (!tail) return std::nullopt;
+    if (!tail) return {ReplanStatus::kLimitsUnreachable, {}};
     const std::vector<double> times = waypointTimes(*tail);
     std::size_t bad = 0;
-    if (curveFree(*tail, times, world.map(), world.safetyDistance(), plan.curve_check_tolerance_m,
-                  &bad)) {
-      Replan r;
-      r.curve = head.joinedWith(*tail);
-      r.route = route;
-      r.route_times = times;
-      r.splice_time_s = t_s;
+    if (validity.curveFree(*tail, times, &bad)) {
+      ReplanResult r{ReplanStatus::kOk, {}};
+      r.replan.curve = head.joinedWith(*tail);
+      r.replan.route = route;
+      r.replan.route_times = times;
+      r.replan.splice_time_s = t_s;
       return r;
     }
     // The polyline is free: halving the interval pulls the curve onto it.
@@ -243,15 +246,15 @@ std::optional<Replan> spliceThrough(const ReplanInput& in, std::vector<Vec3> rou
     min_durations_s[bad] = h;
     min_durations_s.insert(min_durations_s.begin() + static_cast<long>(bad) + 1, h);
   }
-  return std::nullopt;
+  return {ReplanStatus::kSpliceNotFree, {}};
 }
 
-std::optional<Replan> retimed(const ReplanInput& in, double factor, const World& world,
-                              const PlanOptions& plan, const ReplanOptions& options) {
+ReplanResult retimed(const ReplanInput& in, double factor, const ValidityChecker& validity,
+                     const PlanOptions& plan, const ReplanOptions& options) {
   const double t_s = in.splice_time_s;
-  if (t_s >= in.current->tEnd()) return std::nullopt;
+  if (t_s >= in.current->tEnd()) return {ReplanStatus::kNothingAhead, {}};
   const ArcSamples s = sampleArc(*in.current, t_s, options.resample_spacing_m);
-  if (s.points.size() < 2) return std::nullopt;
+  if (s.points.size() < 2) return {ReplanStatus::kNothingAhead, {}};
   const CurveState st = stateAt(*in.current, t_s);
   const double v2 = st.v_mps.squaredNorm();
   const double ramp_m =
@@ -262,16 +265,16 @@ std::optional<Replan> retimed(const ReplanInput& in, double factor, const World&
     const double k = 1.0 + (factor - 1.0) * std::min(1.0, s.arc_m[i + 1] / ramp_m);
     h[i] = (s.times[i + 1] - s.times[i]) * k;
   }
-  std::optional<Replan> r = spliceThrough(in, s.points, h, world, plan);
-  if (r) {
-    r->kind = ReplanKind::kTimeScaled;
-    r->factor = factor;
+  ReplanResult r = spliceThrough(in, s.points, h, validity, plan);
+  if (r.ok()) {
+    r.replan.kind = ReplanKind::kTimeScaled;
+    r.replan.factor = factor;
   }
   return r;
 }
 
-std::optional<Replan> stopOnPath(const ReplanInput& in, const World& world, const PlanOptions& plan,
-                                 const ReplanOptions& options) {
+ReplanResult stopOnPath(const ReplanInput& in, const ValidityChecker& validity,
+                        const PlanOptions& plan, const ReplanOptions& options) {
   const double t_s = in.splice_time_s;
   const CurveState st = stateAt(*in.current, t_s);
   const double speed = st.v_mps.norm();
@@ -283,7 +286,7 @@ std::optional<Replan> stopOnPath(const ReplanInput& in, const World& world, cons
         headOf(*in.current, t_s).joinedWith(spline::BSpline::constant(st.p_m, t_s, t_s + 1.0));
     r.route = {st.p_m};
     r.route_times = {t_s};
-    return r;
+    return {ReplanStatus::kOk, std::move(r)};
   }
   const double brake_m = kBrakingMargin * speed * speed / (2.0 * plan.fit.a_max_mps2) +
                          st.a_mps2.norm() * speed / plan.fit.a_max_mps2;
@@ -298,9 +301,8 @@ std::optional<Replan> stopOnPath(const ReplanInput& in, const World& world, cons
     const double v = std::max(0.1 * speed, speed * (1.0 - 0.5 * frac));
     h[i] = (s.arc_m[i + 1] - s.arc_m[i]) / v;
   }
-  std::optional<Replan> fit = spliceThrough(in, route, h, world, plan);
-  if (!fit) return std::nullopt;
-  fit->kind = ReplanKind::kStop;
+  ReplanResult fit = spliceThrough(in, route, h, validity, plan);
+  if (fit.ok()) fit.replan.kind = ReplanKind::kStop;
   return fit;
 }
 
@@ -308,8 +310,9 @@ namespace {
 
 /// Kinodynamic detour candidates about the first conflict, best Φ first within the smallest
 /// offset that has any clear candidate.
-std::optional<Replan> bestDetour(const ReplanInput& in, const Threats& threats, const World& world,
-                                 const PlanOptions& plan, const ReplanOptions& options) {
+std::optional<Replan> bestDetour(const ReplanInput& in, const Threats& threats,
+                                 const ValidityChecker& validity, const PlanOptions& plan,
+                                 const ReplanOptions& options) {
   const spline::BSpline& cur = *in.current;
   const double t_s = in.splice_time_s;
   if (t_s >= cur.tEnd()) return std::nullopt;
@@ -346,11 +349,7 @@ std::optional<Replan> bestDetour(const ReplanInput& in, const Threats& threats, 
   }
   const double remaining_m = s.arc_m.back();
   const double remaining_s = cur.tEnd() - t_s;
-  const Bounds& b = world.bounds();
-  auto inside = [&](const Vec3& p) {
-    return (p.array() >= b.min_m.array()).all() && (p.array() <= b.max_m.array()).all() &&
-           world.map().isFree(p, world.safetyDistance());
-  };
+  auto inside = [&](const Vec3& p) { return validity.inBounds(p) && validity.pointFree(p); };
   std::vector<double> factors{1.0};
   factors.insert(factors.end(), options.slow_factors.begin(), options.slow_factors.end());
   for (double off : options.detour_offsets) {
@@ -374,17 +373,18 @@ std::optional<Replan> bestDetour(const ReplanInput& in, const Threats& threats, 
       if (route.back() != s.points.back()) route.push_back(s.points.back());
       dropNearDuplicates(route);
       if (route.size() < 2) continue;
-      const std::optional<Replan> geo =
-          spliceThrough(in, route, std::vector<double>(route.size() - 1, 0.0), world, plan);
-      if (!geo) continue;
+      const ReplanResult geo =
+          spliceThrough(in, route, std::vector<double>(route.size() - 1, 0.0), validity, plan);
+      if (!geo.ok()) continue;
       for (double f : factors) {
-        std::optional<Replan> r = geo;
+        std::optional<Replan> r = geo.replan;
         if (f != 1.0) {
           ReplanInput again = in;
-          again.current = &geo->curve;
-          r = retimed(again, f, world, plan, options);
+          again.current = &geo.replan.curve;
+          ReplanResult slow = retimed(again, f, validity, plan, options);
+          r = slow.ok() ? std::optional<Replan>(std::move(slow.replan)) : std::nullopt;
         }
-        if (!r || !trajectoryClear(r->curve, in.start_sim_s, t_s, threats, world, plan)) continue;
+        if (!r || !trajectoryClear(r->curve, in.start_sim_s, t_s, threats, validity)) continue;
         // Φ = α·P + β·Q + γ·V over the tail (dynamic-JPS paper's dynamic evaluation).
         const spline::BSpline tail = r->curve.tailFrom(t_s);
         double min_margin = std::numeric_limits<double>::infinity();
@@ -415,34 +415,37 @@ std::optional<Replan> bestDetour(const ReplanInput& in, const Threats& threats, 
 
 }  // namespace
 
-std::optional<Replan> avoidMoving(const ReplanInput& in, const Threats& threats, const World& world,
-                                  const PlanOptions& plan, const ReplanOptions& options) {
+ReplanResult avoidMoving(const ReplanInput& in, const Threats& threats,
+                         const ValidityChecker& validity, const PlanOptions& plan,
+                         const ReplanOptions& options) {
   for (double f : options.slow_factors) {
-    std::optional<Replan> r = retimed(in, f, world, plan, options);
-    if (r && trajectoryClear(r->curve, in.start_sim_s, in.splice_time_s, threats, world, plan)) {
-      r->note = "slowed by " + core::fmt(f);
+    ReplanResult r = retimed(in, f, validity, plan, options);
+    if (r.ok() &&
+        trajectoryClear(r.replan.curve, in.start_sim_s, in.splice_time_s, threats, validity)) {
+      r.replan.note = "slowed by " + core::fmt(f);
       return r;
     }
   }
-  if (std::optional<Replan> d = bestDetour(in, threats, world, plan, options)) return d;
-  std::optional<Replan> stop = stopOnPath(in, world, plan, options);
-  if (stop &&
-      trajectoryClear(stop->curve, in.start_sim_s, in.splice_time_s, threats, world, plan)) {
-    stop->note = "nothing else clear";
+  if (std::optional<Replan> d = bestDetour(in, threats, validity, plan, options)) {
+    return {ReplanStatus::kOk, std::move(*d)};
+  }
+  ReplanResult stop = stopOnPath(in, validity, plan, options);
+  if (stop.ok() &&
+      trajectoryClear(stop.replan.curve, in.start_sim_s, in.splice_time_s, threats, validity)) {
+    stop.replan.note = "nothing else clear";
     return stop;
   }
-  return std::nullopt;
+  return {ReplanStatus::kNoClearDetour, {}};
 }
 
-bool routeBlocked(const ReplanInput& in, const World& world, const PlanOptions& plan) {
-  return !trajectoryClear(*in.current, in.start_sim_s, in.splice_time_s, Threats{}, world, plan);
+bool routeBlocked(const ReplanInput& in, const ValidityChecker& validity) {
+  return !trajectoryClear(*in.current, in.start_sim_s, in.splice_time_s, Threats{}, validity);
 }
 
-std::optional<Replan> avoidStatic(const ReplanInput& in, const Threats& threats, const World& world,
-                                  const PlanOptions& plan, const ReplanOptions& options) {
+ReplanResult avoidStatic(const ReplanInput& in, const Threats& threats,
+                         const ValidityChecker& validity, const PlanOptions& plan,
+                         const ReplanOptions& options) {
   const double t_s = in.splice_time_s;
-  const double d_safe = world.safetyDistance();
-  const env::ClearanceMap& map = world.map();
   std::vector<Vec3> w{stateAt(*in.current, t_s).p_m};
   for (std::size_t i = 0; i < in.route.size(); ++i) {
     if (in.route_times[i] > t_s + 1e-6) w.push_back(in.route[i]);
@@ -451,16 +454,16 @@ std::optional<Replan> avoidStatic(const ReplanInput& in, const Threats& threats,
   // Last waypoint before and first after the blocked part of the route (thesis §3.5).
   std::size_t first = w.size(), last = 0;
   for (std::size_t i = 0; i + 1 < w.size(); ++i) {
-    if (!map.segmentFree(w[i], w[i + 1], d_safe)) {
+    if (!validity.segmentFree(w[i], w[i + 1])) {
       first = std::min(first, i);
       last = i + 1;
     }
   }
   std::vector<Vec3> route;
   if (first < w.size()) {
-    while (first > 0 && !map.isFree(w[first], d_safe)) --first;
-    while (last + 1 < w.size() && !map.isFree(w[last], d_safe)) ++last;
-    if (const auto detour = globalRoute(world, w[first], w[last], plan)) {
+    while (first > 0 && !validity.pointFree(w[first])) --first;
+    while (last + 1 < w.size() && !validity.pointFree(w[last])) ++last;
+    if (const auto detour = validity.route(w[first], w[last])) {
       route.assign(w.begin(), w.begin() + static_cast<long>(first) + 1);
       route.insert(route.end(), detour->begin() + 1, detour->end() - 1);
       route.insert(route.end(), w.begin() + static_cast<long>(last), w.end());
@@ -469,37 +472,36 @@ std::optional<Replan> avoidStatic(const ReplanInput& in, const Threats& threats,
     route = w;  // the polyline is free; only the curve cut a corner: regenerate it
   }
   if (route.empty()) {
-    const auto whole = globalRoute(world, w.front(), in.goal_m, plan);
-    if (!whole) return std::nullopt;
+    const auto whole = validity.route(w.front(), in.goal_m);
+    if (!whole) return {ReplanStatus::kRouteUnrepairable, {}};
     route = *whole;
   }
-  route = roadmap::shortenPath(route, map, d_safe);
+  route = validity.shortened(route);
   dropNearDuplicates(route);
-  std::optional<Replan> r =
-      spliceThrough(in, route, std::vector<double>(route.size() - 1, 0.0), world, plan);
-  if (!r) return std::nullopt;
-  r->kind = ReplanKind::kRoadmapDetour;
-  r->note =
+  ReplanResult r =
+      spliceThrough(in, route, std::vector<double>(route.size() - 1, 0.0), validity, plan);
+  if (!r.ok()) return r;
+  r.replan.kind = ReplanKind::kRoadmapDetour;
+  r.replan.note =
       "detour between route waypoints " + std::to_string(first) + " and " + std::to_string(last);
-  return clearedByTiming(*r, in, threats, world, plan, options);
+  return clearedByTiming(std::move(r.replan), in, threats, validity, plan, options);
 }
 
-std::optional<Replan> resumeToGoal(const ReplanInput& in, const Threats& threats,
-                                   const World& world, const PlanOptions& plan,
-                                   const ReplanOptions& options) {
+ReplanResult resumeToGoal(const ReplanInput& in, const Threats& threats,
+                          const ValidityChecker& validity, const PlanOptions& plan,
+                          const ReplanOptions& options) {
   const Vec3 here = stateAt(*in.current, in.splice_time_s).p_m;
-  if ((here - in.goal_m).norm() < kMinWaypointGapM) return std::nullopt;
-  const auto route = globalRoute(world, here, in.goal_m, plan);
-  if (!route) return std::nullopt;
+  if ((here - in.goal_m).norm() < kMinWaypointGapM) return {ReplanStatus::kAtGoal, {}};
+  const auto route = validity.route(here, in.goal_m);
+  if (!route) return {ReplanStatus::kRouteUnrepairable, {}};
   std::vector<Vec3> w = *route;
   dropNearDuplicates(w);
-  if (w.size() < 2) return std::nullopt;
-  std::optional<Replan> r =
-      spliceThrough(in, w, std::vector<double>(w.size() - 1, 0.0), world, plan);
-  if (!r) return std::nullopt;
-  r->kind = ReplanKind::kRoadmapDetour;
-  r->note = "resumed towards the goal";
-  return clearedByTiming(*r, in, threats, world, plan, options);
+  if (w.size() < 2) return {ReplanStatus::kAtGoal, {}};
+  ReplanResult r = spliceThrough(in, w, std::vector<double>(w.size() - 1, 0.0), validity, plan);
+  if (!r.ok()) return r;
+  r.replan.kind = ReplanKind::kRoadmapDetour;
+  r.replan.note = "resumed towards the goal";
+  return clearedByTiming(std::move(r.replan), in, threats, validity, plan, options);
 }
 
 }  // namespace swarm::plan

@@ -7,12 +7,12 @@
 /// and `start_sim_s` places knot 0 on the vehicle's absolute simulated clock (the frame of the
 /// obstructions, see conflict::Obstruction).
 
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "swarm/conflict/negotiation.h"
 #include "swarm/plan/pipeline.h"
+#include "swarm/plan/validity.h"
 
 namespace swarm::plan {
 
@@ -70,6 +70,28 @@ struct Replan {
   std::string note;                 ///< what was tried, for the log
 };
 
+/// Why a replan produced no trajectory (kOk: it did). Expected outcomes, not errors.
+enum class ReplanStatus {
+  kOk,
+  kNothingAhead,       ///< the splice lies at or past the end of the curve: nothing to retime
+  kLimitsUnreachable,  ///< no tail fits v_max and a_max from the splice state through the route
+  kSpliceNotFree,      ///< the fitted tail still cut the static map after every densification
+  kNoClearDetour,      ///< no slow-down, kinodynamic detour or stop is clear of the obstructions
+  kRouteUnrepairable,  ///< the global planner finds no free route around the block or to the goal
+  kStillObstructed,    ///< a repaired route stays obstructed at every slow-down factor
+  kAtGoal,             ///< resuming from a rest that already is the goal
+};
+/// Stable snake_case name for logs.
+const char* toString(ReplanStatus s);
+
+/// Outcome of a replan: the status and, when it is kOk, the new trajectory.
+struct ReplanResult {
+  ReplanStatus status = ReplanStatus::kNoClearDetour;
+  Replan replan;  ///< meaningful only when ok()
+  /// True when `replan` holds a new trajectory.
+  bool ok() const { return status == ReplanStatus::kOk; }
+};
+
 /// Everything a replan starts from.
 struct ReplanInput {
   const spline::BSpline* current = nullptr;  ///< the trajectory being flown
@@ -83,54 +105,59 @@ struct ReplanInput {
 /// True when `curve` (from knot time from_s on) keeps every moving obstruction's distance and
 /// the static clearance; the first conflicting obstruction and time go to `why`.
 bool trajectoryClear(const spline::BSpline& curve, double start_sim_s, double from_s,
-                     const Threats& threats, const World& world, const PlanOptions& plan,
+                     const Threats& threats, const ValidityChecker& validity,
                      std::string* why = nullptr);
 
 /// Knot time of the first conflict of `curve` (from from_s on) with the moving obstructions or
 /// the static map; +infinity when clear.
 double firstConflictTime(const spline::BSpline& curve, double start_sim_s, double from_s,
-                         const Threats& threats, const World& world, const PlanOptions& plan);
+                         const Threats& threats, const ValidityChecker& validity);
 
 /// Keeps `current` up to the splice and continues it through `route` (first point = the
 /// splice point) from the splice state, with interval durations at least `min_durations_s`;
 /// densifies where the tail cuts too close to a static obstacle (as fitSafeSpline does).
-std::optional<Replan> spliceThrough(const ReplanInput& in, std::vector<Vec3> route,
-                                    std::vector<double> min_durations_s, const World& world,
-                                    const PlanOptions& plan);
+ReplanResult spliceThrough(const ReplanInput& in, std::vector<Vec3> route,
+                           std::vector<double> min_durations_s, const ValidityChecker& validity,
+                           const PlanOptions& plan);
 
 /// Same path, slower: the remaining curve sampled every resample_spacing_m and re-fitted with
 /// its old interval durations times a factor that ramps from 1 at the splice to `factor` over
 /// the braking distance, so the change of speed stays within a_max.
-std::optional<Replan> retimed(const ReplanInput& in, double factor, const World& world,
-                              const PlanOptions& plan, const ReplanOptions& options);
+ReplanResult retimed(const ReplanInput& in, double factor, const ValidityChecker& validity,
+                     const PlanOptions& plan, const ReplanOptions& options);
 
 /// Brakes along the path to a hover as early as the limits allow and stays there.
-std::optional<Replan> stopOnPath(const ReplanInput& in, const World& world, const PlanOptions& plan,
-                                 const ReplanOptions& options);
+ReplanResult stopOnPath(const ReplanInput& in, const ValidityChecker& validity,
+                        const PlanOptions& plan, const ReplanOptions& options);
 
 /// Replans around moving obstructions: time scaling first (slowest factor last), then the
 /// best-scored kinodynamic detour (lateral offsets about the first conflict, each fitted within
 /// v_max and a_max from the splice state and checked against the predicted obstructions and the
-/// static map, then retimed if needed), then a stop on the path. nullopt when nothing is clear.
-std::optional<Replan> avoidMoving(const ReplanInput& in, const Threats& threats, const World& world,
-                                  const PlanOptions& plan, const ReplanOptions& options);
+/// static map, then retimed if needed), then a stop on the path. kNoClearDetour when nothing is
+/// clear.
+ReplanResult avoidMoving(const ReplanInput& in, const Threats& threats,
+                         const ValidityChecker& validity, const PlanOptions& plan,
+                         const ReplanOptions& options);
 
 /// Thesis §3.4–3.5 for a new static obstacle: finds the last route waypoint before the blocked
 /// part and the first after it, queries a detour between them on the (already updated)
 /// roadmap, splices it into the route and regenerates the whole tail from the splice state;
 /// falls back to a query from the splice point to the goal. The result is then kept clear of
-/// the moving obstructions by the same time scaling as avoidMoving.
-std::optional<Replan> avoidStatic(const ReplanInput& in, const Threats& threats, const World& world,
-                                  const PlanOptions& plan, const ReplanOptions& options);
+/// the moving obstructions by the same time scaling as avoidMoving. kRouteUnrepairable when the
+/// planner finds no route, kStillObstructed when timing cannot clear it, or the splice's status.
+ReplanResult avoidStatic(const ReplanInput& in, const Threats& threats,
+                         const ValidityChecker& validity, const PlanOptions& plan,
+                         const ReplanOptions& options);
 
 /// From a rest short of the goal (after a stop on the path): a new route from there to the goal
 /// with the global planner, fitted from the splice and made clear of the moving obstructions by
-/// time scaling. nullopt when there is none (yet).
-std::optional<Replan> resumeToGoal(const ReplanInput& in, const Threats& threats,
-                                   const World& world, const PlanOptions& plan,
-                                   const ReplanOptions& options);
+/// time scaling. kAtGoal when the rest is the goal, kRouteUnrepairable when there is no route
+/// (yet), kStillObstructed when timing cannot clear it, or the splice's status.
+ReplanResult resumeToGoal(const ReplanInput& in, const Threats& threats,
+                          const ValidityChecker& validity, const PlanOptions& plan,
+                          const ReplanOptions& options);
 
 /// True when the route polyline after the splice (and the curve) is blocked by the map.
-bool routeBlocked(const ReplanInput& in, const World& world, const PlanOptions& plan);
+bool routeBlocked(const ReplanInput& in, const ValidityChecker& validity);
 
 }  // namespace swarm::plan

@@ -1,0 +1,60 @@
+#pragma once
+/// The seam between in-flight replanning and the world it plans in (as OMPL's planners see the
+/// world only through a StateValidityChecker): replanning asks these questions and nothing
+/// else, so it can be tested against any world and never reaches into World's members.
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "swarm/core/types.h"
+#include "swarm/plan/pipeline.h"
+#include "swarm/spline/bspline.h"
+
+namespace swarm::plan {
+
+/// What replanning needs to know of the static world: every "free" means keeping the safety
+/// distance from the static map. Implementations are read-only and deterministic.
+class ValidityChecker {
+ public:
+  virtual ~ValidityChecker() = default;
+
+  /// True when p lies inside the world's bounds.
+  virtual bool inBounds(const Vec3& p) const = 0;
+  /// True when p keeps the safety distance from the static map.
+  virtual bool pointFree(const Vec3& p) const = 0;
+  /// True when the whole segment a–b keeps the safety distance.
+  virtual bool segmentFree(const Vec3& a, const Vec3& b) const = 0;
+  /// True when the whole curve keeps the safety distance; otherwise the index of the first
+  /// failing interval between consecutive `waypoint_times` goes to `failed_interval`.
+  virtual bool curveFree(const spline::BSpline& curve, const std::vector<double>& waypoint_times,
+                         std::size_t* failed_interval = nullptr) const = 0;
+  /// A free, shortened route from `from` to `to` by the scenario's global planner (the detour
+  /// query for a blocked route); nullopt when the planner finds none.
+  virtual std::optional<std::vector<Vec3>> route(const Vec3& from, const Vec3& to) const = 0;
+  /// `waypoints` shortened so that every kept segment stays free (first and last kept).
+  virtual std::vector<Vec3> shortened(const std::vector<Vec3>& waypoints) const = 0;
+};
+
+/// The ValidityChecker of a World: its clearance map at its safety distance, its global planner
+/// (roadmap or grid) with the plan's query options. Holds a reference to the world, which must
+/// outlive it (a static obstacle applied to the world is seen at once), and a copy of the options.
+class WorldValidity final : public ValidityChecker {
+ public:
+  /// Checks against `world` with the tolerances and planner options of `plan`.
+  WorldValidity(const World& world, const PlanOptions& plan) : world_(world), plan_(plan) {}
+
+  bool inBounds(const Vec3& p) const override;
+  bool pointFree(const Vec3& p) const override;
+  bool segmentFree(const Vec3& a, const Vec3& b) const override;
+  bool curveFree(const spline::BSpline& curve, const std::vector<double>& waypoint_times,
+                 std::size_t* failed_interval = nullptr) const override;
+  std::optional<std::vector<Vec3>> route(const Vec3& from, const Vec3& to) const override;
+  std::vector<Vec3> shortened(const std::vector<Vec3>& waypoints) const override;
+
+ private:
+  const World& world_;
+  PlanOptions plan_;
+};
+
+}  // namespace swarm::plan
