@@ -18,7 +18,7 @@ fi
 mkdir -p "$out/obj"
 # shellcheck disable=SC2054 # the commas separate sanitizers inside one flag
 flags=(-std=c++17 -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined
-  -fno-sanitize-recover=undefined -I"$src/common/include" -isystem /usr/include/eigen3)
+  -fno-sanitize-recover=undefined -I"$src/common/include" -I"$src/common/src/env" -isystem /usr/include/eigen3)
 
 # Rebuilds OBJ from CPP when the object is older than the source or any project header.
 compile() {
@@ -31,7 +31,8 @@ compile() {
 
 objs=()
 pids=()
-for cpp in "$src"/common/src/*.cpp; do
+# swarm_common's sources: every module of common/src but plan (swarm_plan, which needs the grid).
+for cpp in "$src"/common/src/{config,conflict,core,env,msg,roadmap,spline}/*.cpp; do
   obj="$out/obj/$(basename "${cpp%.cpp}").o"
   objs+=("$obj")
   compile "$cpp" "$obj" "-fsanitize=fuzzer-no-link" &
