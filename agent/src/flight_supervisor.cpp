@@ -50,7 +50,7 @@ bool FlightSupervisor::arrivedAt(double now_wall_s) const {
 }
 
 bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
-                             const plan::World& world, const plan::PlanOptions& plan) {
+                             const plan::ValidityChecker& validity, const plan::PlanOptions& plan) {
   dirty_ = false;
   next_check_wall_s_ = now_wall_s + options_.check_period_wall_s;
   const double t_rel = flightTime_sim_s(now_wall_s);
@@ -64,34 +64,36 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
   in.goal_m = goal_m_;
   const bool parked = t_rel >= curve_->tEnd() &&
                       (curve_->eval(curve_->tEnd()) - goal_m_).norm() >= options_.at_goal_m;
-  const bool blocked = plan::routeBlocked(in, world, plan);
+  const bool blocked = plan::routeBlocked(in, validity);
   std::string why = blocked ? "new static obstacle on the route" : "";
-  const bool clear = !blocked && plan::trajectoryClear(*curve_, start_sim, t_rel, threats.trigger,
-                                                       world, plan, &why);
+  const bool clear =
+      !blocked && plan::trajectoryClear(*curve_, start_sim, t_rel, threats.trigger, validity, &why);
   if (clear && !parked) return false;
-  std::optional<plan::Replan> r;
+  plan::ReplanResult result;
   if (clear) {
-    r = plan::resumeToGoal(in, threats.validate, world, plan, options_.replan);
+    result = plan::resumeToGoal(in, threats.validate, validity, plan, options_.replan);
     why = "parked short of the goal";
   } else if (blocked) {
-    r = plan::avoidStatic(in, threats.validate, world, plan, options_.replan);
+    result = plan::avoidStatic(in, threats.validate, validity, plan, options_.replan);
   } else {
-    r = plan::avoidMoving(in, threats.validate, world, plan, options_.replan);
+    result = plan::avoidMoving(in, threats.validate, validity, plan, options_.replan);
   }
-  if (!r && !parked) {
+  if (!result.ok() && !parked) {
     // Nothing is clear: brake on the path if that meets the conflict later than flying on.
-    std::optional<plan::Replan> stop = plan::stopOnPath(in, world, plan, options_.replan);
-    const double now_conflict = plan::firstConflictTime(*curve_, start_sim, in.splice_time_s,
-                                                        threats.validate, world, plan);
-    if (stop && plan::firstConflictTime(stop->curve, start_sim, in.splice_time_s, threats.validate,
-                                        world, plan) > now_conflict) {
-      stop->note = "nothing clear, braking";
-      r = std::move(stop);
+    plan::ReplanResult stop = plan::stopOnPath(in, validity, plan, options_.replan);
+    const double now_conflict =
+        plan::firstConflictTime(*curve_, start_sim, in.splice_time_s, threats.validate, validity);
+    if (stop.ok() && plan::firstConflictTime(stop.replan.curve, start_sim, in.splice_time_s,
+                                             threats.validate, validity) > now_conflict) {
+      stop.replan.note = "nothing clear, braking";
+      result = std::move(stop);
     } else {
-      log_("warn", "no clear trajectory from the splice (" + why + "); keeping the current one");
+      log_("warn", "no clear trajectory from the splice (" + why + ": " +
+                       plan::toString(result.status) + "); keeping the current one");
     }
   }
-  if (!r) return false;
+  if (!result.ok()) return false;
+  plan::Replan* r = &result.replan;
   curve_ = std::move(r->curve);
   route_ = std::move(r->route);
   route_times_ = std::move(r->route_times);

@@ -320,7 +320,8 @@ void Vehicle::fly(double now_wall_s) {
     threats.validate.moving.insert(threats.validate.moving.end(), obstacles.begin(),
                                    obstacles.end());
     try {
-      if (flight_.check(now_wall_s, threats, world_, plan::planOptionsFor(scenario_))) {
+      const plan::PlanOptions opts = plan::planOptionsFor(scenario_);
+      if (flight_.check(now_wall_s, threats, plan::WorldValidity(world_, opts), opts)) {
         publishTrajectory(flight_.curve(), msg::TrajectoryStatus::kCommitted);
       }
     } catch (const std::exception& e) {

@@ -10,6 +10,7 @@
 #include "swarm/agent/log.h"
 #include "swarm/core/sim_clock.h"
 #include "swarm/plan/replan.h"
+#include "swarm/plan/validity.h"
 
 namespace swarm::agent {
 
@@ -60,8 +61,9 @@ class FlightSupervisor {
   /// A check is due (something new, or the period elapsed).
   bool checkDue(double now_wall_s) const { return dirty_ || now_wall_s >= next_check_wall_s_; }
   /// The check and, on a conflict, the replan (time scaling, detour, static detour, resume, or a
-  /// stop on the path). Returns true when the flown trajectory changed (the caller publishes).
-  bool check(double now_wall_s, const FlightThreats& threats, const plan::World& world,
+  /// stop on the path), seeing the static map only through `validity`. Returns true when the flown
+  /// trajectory changed (the caller publishes).
+  bool check(double now_wall_s, const FlightThreats& threats, const plan::ValidityChecker& validity,
              const plan::PlanOptions& plan);
   /// In-flight trajectory changes so far.
   int replans() const { return replans_; }
