@@ -204,6 +204,58 @@ TEST(SwarmNegotiation, DifferentSeedIsDetectedAndStillFliesSafely) {
   EXPECT_GE(minPairSeparation(s), s.scenario.separation_m - 1e-3);
 }
 
+/// A vehicle that holds at launch (a conflict still open) negotiates again: the next thing its
+/// peers hear before its new launch is a negotiating trajectory, not the hold (a hold left
+/// standing made two vehicles each take the other for parked and launch into each other).
+TEST(SwarmNegotiation, AfterAHoldTheVehicleNegotiatesAgain) {
+  config::Scenario sc = corridor();
+  sc.vehicles.resize(2);
+  const config::VehicleSpec me = sc.vehicles[0], other = sc.vehicles[1];
+  plan::World world(sc);
+  agent::InMemoryBus bus;
+  std::vector<msg::TrajectoryStatus> mine;
+  bus.setFilter([&](const msg::Trajectory& t, VehicleId receiver) {
+    if (t.vehicle == me.id && receiver == other.id) mine.push_back(t.status);
+    return true;
+  });
+  agent::Transport& fake = bus.connect(other.id);
+  agent::Vehicle v(sc, me.id, world, bus.connect(me.id), 1000.0,
+                   [](const std::string&, const std::string&) {});
+  // The other vehicle holds at this one's goal for ever: no timing and no route can pass it.
+  msg::Trajectory hold;
+  hold.vehicle = other.id;
+  hold.revision = 1;
+  hold.launch_time_s = hold.start_time_s = 1000.0;
+  hold.roadmap_digest = world.digest();
+  hold.control_points = std::vector<Vec3>(4, me.goal_m);
+  hold.knots = {0, 0, 0, 0, 1, 1, 1, 1};
+  hold.time_scale = sc.runtime.time_scale;
+  hold.status = msg::TrajectoryStatus::kHolding;
+  fake.publishTrajectory(hold);
+  for (double t = 1000.0; t < 1020.0; t += 0.05) {
+    msg::VehicleState s;
+    s.vehicle = other.id;
+    s.time_s = t;
+    s.position_m = me.goal_m;
+    s.phase = msg::Phase::kNegotiating;
+    s.heard = {me.id};
+    fake.publishState(s);
+    v.step(t);
+    fake.poll();
+  }
+  EXPECT_GE(v.summary().relaunches, 2);
+  std::size_t holds = 0;
+  for (std::size_t i = 0; i < mine.size(); ++i) {
+    if (mine[i] != msg::TrajectoryStatus::kHolding) continue;
+    ++holds;
+    if (i + 1 < mine.size()) {
+      EXPECT_EQ(mine[i + 1], msg::TrajectoryStatus::kNegotiating) << "publication " << i + 1;
+    }
+  }
+  EXPECT_GE(holds, 2u);
+  EXPECT_EQ(v.phase(), msg::Phase::kNegotiating);
+}
+
 /// Steps the swarm like Swarm::run and returns the closest any vehicle's body came to p.
 double closestApproachTo(Swarm& s, const Vec3& p, double t, double t_end, double dt) {
   double closest = 1e18;

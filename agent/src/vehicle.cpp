@@ -221,8 +221,12 @@ void Vehicle::negotiate(double now_wall_s) {
                       (negotiator_.resolved() ? ", clear" : ", in conflict"));
     return;
   }
-  round = negotiator_.rescale(std::move(higher), launch_sim_s, round);
-  if (round.skipped && published_) return;
+  // What peers hold must be this negotiation: after a hold the vehicle negotiates again.
+  const bool published_stale = !published_ ||
+                               published_->status != msg::TrajectoryStatus::kNegotiating ||
+                               published_->launch_time_s != launch_.launch_wall_s();
+  round = negotiator_.rescale(higher, launch_sim_s, round);
+  if (round.skipped && !published_stale) return;
   const conflict::RescaleResult& r = negotiator_.timing();
   log_("debug", "negotiated: " + where_ranked + ", stretch " + fmt(r.factor) + ", delay " +
                     fmt(r.delay_s) + (r.resolved ? "" : ", unresolved"));
@@ -231,7 +235,7 @@ void Vehicle::negotiate(double now_wall_s) {
                      (r.blocker ? std::to_string(r.blocker->value()) : std::string("?")) +
                      " by time scaling; will relaunch later if still blocked at launch");
   }
-  if (round.changed || !published_ || published_->launch_time_s != launch_.launch_wall_s()) {
+  if (round.changed || published_stale) {
     publishTrajectory(negotiator_.rescaled(), msg::TrajectoryStatus::kNegotiating);
   }
 }
