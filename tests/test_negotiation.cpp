@@ -204,6 +204,26 @@ TEST(SwarmNegotiation, DifferentSeedIsDetectedAndStillFliesSafely) {
   EXPECT_GE(minPairSeparation(s), s.scenario.separation_m - 1e-3);
 }
 
+/// Where time scaling cannot help (a vehicle parks at its goal on the other's way), the one that
+/// yields plans a new path around it on the shared roadmap, and everyone arrives, apart.
+TEST(SwarmNegotiation, ParkedVehiclesAreFlownAroundByReRouting) {
+  for (const char* name : {"headon_open2", "parked_bypass5"}) {
+    Swarm s(config::loadScenario(std::string(SWARM_SOURCE_DIR) + "/configs/scenarios/" + name +
+                                 ".yaml"));
+    for (const auto& v : s.scenario.vehicles) s.add(v, 1000.0);
+    s.run(1000.0, 1000.0 + s.scenario.runtime.timeout_s, 0.05);
+    int reroutes = 0;
+    for (const auto& v : s.vehicles) {
+      EXPECT_EQ(v->phase(), msg::Phase::kArrived) << name << ": " << v->failureReason();
+      EXPECT_EQ(v->summary().relaunches, 0) << name;
+      reroutes += v->summary().reroutes;
+    }
+    EXPECT_GE(reroutes, 1) << name;
+    EXPECT_GE(minPairSeparation(s), s.scenario.separation_m - 1e-3) << name;
+    EXPECT_TRUE(s.errors.empty()) << name << ": " << s.errors.front();
+  }
+}
+
 /// Steps the swarm like Swarm::run and returns the closest any vehicle's body came to p.
 double closestApproachTo(Swarm& s, const Vec3& p, double t, double t_end, double dt) {
   double closest = 1e18;

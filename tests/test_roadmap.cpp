@@ -177,5 +177,44 @@ TEST(Query, StatusValuesForImpossibleQueries) {
             PlanStatus::kStartNotConnectable);
 }
 
+TEST(KeepOut, SegmentDistanceIsExact) {
+  const std::vector<KeepOut> k = {{Vec3(5, 1, 0), 1.0}};
+  EXPECT_TRUE(entersKeepOut({0, 0, 0}, {10, 0, 0}, {{Vec3(5, 0.99, 0), 1.0}}));
+  EXPECT_FALSE(entersKeepOut({0, 0, 0}, {10, 0, 0}, k));  // exactly 1 m away: not inside
+  EXPECT_FALSE(entersKeepOut({0, 0, 0}, {3, 0, 0}, {{Vec3(4.5, 0, 0), 1.0}}));
+  EXPECT_TRUE(entersKeepOut({0, 0, 0}, {3.6, 0, 0}, {{Vec3(4.5, 0, 0), 1.0}}));
+  EXPECT_FALSE(entersKeepOut({0, 0, 0}, {10, 0, 0}, {}));
+}
+
+TEST(KeepOut, QueryGoesAroundAndKeepsTheRoadmap) {
+  Fixture f;
+  const Roadmap rm = buildRoadmap(f.bounds, f.map, f.d_safe, f.options);
+  const NodeIndex index(rm.nodes);
+  const Vec3 start(1, 8.5, 2), goal(19, 5, 2);
+  const QueryResult direct = queryPath(rm, index, f.map, f.d_safe, start, goal);
+  ASSERT_EQ(direct.status, PlanStatus::kOk);
+  // Something stands still in the gap of the wall (x 9..11, y 4..6): the query must find
+  // another way or none; here the gap is the only way, so none.
+  QueryOptions o;
+  o.keep_out = {{Vec3(10, 5, 2), 2.5}};
+  const QueryResult blocked = queryPath(rm, index, f.map, f.d_safe, start, goal, o);
+  EXPECT_EQ(blocked.status, PlanStatus::kNoPath);
+  // A keep-out on the direct way in the open half: the path goes around it, every segment and
+  // the shortened path stay out, and the roadmap is untouched (same digest).
+  o.keep_out = {{Vec3(15, 5, 2), 1.0}};
+  const std::string digest = rm.digest();
+  const QueryResult around = queryPath(rm, index, f.map, f.d_safe, start, goal, o);
+  ASSERT_EQ(around.status, PlanStatus::kOk) << toString(around.status);
+  for (std::size_t i = 1; i < around.waypoints.size(); ++i) {
+    EXPECT_FALSE(entersKeepOut(around.waypoints[i - 1], around.waypoints[i], o.keep_out));
+  }
+  const std::vector<Vec3> shortened = shortenPath(around.waypoints, f.map, f.d_safe, o.keep_out);
+  for (std::size_t i = 1; i < shortened.size(); ++i) {
+    EXPECT_FALSE(entersKeepOut(shortened[i - 1], shortened[i], o.keep_out));
+    EXPECT_TRUE(f.map.segmentFree(shortened[i - 1], shortened[i], f.d_safe));
+  }
+  EXPECT_EQ(rm.digest(), digest);
+}
+
 }  // namespace
 }  // namespace swarm::roadmap

@@ -50,7 +50,8 @@ bool FlightSupervisor::arrivedAt(double now_wall_s) const {
 }
 
 bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
-                             const plan::ValidityChecker& validity, const plan::PlanOptions& plan) {
+                             const plan::World& world, const plan::PlanOptions& plan) {
+  const plan::WorldValidity validity(world, plan);
   dirty_ = false;
   next_check_wall_s_ = now_wall_s + options_.check_period_wall_s;
   const double t_rel = flightTime_sim_s(now_wall_s);
@@ -71,7 +72,11 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
   if (clear && !parked) return false;
   plan::ReplanResult result;
   if (clear) {
-    result = plan::resumeToGoal(in, threats.validate, validity, plan, options_.replan);
+    plan::PlanOptions around = plan;
+    around.query.keep_out.insert(around.query.keep_out.end(), threats.standing.begin(),
+                                 threats.standing.end());
+    result = plan::resumeToGoal(in, threats.validate, plan::WorldValidity(world, around), around,
+                                options_.replan);
     why = "parked short of the goal";
   } else if (blocked) {
     result = plan::avoidStatic(in, threats.validate, validity, plan, options_.replan);

@@ -1,9 +1,11 @@
 #include "swarm/agent/negotiator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "swarm/agent/obstacle_tracker.h"
 #include "swarm/core/format.h"
 #include "swarm/plan/replan.h"
 
@@ -13,6 +15,10 @@ void NegotiatorOptions::validate() const {
   if (!(separation_m > 0.0) || !std::isfinite(separation_m)) {
     throw std::invalid_argument("negotiation.separation_m must be positive (" +
                                 core::fmt(separation_m) + ")");
+  }
+  if (!(keep_out_margin >= 1.0) || !std::isfinite(keep_out_margin)) {
+    throw std::invalid_argument("negotiation.keep_out_margin must be at least 1 (" +
+                                core::fmt(keep_out_margin) + ")");
   }
   if (!(max_delay_s >= 0.0) || !std::isfinite(max_delay_s)) {
     throw std::invalid_argument("negotiation.max_delay_s must be finite and not negative (" +
@@ -82,7 +88,7 @@ std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(const PeerTable
   return higher;
 }
 
-NegotiationRound Negotiator::rescale(std::vector<conflict::Obstruction> obstructions,
+NegotiationRound Negotiator::rescale(const std::vector<conflict::Obstruction>& obstructions,
                                      double launch_sim_s, NegotiationRound round) {
   if (last_inputs_ && *last_inputs_ == round.inputs) {
     round.skipped = true;
@@ -97,6 +103,57 @@ NegotiationRound Negotiator::rescale(std::vector<conflict::Obstruction> obstruct
   resolved_ = r.resolved;
   timing_ = r;
   return round;
+}
+
+std::vector<roadmap::KeepOut> Negotiator::standingRegions(
+    const std::vector<conflict::Obstruction>& obstructions, const Vec3& start,
+    const Vec3& goal) const {
+  std::vector<roadmap::KeepOut> out;
+  for (const conflict::Obstruction& o : obstructions) {
+    // Dynamic obstacles move on (their prediction ends at the world's edge or a horizon).
+    if ((o.id.value() & kObstacleIdBit) != 0) continue;
+    const roadmap::KeepOut k{o.curve.eval(o.curve.tEnd()), o.required_m * options_.keep_out_margin};
+    if ((k.centre_m - start).norm() < k.radius_m || (k.centre_m - goal).norm() < k.radius_m) {
+      continue;
+    }
+    bool near_path = false;
+    for (const Vec3& p : base_->path.points) {
+      near_path = near_path || (p - k.centre_m).norm() < k.radius_m;
+    }
+    if (near_path) out.push_back(k);
+  }
+  return out;
+}
+
+bool Negotiator::keepOutOf(const std::vector<roadmap::KeepOut>& regions) {
+  bool grew = false;
+  for (const roadmap::KeepOut& k : regions) {
+    const bool known =
+        std::any_of(keep_out_.begin(), keep_out_.end(), [&](const roadmap::KeepOut& o) {
+          return (o.centre_m - k.centre_m).norm() < 1e-6 && o.radius_m >= k.radius_m - 1e-9;
+        });
+    if (!known) {
+      keep_out_.push_back(k);
+      grew = true;
+    }
+  }
+  return grew;
+}
+
+bool Negotiator::adoptIfResolves(spline::BSpline curve, std::vector<Vec3> route,
+                                 const std::vector<conflict::Obstruction>& obstructions,
+                                 double launch_sim_s) {
+  conflict::RescaleOptions ro;
+  ro.max_delay_s = options_.max_delay_s;
+  const conflict::RescaleResult r =
+      conflict::rescaleToPassAfter(curve, launch_sim_s, obstructions, ro);
+  if (!r.resolved) return false;
+  const std::optional<std::vector<double>> inputs = last_inputs_;
+  setBase(std::move(curve), std::move(route));
+  timing_ = r;
+  resolved_ = true;
+  last_inputs_ = inputs;
+  return true;
 }
 
 void Negotiator::checkFrozen(const std::vector<conflict::Obstruction>& obstructions,

@@ -173,7 +173,7 @@ void Vehicle::applyObstacles(const std::vector<msg::Obstacle>& obstacles, double
   for (const std::string& d : u.digests) peers_.addOwnDigest(d, now_wall_s);
   if (phase_ == msg::Phase::kNegotiating && negotiator_.hasBase()) {
     const spline::BSpline& base = negotiator_.base().curve;
-    const plan::PlanOptions opts = plan::planOptionsFor(scenario_);
+    const plan::PlanOptions opts = planOptions();
     if (!plan::curveFree(base, {base.tBegin(), base.tEnd()}, world_.map(), world_.safetyDistance(),
                          opts.curve_check_tolerance_m)) {
       plan::VehiclePlan p =
@@ -221,8 +221,9 @@ void Vehicle::negotiate(double now_wall_s) {
                       (negotiator_.resolved() ? ", clear" : ", in conflict"));
     return;
   }
-  round = negotiator_.rescale(std::move(higher), launch_sim_s, round);
+  round = negotiator_.rescale(higher, launch_sim_s, round);
   if (round.skipped && published_) return;
+  if (!negotiator_.resolved() && reroute(higher, launch_sim_s)) round.changed = true;
   const conflict::RescaleResult& r = negotiator_.timing();
   log_("debug", "negotiated: " + where_ranked + ", stretch " + fmt(r.factor) + ", delay " +
                     fmt(r.delay_s) + (r.resolved ? "" : ", unresolved"));
@@ -234,6 +235,34 @@ void Vehicle::negotiate(double now_wall_s) {
   if (round.changed || !published_ || published_->launch_time_s != launch_.launch_wall_s()) {
     publishTrajectory(negotiator_.rescaled(), msg::TrajectoryStatus::kNegotiating);
   }
+}
+
+bool Vehicle::reroute(const std::vector<conflict::Obstruction>& higher, double launch_sim_s) {
+  const Vec3 goal = scenario_.vehicle(id_)->goal_m;
+  if (!negotiator_.keepOutOf(negotiator_.standingRegions(higher, start(), goal))) return false;
+  plan::VehiclePlan p = plan::planVehicle(world_, start(), goal, planOptions());
+  const std::string around =
+      std::to_string(negotiator_.keepOuts().size()) + " regions where vehicles stand still";
+  if (p.status != PlanStatus::kOk) {
+    log_("warn", "no route around " + around + ": " + std::string(toString(p.status)));
+    return false;
+  }
+  if (!negotiator_.adoptIfResolves(std::move(*p.spline), std::move(p.waypoints), higher,
+                                   launch_sim_s)) {
+    log_("info", "a route around " + around + " exists but timing still cannot pass");
+    return false;
+  }
+  ++reroutes_;
+  log_("info", "re-routed around " + around + ": " + fmt(negotiator_.base().length_m()) +
+                   " m, stretch " + fmt(negotiator_.timing().factor) + ", delay " +
+                   fmt(negotiator_.timing().delay_s) + " s");
+  return true;
+}
+
+plan::PlanOptions Vehicle::planOptions() const {
+  plan::PlanOptions opts = plan::planOptionsFor(scenario_);
+  opts.query.keep_out = negotiator_.keepOuts();
+  return opts;
 }
 
 void Vehicle::decideLaunch(double now_wall_s) {
@@ -320,8 +349,9 @@ void Vehicle::fly(double now_wall_s) {
     threats.validate.moving.insert(threats.validate.moving.end(), obstacles.begin(),
                                    obstacles.end());
     try {
-      const plan::PlanOptions opts = plan::planOptionsFor(scenario_);
-      if (flight_.check(now_wall_s, threats, plan::WorldValidity(world_, opts), opts)) {
+      threats.standing = negotiator_.standingRegions(
+          threats.validate.moving, flight_.position(now_wall_s), scenario_.vehicle(id_)->goal_m);
+      if (flight_.check(now_wall_s, threats, world_, planOptions())) {
         publishTrajectory(flight_.curve(), msg::TrajectoryStatus::kCommitted);
       }
     } catch (const std::exception& e) {
@@ -421,6 +451,7 @@ VehicleSummary Vehicle::summary() const {
   s.relaunches = launch_.relaunches();
   s.rejoins = rejoins_;
   s.replans = flight_.replans();
+  s.reroutes = reroutes_;
   s.static_obstacles = obstacles_.staticApplied();
   for (const auto& [id, peer] : peers_.peers()) s.mismatched_peers += peer.digest_mismatch;
   s.counters = peers_.counters();

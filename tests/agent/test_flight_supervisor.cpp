@@ -63,7 +63,7 @@ TEST_F(Fixture, NothingInTheWayKeepsTheTrajectory) {
   launch();
   EXPECT_TRUE(flight.checkDue(kLaunch + 0.2));
   const plan::PlanOptions opts = plan::planOptionsFor(scenario);
-  EXPECT_FALSE(flight.check(kLaunch + 0.2, {}, plan::WorldValidity(world, opts), opts));
+  EXPECT_FALSE(flight.check(kLaunch + 0.2, {}, world, opts));
   EXPECT_FALSE(flight.checkDue(kLaunch + 0.3));
   flight.markDirty();
   EXPECT_TRUE(flight.checkDue(kLaunch + 0.3));
@@ -79,8 +79,8 @@ TEST_F(Fixture, OncomingThreatIsAvoidedByAReplan) {
   threats.trigger.moving = {oncoming};
   threats.validate.moving = {oncoming};
   const plan::PlanOptions opts = plan::planOptionsFor(scenario);
+  ASSERT_TRUE(flight.check(now, threats, world, opts));
   const plan::WorldValidity validity(world, opts);
-  ASSERT_TRUE(flight.check(now, threats, validity, opts));
   EXPECT_EQ(flight.replans(), 1);
   // The new curve keeps the flown head and no longer meets the threat.
   EXPECT_TRUE(flight.position(now).isApprox(straight(Vec3(2, 5, 2), Vec3(18, 5, 2)).eval(1.0)));

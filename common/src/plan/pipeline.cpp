@@ -116,8 +116,8 @@ VehiclePlan planVehicle(const World& world, const Vec3& start, const Vec3& goal,
     plan.roadmap_waypoints = q.waypoints;
     plan.node_ids = q.node_ids;
   }
-  plan.waypoints =
-      roadmap::shortenPath(plan.roadmap_waypoints, world.map(), world.safetyDistance());
+  plan.waypoints = roadmap::shortenPath(plan.roadmap_waypoints, world.map(), world.safetyDistance(),
+                                        options.query.keep_out);
   plan.spline = fitSafeSpline(plan.waypoints, world, options);
   if (!plan.spline) plan.status = PlanStatus::kSplineInfeasible;
   return plan;

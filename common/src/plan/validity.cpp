@@ -40,7 +40,8 @@ std::optional<std::vector<Vec3>> WorldValidity::route(const Vec3& from, const Ve
 }
 
 std::vector<Vec3> WorldValidity::shortened(const std::vector<Vec3>& waypoints) const {
-  return roadmap::shortenPath(waypoints, world_.map(), world_.safetyDistance());
+  return roadmap::shortenPath(waypoints, world_.map(), world_.safetyDistance(),
+                              plan_.query.keep_out);
 }
 
 }  // namespace swarm::plan

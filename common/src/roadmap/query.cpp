@@ -12,15 +12,28 @@ std::vector<std::pair<std::uint32_t, double>> visibleNodes(const Roadmap& rm,
                                                            const NodeIndex& index,
                                                            const env::ClearanceMap& map,
                                                            double d_safe_m, const Vec3& p,
-                                                           std::size_t candidates) {
+                                                           const QueryOptions& options) {
   std::vector<std::pair<std::uint32_t, double>> out;
-  for (std::uint32_t n : index.nearest(p, candidates)) {
-    if (map.segmentFree(p, rm.nodes[n], d_safe_m)) out.emplace_back(n, (rm.nodes[n] - p).norm());
+  for (std::uint32_t n : index.nearest(p, options.connect_candidates)) {
+    if (map.segmentFree(p, rm.nodes[n], d_safe_m) &&
+        !entersKeepOut(p, rm.nodes[n], options.keep_out)) {
+      out.emplace_back(n, (rm.nodes[n] - p).norm());
+    }
   }
   return out;
 }
 
 }  // namespace
+
+bool entersKeepOut(const Vec3& a, const Vec3& b, const std::vector<KeepOut>& keep_out) {
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  for (const KeepOut& k : keep_out) {
+    const double t = len2 > 0.0 ? std::clamp((k.centre_m - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    if ((a + t * ab - k.centre_m).squaredNorm() < k.radius_m * k.radius_m) return true;
+  }
+  return false;
+}
 
 QueryResult queryPath(const Roadmap& rm, const NodeIndex& index, const env::ClearanceMap& map,
                       double d_safe_m, const Vec3& start, const Vec3& goal,
@@ -34,17 +47,17 @@ QueryResult queryPath(const Roadmap& rm, const NodeIndex& index, const env::Clea
     result.status = PlanStatus::kGoalInCollision;
     return result;
   }
-  if (map.segmentFree(start, goal, d_safe_m)) {
+  if (map.segmentFree(start, goal, d_safe_m) && !entersKeepOut(start, goal, options.keep_out)) {
     result.status = PlanStatus::kOk;
     result.waypoints = {start, goal};
     return result;
   }
-  const auto sources = visibleNodes(rm, index, map, d_safe_m, start, options.connect_candidates);
+  const auto sources = visibleNodes(rm, index, map, d_safe_m, start, options);
   if (sources.empty()) {
     result.status = PlanStatus::kStartNotConnectable;
     return result;
   }
-  const auto targets = visibleNodes(rm, index, map, d_safe_m, goal, options.connect_candidates);
+  const auto targets = visibleNodes(rm, index, map, d_safe_m, goal, options);
   if (targets.empty()) {
     result.status = PlanStatus::kGoalNotConnectable;
     return result;
@@ -78,7 +91,7 @@ QueryResult queryPath(const Roadmap& rm, const NodeIndex& index, const env::Clea
     for (std::uint32_t e = rm.adj_begin[u]; e < rm.adj_begin[u + 1]; ++e) {
       const std::uint32_t v = rm.adj[e];
       const double nd = d + rm.adj_length_m[e];
-      if (nd < dist[v]) {
+      if (nd < dist[v] && !entersKeepOut(rm.nodes[u], rm.nodes[v], options.keep_out)) {
         dist[v] = nd;
         parent[v] = u;
         open.emplace(nd, v);
@@ -99,13 +112,14 @@ QueryResult queryPath(const Roadmap& rm, const NodeIndex& index, const env::Clea
 }
 
 std::vector<Vec3> shortenPath(const std::vector<Vec3>& w, const env::ClearanceMap& map,
-                              double d_safe_m) {
+                              double d_safe_m, const std::vector<KeepOut>& keep_out) {
   if (w.size() <= 2) return w;
   std::vector<Vec3> out{w.front()};
   std::size_t anchor = 0;
   std::size_t j = 1;
   while (j + 1 < w.size()) {
-    if (map.segmentFree(w[anchor], w[j + 1], d_safe_m)) {
+    if (map.segmentFree(w[anchor], w[j + 1], d_safe_m) &&
+        !entersKeepOut(w[anchor], w[j + 1], keep_out)) {
       ++j;  // w[j] is skipped: the segment that bypasses it is free
     } else {
       out.push_back(w[j]);

@@ -32,6 +32,9 @@ struct FlightOptions {
 struct FlightThreats {
   plan::Threats trigger;
   plan::Threats validate;
+  /// Where vehicles stand still for ever: a vehicle parked short of its goal plans its way on
+  /// around these (timing cannot pass them).
+  std::vector<roadmap::KeepOut> standing;
 };
 
 /// One vehicle's flight. Not thread-safe: owned by the vehicle loop.
@@ -61,9 +64,9 @@ class FlightSupervisor {
   /// A check is due (something new, or the period elapsed).
   bool checkDue(double now_wall_s) const { return dirty_ || now_wall_s >= next_check_wall_s_; }
   /// The check and, on a conflict, the replan (time scaling, detour, static detour, resume, or a
-  /// stop on the path), seeing the static map only through `validity`. Returns true when the flown
-  /// trajectory changed (the caller publishes).
-  bool check(double now_wall_s, const FlightThreats& threats, const plan::ValidityChecker& validity,
+  /// stop on the path), seeing the world's static map only through a plan::ValidityChecker. Returns
+  /// true when the flown trajectory changed (the caller publishes).
+  bool check(double now_wall_s, const FlightThreats& threats, const plan::World& world,
              const plan::PlanOptions& plan);
   /// In-flight trajectory changes so far.
   int replans() const { return replans_; }

@@ -13,6 +13,7 @@
 #include "swarm/agent/peer_table.h"
 #include "swarm/conflict/negotiation.h"
 #include "swarm/plan/pipeline.h"
+#include "swarm/roadmap/query.h"
 
 namespace swarm::agent {
 
@@ -20,6 +21,9 @@ namespace swarm::agent {
 struct NegotiatorOptions {
   double separation_m = 1.0;   ///< required distance between vehicle centres
   double max_delay_s = 120.0;  ///< largest delay accepted, simulated seconds
+  /// A re-route keeps this multiple of an obstruction's required distance from what stands
+  /// still (room for the spline's deviation from its waypoints).
+  double keep_out_margin = 1.25;
   /// Throws std::invalid_argument naming the bad field and value.
   void validate() const;
 };
@@ -63,8 +67,24 @@ class Negotiator {
                                                        double now_wall_s, NegotiationRound* round);
   /// Finds the knot rescaling that passes every obstruction, launching at launch_sim_s; skipped
   /// when round.inputs equal the last rescale's (a peer ranked below changed, or nothing did).
-  NegotiationRound rescale(std::vector<conflict::Obstruction> obstructions, double launch_sim_s,
-                           NegotiationRound round);
+  NegotiationRound rescale(const std::vector<conflict::Obstruction>& obstructions,
+                           double launch_sim_s, NegotiationRound round);
+  /// Where the obstructions stand still for ever near this vehicle's base path: holding,
+  /// failed or unheard vehicles, a lost vehicle's region, and the end of every vehicle's
+  /// trajectory (it parks at its goal). Regions around `start` or `goal` are left out (no path
+  /// can avoid them). These are what timing cannot pass and a re-route can.
+  std::vector<roadmap::KeepOut> standingRegions(
+      const std::vector<conflict::Obstruction>& obstructions, const Vec3& start,
+      const Vec3& goal) const;
+  /// Adds regions to keep out of on every later plan; true when one of them is new (a re-route
+  /// is worth trying only then, which bounds the re-routes: the regions come from a finite swarm).
+  bool keepOutOf(const std::vector<roadmap::KeepOut>& regions);
+  /// Every region kept out of so far.
+  const std::vector<roadmap::KeepOut>& keepOuts() const { return keep_out_; }
+  /// Tries `curve` as the new base plan: adopted, with its rescaling, only when that resolves
+  /// every obstruction (thesis: where no timing separates two vehicles, the lower one re-routes).
+  bool adoptIfResolves(spline::BSpline curve, std::vector<Vec3> route,
+                       const std::vector<conflict::Obstruction>& obstructions, double launch_sim_s);
   /// Checks the current timing (frozen inside the launch guard) against the obstructions.
   void checkFrozen(const std::vector<conflict::Obstruction>& obstructions, double launch_sim_s);
 
@@ -89,6 +109,7 @@ class Negotiator {
   bool resolved_ = false;
   bool above_settled_ = false;
   std::optional<std::vector<double>> last_inputs_;
+  std::vector<roadmap::KeepOut> keep_out_;
   /// Whether each peer's path meets the base path, by peer revision (paths change only with a
   /// new revision; the cache empties with a new base).
   std::map<VehicleId, std::pair<std::uint32_t, bool>> meets_;

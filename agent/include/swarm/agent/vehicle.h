@@ -46,6 +46,7 @@ struct VehicleSummary {
   int rejoins = 0;                  ///< times the transport rejoined for an unheard peer
   std::size_t mismatched_peers = 0;
   int replans = 0;                   ///< in-flight trajectory changes
+  int reroutes = 0;                  ///< new paths before launch around what stands still
   std::size_t static_obstacles = 0;  ///< new static obstacles applied to the roadmap
   ReceptionCounters counters;
 };
@@ -98,6 +99,12 @@ class Vehicle {
   void fly(double now_wall_s);
   /// Applies obstacle messages; a world change before launch may force a new base plan.
   void applyObstacles(const std::vector<msg::Obstacle>& obstacles, double now_wall_s);
+  /// Where no timing resolves the conflicts: a new path around what stands still for ever near
+  /// this one's (parked, holding, failed, lost or unheard vehicles), adopted only if it
+  /// resolves them. True when adopted.
+  bool reroute(const std::vector<conflict::Obstruction>& higher, double launch_sim_s);
+  /// Plan options with the regions this vehicle keeps out of.
+  plan::PlanOptions planOptions() const;
   /// The start the vehicle plans and waits at.
   Vec3 start() const;
   /// Publishes the current trajectory again as a new revision (same curve and status).
@@ -138,6 +145,7 @@ class Vehicle {
   double finished_at_wall_s_ = 0.0;  ///< when it arrived or failed
   Vec3 failed_at_ = Vec3::Zero();
   int rejoins_ = 0;
+  int reroutes_ = 0;
   std::set<VehicleId> launched_without_;  ///< silent vehicles this one launched without
 };
 

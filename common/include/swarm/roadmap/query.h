@@ -8,9 +8,22 @@
 
 namespace swarm::roadmap {
 
+/// A region a query must keep out of: a sphere around something standing still (a vehicle
+/// parked at its goal or holding, a lost vehicle's last position). A query-time constraint: the
+/// roadmap, and so its digest, stay what every vehicle shares.
+struct KeepOut {
+  Vec3 centre_m = Vec3::Zero();
+  double radius_m = 0.0;
+};
+
+/// True when the segment a–b passes closer than radius_m to any keep-out centre.
+bool entersKeepOut(const Vec3& a, const Vec3& b, const std::vector<KeepOut>& keep_out);
+
 /// Options of a query.
 struct QueryOptions {
   std::size_t connect_candidates = 16;  ///< nearest nodes tried when connecting start and goal
+  /// Regions no node or segment of the path may enter (empty: none).
+  std::vector<KeepOut> keep_out;
 };
 
 /// Result of a query: a status and, when ok, the waypoints from start to goal.
@@ -22,7 +35,8 @@ struct QueryResult {
 };
 
 /// Connects start and goal to every visible node among their nearest candidates and runs
-/// Dijkstra (binary heap, lazy deletion; the thesis' algorithm) for the shortest path.
+/// Dijkstra (binary heap, lazy deletion; the thesis' algorithm) for the shortest path, skipping
+/// nodes and edges that enter a keep-out region.
 QueryResult queryPath(const Roadmap& roadmap, const NodeIndex& index, const env::ClearanceMap& map,
                       double d_safe_m, const Vec3& start, const Vec3& goal,
                       const QueryOptions& options = {});
@@ -32,6 +46,6 @@ QueryResult queryPath(const Roadmap& roadmap, const NodeIndex& index, const env:
 /// one is collision-free. Linear in the number of segment checks; keeps the first and last
 /// waypoint.
 std::vector<Vec3> shortenPath(const std::vector<Vec3>& waypoints, const env::ClearanceMap& map,
-                              double d_safe_m);
+                              double d_safe_m, const std::vector<KeepOut>& keep_out = {});
 
 }  // namespace swarm::roadmap
