@@ -13,6 +13,16 @@
 /// By induction on the rank, the first vehicle never changes, and once the first k are fixed the
 /// (k+1)-th is fixed after one computation: with n vehicles the swarm settles after at most n
 /// rounds of message propagation, and nobody republishes an unchanged trajectory.
+///
+/// Re-routing (issue 12). Where no rescaling within max_delay_s passes everyone above, the
+/// vehicle plans a new path around the regions where vehicles stand still for ever near its
+/// path (the end of every trajectory, where its vehicle parks; holding, failed, lost and unheard
+/// vehicles), as a query-time keep-out on the shared roadmap. It re-routes only when that set
+/// of regions has grown, and adopts the new path only when its rescaling resolves. The regions
+/// come from the finitely many trajectories of a finite swarm, and each vehicle's set only
+/// grows, so every vehicle re-routes finitely often; a new path changes the geometry, so ranks
+/// may change once per re-route, and after the last re-route of the swarm the argument above
+/// applies unchanged: negotiation still terminates.
 
 #include <map>
 #include <optional>
