@@ -5,13 +5,13 @@
 name: parked_bypass5
 bounds: {min: [0, 0, 0], max: [40, 16, 5]}
 obstacles:
-  # Main corridor x 6..34, y 2..5.2, z 1.5..3.5 (one vehicle wide once the safety distance is
+  # Main corridor x 6..34, y 2..5.2, z 1..4 (one vehicle wide once the safety distance is
   # taken off); bypass x 6..34, y 9..13, full height; both open onto halls at x 0..6 and 34..40.
   - box: {min: [0, 0, 0], max: [40, 2, 5]}
   - box: {min: [6, 5.2, 0], max: [34, 9, 5]}
   - box: {min: [6, 13, 0], max: [34, 16, 5]}
-  - box: {min: [6, 2, 0], max: [34, 5.2, 1.5]}
-  - box: {min: [6, 2, 3.5], max: [34, 5.2, 5]}
+  - box: {min: [6, 2, 0], max: [34, 5.2, 1.0]}
+  - box: {min: [6, 2, 4.0], max: [34, 5.2, 5]}
 obstacle_point_spacing_m: 0.2
 vehicle_limits: {size_m: 0.3, v_max_mps: 1.0, a_max_mps2: 1.0, reaction_time_s: 0.1}
 roadmap: {seed: 5, samples: 4000, k_neighbours: 12, max_edge_length_m: 4.0}
