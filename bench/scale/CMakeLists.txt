@@ -1,3 +1,3 @@
 add_executable(swarm_bench_scale scale_bench.cpp)
-target_link_libraries(swarm_bench_scale PRIVATE swarm_process swarm_run_report CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(swarm_bench_scale PRIVATE swarm_process swarm_run_report swarm_common CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(swarm_bench_scale swarm_launch swarm_agent swarm_monitor)

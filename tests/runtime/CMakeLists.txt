@@ -4,7 +4,11 @@ target_link_libraries(test_swarm_runtime PRIVATE swarm_process swarm_run_report 
 target_compile_definitions(test_swarm_runtime PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_swarm_runtime swarm_agent swarm_monitor swarm_launch)
-gtest_discover_tests(test_swarm_runtime PROPERTIES LABELS runtime TIMEOUT 600 DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_swarm_runtime TEST_FILTER "-SwarmRuntimeLong.*"
+                     PROPERTIES LABELS runtime TIMEOUT 600 DISCOVERY_TIMEOUT 60)
+# SwarmRuntimeLong: swarm32 with real processes (domain 59), label long only, one at a time.
+gtest_discover_tests(test_swarm_runtime TEST_FILTER "SwarmRuntimeLong.*"
+                     PROPERTIES LABELS long TIMEOUT 900 RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)
 
 add_executable(test_compose test_compose.cpp)
 target_link_libraries(test_compose PRIVATE swarm_process swarm_run_report yaml-cpp nlohmann_json::nlohmann_json GTest::gtest_main)

@@ -88,6 +88,15 @@ TEST(SwarmRuntime, Swarm16AllArriveSafely) {
   EXPECT_GE(rescaledVehicles(dir, 16), 1);
 }
 
+/// Label "long" (not in the default suite): the 32-vehicle swarm through swarm_launch, so a
+/// regression at scale (issue 12: 2/32 arrived) is caught. The exit status is expected rather
+/// than asserted so that a failed run still reports what the monitor counted.
+TEST(SwarmRuntimeLong, Swarm32AllArriveSafely) {
+  const std::string dir = freshDir("swarm32");
+  EXPECT_EQ(launch("swarm32.yaml", dir, 59, 840), 0) << readFile(dir + "/launch.err");
+  expectSafeCompletion(readReport(dir), 32);
+}
+
 class GridPlannerSwarm : public ::testing::TestWithParam<std::pair<const char*, int>> {};
 
 TEST_P(GridPlannerSwarm, Corridor5FliesWithTheGridPlanner) {
