@@ -16,7 +16,7 @@ spline::BSpline line(const Vec3& a, const Vec3& b, double v_max = 1.0) {
 
 double denseMin(const TimedCurve& a, const TimedCurve& b, double dt) {
   double best = 1e18;
-  const double t0 = std::min(a.start_time_s, b.start_time_s);
+  const double t0 = std::min(a.start_sim_s, b.start_sim_s);
   const double t1 = std::max(a.endTime(), b.endTime());
   for (double t = t0; t <= t1; t += dt)
     best = std::min(best, (a.positionAt(t) - b.positionAt(t)).norm());

@@ -60,8 +60,8 @@ struct Fixture : ::testing::Test {
     msg::Trajectory t;
     t.vehicle = VehicleId(id);
     t.revision = 1;
-    t.launch_time_s = launch_s;
-    t.start_time_s = launch_s;
+    t.launch_wall_s = launch_s;
+    t.start_wall_s = launch_s;
     t.time_scale = scenario.runtime.time_scale;
     t.roadmap_digest = world.digest();
     t.control_points.assign(4, scenario.vehicle(VehicleId(id))->start_m);
@@ -74,9 +74,9 @@ struct Fixture : ::testing::Test {
                                  msg::Phase phase = msg::Phase::kFlying) {
     msg::VehicleState s;
     s.vehicle = VehicleId(id);
-    s.time_s = t_s;
+    s.sent_wall_s = t_s;
     s.position_m = p;
-    s.velocity_mps = v;
+    s.velocity_mps_wall = v;
     s.phase = phase;
     return s;
   }

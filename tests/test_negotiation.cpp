@@ -140,8 +140,8 @@ double minPairSeparation(const Swarm& s) {
       const auto& a = *s.vehicles[i]->published();
       const auto& b = *s.vehicles[j]->published();
       const spline::BSpline ca(3, a.control_points, a.knots), cb(3, b.control_points, b.knots);
-      const auto r = conflict::checkSeparation(conflict::makeTimedCurve(ca, a.start_time_s * ts),
-                                               conflict::makeTimedCurve(cb, b.start_time_s * ts),
+      const auto r = conflict::checkSeparation(conflict::makeTimedCurve(ca, a.start_wall_s * ts),
+                                               conflict::makeTimedCurve(cb, b.start_wall_s * ts),
                                                s.scenario.separation_m);
       best = std::min(best, r.min_separation_m);
     }
@@ -152,7 +152,7 @@ double minPairSeparation(const Swarm& s) {
 TEST(SwarmNegotiation, CorridorFiveAgreesRescalesAndArrives) {
   Swarm s(corridor());
   for (const auto& v : s.scenario.vehicles) s.add(v, 1000.0);
-  s.run(1000.0, 1000.0 + s.scenario.runtime.timeout_s, 0.05);
+  s.run(1000.0, 1000.0 + s.scenario.runtime.timeout_wall_s, 0.05);
   int stretched = 0;
   for (const auto& v : s.vehicles) {
     EXPECT_EQ(v->phase(), msg::Phase::kArrived) << v->failureReason();
@@ -170,7 +170,7 @@ TEST(SwarmNegotiation, LateJoinerFitsInAfterTheOthers) {
     s.add(s.scenario.vehicles[i], 1000.0);
   double t = s.run(1000.0, 1010.0, 0.05);
   s.add(s.scenario.vehicles.back(), t);
-  s.run(t, 1000.0 + s.scenario.runtime.timeout_s, 0.05);
+  s.run(t, 1000.0 + s.scenario.runtime.timeout_wall_s, 0.05);
   for (const auto& v : s.vehicles)
     EXPECT_EQ(v->phase(), msg::Phase::kArrived) << v->failureReason();
   EXPECT_GT(s.vehicles.back()->summary().launch_time_s,
@@ -189,7 +189,7 @@ TEST(SwarmNegotiation, DifferentSeedIsDetectedAndStillFliesSafely) {
   s.vehicles.push_back(
       std::make_unique<agent::Vehicle>(other, odd_id, other_world, s.bus.connect(odd_id), 1000.0,
                                        [](const std::string&, const std::string&) {}));
-  s.run(1000.0, 1000.0 + s.scenario.runtime.timeout_s, 0.05);
+  s.run(1000.0, 1000.0 + s.scenario.runtime.timeout_wall_s, 0.05);
   for (std::size_t i = 0; i + 1 < s.vehicles.size(); ++i) {
     EXPECT_EQ(s.vehicles[i]->summary().mismatched_peers, 1u);
   }
@@ -231,8 +231,8 @@ TEST(SwarmNegotiation, NeverHeardVehicleIsAvoidedAtItsStart) {
   const config::VehicleSpec silent = s.scenario.vehicles.back();
   for (std::size_t i = 0; i + 1 < s.scenario.vehicles.size(); ++i)
     s.add(s.scenario.vehicles[i], 1000.0);
-  const double closest =
-      closestApproachTo(s, silent.start_m, 1000.0, 1000.0 + s.scenario.runtime.timeout_s, 0.05);
+  const double closest = closestApproachTo(s, silent.start_m, 1000.0,
+                                           1000.0 + s.scenario.runtime.timeout_wall_s, 0.05);
   for (const auto& v : s.vehicles)
     EXPECT_EQ(v->phase(), msg::Phase::kArrived) << v->failureReason();
   EXPECT_GE(closest, s.scenario.separation_m);
@@ -248,7 +248,7 @@ void runWithDeafness(Swarm& s, double t0, std::function<bool(VehicleId, VehicleI
       [&](const msg::Trajectory& t, VehicleId receiver) { return !deaf(receiver, t.vehicle); });
   for (const auto& v : s.scenario.vehicles) s.add(v, t0);
   bool healed = false;
-  for (double now = t0; now < t0 + s.scenario.runtime.timeout_s + 1.0; now += 0.05) {
+  for (double now = t0; now < t0 + s.scenario.runtime.timeout_wall_s + 1.0; now += 0.05) {
     if (!healed && now - t0 >= heal_s) {
       healed = true;
       s.bus.setFilter({});
@@ -322,7 +322,7 @@ TEST(SwarmNegotiation, LateMutualHandshakeStaysApartForEveryPair) {
 /// starts until they time out, saying why, while the other three fly around them and arrive.
 TEST(SwarmNegotiation, NeverCompletedHandshakeHoldsThePairAndTheOthersArrive) {
   config::Scenario scenario = corridor();
-  scenario.runtime.timeout_s = 60.0;
+  scenario.runtime.timeout_wall_s = 60.0;
   Swarm s(std::move(scenario));
   runWithDeafness(s, 1000.0, [](VehicleId receiver, VehicleId sender) {
     return (receiver == VehicleId(2) && sender == VehicleId(3)) ||
@@ -361,7 +361,7 @@ TEST(SwarmNegotiation, LateJoinerDoesNotWaitForAVehicleThatArrivedAndLeft) {
   for (std::size_t i = 0; i + 1 < s.scenario.vehicles.size(); ++i)
     s.add(s.scenario.vehicles[i], t0);
   std::optional<std::size_t> gone;  // the first to finish leaves; the late joiner comes then
-  for (double now = t0; now < t0 + s.scenario.runtime.timeout_s + 1.0; now += 0.05) {
+  for (double now = t0; now < t0 + s.scenario.runtime.timeout_wall_s + 1.0; now += 0.05) {
     for (std::size_t i = 0; !gone && i < s.vehicles.size(); ++i) {
       if (!s.vehicles[i]->finished()) continue;
       gone = i;
@@ -388,13 +388,13 @@ TEST(SwarmNegotiation, LateJoinerDoesNotWaitForAVehicleThatArrivedAndLeft) {
 TEST(SwarmNegotiation, NeverHeardVehicleInThePassageBlocksIt) {
   config::Scenario scenario =
       config::loadScenario(std::string(SWARM_SOURCE_DIR) + "/configs/scenarios/headon2.yaml");
-  scenario.runtime.timeout_s = 40.0;
+  scenario.runtime.timeout_wall_s = 40.0;
   const config::VehicleSpec silent{VehicleId(3), Vec3(15.0, 6.0, 2.5), Vec3(27.0, 6.0, 2.5)};
   scenario.vehicles.push_back(silent);
   Swarm s(std::move(scenario));
   s.add(s.scenario.vehicles[0], 1000.0);
   const double closest = closestApproachTo(s, silent.start_m, 1000.0,
-                                           1000.0 + s.scenario.runtime.timeout_s + 5.0, 0.05);
+                                           1000.0 + s.scenario.runtime.timeout_wall_s + 5.0, 0.05);
   EXPECT_GE(closest, s.scenario.separation_m);
   EXPECT_EQ(s.vehicles[0]->phase(), msg::Phase::kFailed);
   EXPECT_NE(s.vehicles[0]->failureReason().find("timed out"), std::string::npos)
@@ -416,7 +416,7 @@ TEST(SwarmNegotiation, HeadOnInANarrowTunnelOneWaits) {
   const double t0 = 1797131682.8;
   s.add(s.scenario.vehicles[0], t0);
   s.add(s.scenario.vehicles[1], t0 + 0.1);
-  s.run(t0, t0 + s.scenario.runtime.timeout_s, 0.05);
+  s.run(t0, t0 + s.scenario.runtime.timeout_wall_s, 0.05);
   int rescaled = 0;
   for (const auto& v : s.vehicles) {
     EXPECT_EQ(v->phase(), msg::Phase::kArrived) << v->failureReason();
@@ -435,7 +435,7 @@ namespace {
 TEST(SwarmNegotiation, ThirtyTwoVehiclesTerminateAndStayApart) {
   Swarm s(config::loadScenario(std::string(SWARM_SOURCE_DIR) + "/configs/scenarios/swarm32.yaml"));
   for (const auto& v : s.scenario.vehicles) s.add(v, 1000.0);
-  s.run(1000.0, 1000.0 + s.scenario.runtime.timeout_s, 0.05);
+  s.run(1000.0, 1000.0 + s.scenario.runtime.timeout_wall_s, 0.05);
   std::uint32_t revisions = 0;
   for (const auto& v : s.vehicles) {
     EXPECT_EQ(v->phase(), msg::Phase::kArrived) << v->failureReason();

@@ -12,7 +12,7 @@ msg::Obstacle movingBox() {
   o.position_m = Vec3(1, 2, 3);
   o.size_m = Vec3(0.5, 1.0, 2.0);
   o.velocity_mps = Vec3(1, 0, 0);
-  o.observed_time_s = 100.0;
+  o.observed_wall_s = 100.0;
   return o;
 }
 

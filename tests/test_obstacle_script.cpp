@@ -17,15 +17,15 @@ config::ScriptedObstacle movingSphere() {
   o.shape = Sphere{Vec3(1, 2, 3), 0.5};
   o.dynamic = true;
   o.velocity_mps = Vec3(1, 0, 0);
-  o.appear_at_s = 10.0;
-  o.vanish_at_s = 30.0;
+  o.appear_at_sim_s = 10.0;
+  o.vanish_at_sim_s = 30.0;
   return o;
 }
 
 msg::Trajectory trajectory(std::uint32_t vehicle, double launch_s, msg::TrajectoryStatus s) {
   msg::Trajectory t;
   t.vehicle = VehicleId(vehicle);
-  t.launch_time_s = launch_s;
+  t.launch_wall_s = launch_s;
   t.status = s;
   return t;
 }
@@ -52,7 +52,7 @@ TEST(ObstacleScript, WallTimesFollowTheTimeScale) {
   EXPECT_DOUBLE_EQ(appearWallTime_s(o, kEpoch, 5.0), 1002.0);
   EXPECT_DOUBLE_EQ(*vanishWallTime_s(o, kEpoch, 5.0), 1006.0);
   config::ScriptedObstacle forever = o;
-  forever.vanish_at_s = 0.0;
+  forever.vanish_at_sim_s = 0.0;
   EXPECT_FALSE(vanishWallTime_s(forever, kEpoch, 5.0));
 }
 
@@ -74,8 +74,8 @@ TEST(ObstacleScript, MovingSphereAtTimeScaleOne) {
   EXPECT_TRUE(m->position_m.isApprox(Vec3(5, 2, 3)));
   EXPECT_TRUE(m->size_m.isApprox(Vec3(0.5, 0, 0)));
   EXPECT_TRUE(m->velocity_mps.isApprox(Vec3(1, 0, 0)));
-  EXPECT_DOUBLE_EQ(m->observed_time_s, 1014.0);
-  EXPECT_DOUBLE_EQ(m->lifetime_s, 16.0);  // vanishes at wall 1030
+  EXPECT_DOUBLE_EQ(m->observed_wall_s, 1014.0);
+  EXPECT_DOUBLE_EQ(m->lifetime_wall_s, 16.0);  // vanishes at wall 1030
   EXPECT_FALSE(m->withdrawn);
   const auto truth = scriptedShapeAt(o, kEpoch, 1014.0, 1.0);
   ASSERT_TRUE(truth);
@@ -88,7 +88,7 @@ TEST(ObstacleScript, MovingSphereAtTimeScaleFive) {
   const auto m = observe(o, kEpoch, 1003.5, 5.0);
   ASSERT_TRUE(m);
   EXPECT_NEAR(m->position_m.x(), 8.5, 1e-12);
-  EXPECT_DOUBLE_EQ(m->lifetime_s, 2.5);  // vanishes at wall 1006
+  EXPECT_DOUBLE_EQ(m->lifetime_wall_s, 2.5);  // vanishes at wall 1006
   // The message's own linear prediction reproduces the truth later on.
   const auto truth = scriptedShapeAt(o, kEpoch, 1005.0, 5.0);
   ASSERT_TRUE(truth);
@@ -105,8 +105,8 @@ TEST(ObstacleScript, WithdrawnWhereItVanished) {
   // It moved for 20 simulated seconds (10..30) and stopped existing there.
   EXPECT_TRUE(m->position_m.isApprox(Vec3(21, 2, 3)));
   EXPECT_TRUE(m->velocity_mps.isZero());
-  EXPECT_DOUBLE_EQ(m->observed_time_s, 1040.0);
-  EXPECT_DOUBLE_EQ(m->lifetime_s, 0.0);
+  EXPECT_DOUBLE_EQ(m->observed_wall_s, 1040.0);
+  EXPECT_DOUBLE_EQ(m->lifetime_wall_s, 0.0);
   EXPECT_FALSE(scriptedShapeAt(o, kEpoch, 1030.0, 1.0)) << "gone from its vanishing on";
 }
 
@@ -114,7 +114,7 @@ TEST(ObstacleScript, StaticBoxAppearsAndNeverMoves) {
   config::ScriptedObstacle o;
   o.id = 100;
   o.shape = Box{Vec3(0, 0, 0), Vec3(2, 4, 6)};
-  o.appear_at_s = 20.0;
+  o.appear_at_sim_s = 20.0;
   const auto m = observe(o, kEpoch, 1500.0, 2.0);
   ASSERT_TRUE(m);
   EXPECT_EQ(m->kind, msg::ObstacleKind::kStatic);
@@ -122,7 +122,7 @@ TEST(ObstacleScript, StaticBoxAppearsAndNeverMoves) {
   EXPECT_TRUE(m->position_m.isApprox(Vec3(1, 2, 3)));
   EXPECT_TRUE(m->size_m.isApprox(Vec3(1, 2, 3)));
   EXPECT_TRUE(m->velocity_mps.isZero());
-  EXPECT_DOUBLE_EQ(m->lifetime_s, 0.0) << "never vanishes: until withdrawn";
+  EXPECT_DOUBLE_EQ(m->lifetime_wall_s, 0.0) << "never vanishes: until withdrawn";
   EXPECT_FALSE(observe(o, kEpoch, 1009.9, 2.0)) << "appears at wall 1010 at time scale 2";
 }
 

@@ -38,7 +38,7 @@ ObstacleUpdate ObstacleTracker::ingest(const std::vector<msg::Obstacle>& obstacl
     }
     if (o.kind == msg::ObstacleKind::kDynamic) {
       auto it = dynamic_.find(o.id);
-      if (it != dynamic_.end() && it->second.observed_time_s >= o.observed_time_s) continue;
+      if (it != dynamic_.end() && it->second.observed_wall_s >= o.observed_wall_s) continue;
       if (it == dynamic_.end() && !o.withdrawn) {
         log_("info", "dynamic obstacle " + std::to_string(o.id) + " seen at (" +
                          core::fmt(o.position_m.x()) + ", " + core::fmt(o.position_m.y()) + ", " +
@@ -89,7 +89,7 @@ std::vector<conflict::Obstruction> ObstacleTracker::obstructions(double now_wall
   std::vector<conflict::Obstruction> out;
   for (const auto& [oid, o] : dynamic_) {
     if (o.withdrawn) continue;
-    if (o.lifetime_s > 0.0 && now_wall_s > o.observed_time_s + o.lifetime_s) continue;
+    if (o.lifetime_wall_s > 0.0 && now_wall_s > o.observed_wall_s + o.lifetime_wall_s) continue;
     const Vec3 p0 = env::boundingCentre(o, env::predictedPosition(o, now_wall_s, clock.scale()));
     const double r = env::boundingRadius(o);
     // Predict until it has left the world (plus its size) or the horizon ends.
@@ -100,10 +100,10 @@ std::vector<conflict::Obstruction> ObstacleTracker::obstructions(double now_wall
       if (v < 0.0) horizon_sim_s = std::min(horizon_sim_s, (bounds.min_m[d] - r - p0[d]) / v);
     }
     horizon_sim_s = std::max(horizon_sim_s, 1e-3);
-    if (o.lifetime_s > 0.0) {
+    if (o.lifetime_wall_s > 0.0) {
       horizon_sim_s = std::min(
           horizon_sim_s,
-          std::max(1e-3, clock.elapsedSim_s(now_wall_s, o.observed_time_s + o.lifetime_s)));
+          std::max(1e-3, clock.elapsedSim_s(now_wall_s, o.observed_wall_s + o.lifetime_wall_s)));
     }
     spline::BSpline line(1, {p0, Vec3(p0 + o.velocity_mps * horizon_sim_s)},
                          {0, 0, horizon_sim_s, horizon_sim_s});

@@ -34,7 +34,7 @@ PeerObstructions::PeerObstructions(PeerObstructionOptions options, const config:
 conflict::Obstruction PeerObstructions::trajectoryOf(const Peer& peer) const {
   // On this vehicle's simulated clock, whatever time scale the peer runs.
   const double to_mine = clock_.scale() / peer.trajectory.time_scale;
-  const double start_wall_s = peer.trajectory.start_time_s + health_.clockCorrection_s(peer);
+  const double start_wall_s = peer.trajectory.start_wall_s + health_.clockCorrection_s(peer);
   return conflict::makeObstruction(
       peer.trajectory.vehicle, peer.curve.scaledInTime(peer.curve.tBegin(), to_mine),
       clock_.toSim_s(start_wall_s),
@@ -49,10 +49,10 @@ std::vector<conflict::Obstruction> PeerObstructions::lostRegion(const Peer& peer
   const VehicleId pid = peer.trajectory.vehicle;
   const spline::BSpline curve =
       peer.curve.scaledInTime(peer.curve.tBegin(), clock_.scale() / peer.trajectory.time_scale);
-  const double start_sim_s = clock_.toSim_s(peer.trajectory.start_time_s + corr);
+  const double start_sim_s = clock_.toSim_s(peer.trajectory.start_wall_s + corr);
   const double now_sim_s = clock_.toSim_s(now_wall_s);
   const double last_heard_sim_s =
-      peer.state ? clock_.toSim_s(peer.state->time_s + corr) : now_sim_s;
+      peer.state ? clock_.toSim_s(peer.state->sent_wall_s + corr) : now_sim_s;
   std::vector<conflict::Obstruction> out;
   if (peer.state) {
     out.push_back(conflict::makeObstruction(pid, spline::BSpline::constant(peer.state->position_m),

@@ -59,7 +59,7 @@ bool PeerTable::offerState(const msg::VehicleState& s, double now_s, std::string
   Peer& p = it->second;
   p.state = s;
   p.state_received_at_s = now_s;
-  p.clock.add(s.time_s, now_s);
+  p.clock.add(s.sent_wall_s, now_s);
   return true;
 }
 

@@ -25,14 +25,14 @@ std::string where(const Vec3& p) {
 VehicleOptions VehicleOptions::fromScenario(const config::Scenario& scenario) {
   const config::RuntimeOptions& rt = scenario.runtime;
   VehicleOptions o;
-  o.health.peer_silence_s = rt.peer_silence_s;
+  o.health.peer_silence_s = rt.peer_silence_wall_s;
   o.negotiation.separation_m = scenario.separation_m;
-  o.negotiation.max_delay_s = rt.max_delay_s;
-  o.launch.negotiation_window_s = rt.negotiation_window_s;
-  o.launch.launch_guard_s = rt.launch_guard_s;
-  o.launch.peer_wait_s = rt.peer_wait_s;
-  o.flight.check_period_wall_s = rt.check_period_s;
-  o.flight.replan_delay_wall_s = rt.replan_delay_s;
+  o.negotiation.max_delay_s = rt.max_delay_sim_s;
+  o.launch.negotiation_window_s = rt.negotiation_window_wall_s;
+  o.launch.launch_guard_s = rt.launch_guard_wall_s;
+  o.launch.peer_wait_s = rt.peer_wait_wall_s;
+  o.flight.check_period_wall_s = rt.check_period_wall_s;
+  o.flight.replan_delay_wall_s = rt.replan_delay_wall_s;
   o.validate();
   return o;
 }
@@ -86,8 +86,8 @@ void Vehicle::step(double now_s) {
     if (now_s - finished_at_wall_s_ >= options_.final_announce_wall_s) finished_ = true;
   }
   if (phase_ != msg::Phase::kFailed && phase_ != msg::Phase::kArrived &&
-      now_s - boot_wall_s_ > scenario_.runtime.timeout_s) {
-    fail("timed out after " + fmt(scenario_.runtime.timeout_s) + " s", now_s);
+      now_s - boot_wall_s_ > scenario_.runtime.timeout_wall_s) {
+    fail("timed out after " + fmt(scenario_.runtime.timeout_wall_s) + " s", now_s);
   }
 }
 
@@ -130,14 +130,14 @@ void Vehicle::ingest(double now_wall_s) {
     flight_.markDirty();
     epoch_.observe(t);
     log_("debug", "trajectory of vehicle " + std::to_string(t.vehicle.value()) + " revision " +
-                      std::to_string(t.revision) + ", launch " + fmt(t.launch_time_s));
+                      std::to_string(t.revision) + ", launch " + fmt(t.launch_wall_s));
     const Peer& peer = peers_.peers().at(t.vehicle);
     // A corrected clock is known only to within the tolerance: proposals that close are not
     // later (else two vehicles with skewed clocks push each other's launch forever).
     const double corr = health_.clockCorrection_s(peer);
     const double deadband = corr != 0.0 ? options_.health.clock.tolerance_s : 0.0;
     if (phase_ == msg::Phase::kNegotiating && t.status == msg::TrajectoryStatus::kNegotiating &&
-        !peer.digest_mismatch && launch_.consider(t.launch_time_s + corr, deadband, now_wall_s)) {
+        !peer.digest_mismatch && launch_.consider(t.launch_wall_s + corr, deadband, now_wall_s)) {
       log_("info", "adopted launch " + fmt(launch_.launch_wall_s()) + " from vehicle " +
                        std::to_string(t.vehicle.value()));
     }
@@ -231,7 +231,7 @@ void Vehicle::negotiate(double now_wall_s) {
                      (r.blocker ? std::to_string(r.blocker->value()) : std::string("?")) +
                      " by time scaling; will relaunch later if still blocked at launch");
   }
-  if (round.changed || !published_ || published_->launch_time_s != launch_.launch_wall_s()) {
+  if (round.changed || !published_ || published_->launch_wall_s != launch_.launch_wall_s()) {
     publishTrajectory(negotiator_.rescaled(), msg::TrajectoryStatus::kNegotiating);
   }
 }
@@ -350,13 +350,13 @@ void Vehicle::publishTrajectory(const spline::BSpline& curve, msg::TrajectorySta
   msg::Trajectory t;
   t.vehicle = id_;
   t.revision = revision_++;
-  t.launch_time_s = launch_.launch_wall_s();
+  t.launch_wall_s = launch_.launch_wall_s();
   t.path_length_m = negotiator_.hasBase() ? negotiator_.base().length_m() : 0.0;
   t.roadmap_digest = world_.digest();
   t.degree = static_cast<std::uint8_t>(curve.degree());
   t.control_points = curve.controlPoints();
   t.knots = curve.knots();
-  t.start_time_s = flight_.launched() ? flight_.launch_wall_s() : launch_.launch_wall_s();
+  t.start_wall_s = flight_.launched() ? flight_.launch_wall_s() : launch_.launch_wall_s();
   t.time_scale = clock_.scale();
   t.status = status;
   transport_.publishTrajectory(t);
@@ -379,10 +379,10 @@ void Vehicle::publishStateIfDue(double now_wall_s, const Vec3& p, const Vec3& v_
   next_state_wall_s_ = now_wall_s + 1.0 / scenario_.runtime.state_rate_hz;
   msg::VehicleState s;
   s.vehicle = id_;
-  s.time_s = now_wall_s;
-  s.sim_time_s = flight_time_sim_s;
+  s.sent_wall_s = now_wall_s;
+  s.flight_sim_s = flight_time_sim_s;
   s.position_m = p;
-  s.velocity_mps = v_mps_wall;
+  s.velocity_mps_wall = v_mps_wall;
   s.phase = phase_;
   s.revision = published_ ? published_->revision : 0;
   s.heard = health_.heardList(peers_);

@@ -102,7 +102,7 @@ int run(const Options& o) {
   const std::string out = o.out_dir.empty() ? "out/" + scenario.name : o.out_dir;
   std::filesystem::create_directories(out);
   const std::string bin = swarm::process::executableDir();
-  const double timeout = o.timeout_s > 0.0 ? o.timeout_s : scenario.runtime.timeout_s + 30.0;
+  const double timeout = o.timeout_s > 0.0 ? o.timeout_s : scenario.runtime.timeout_wall_s + 30.0;
   const auto net = networkArgs(o, "monitor");
 
   std::vector<std::string> margv = {

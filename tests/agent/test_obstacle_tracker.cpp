@@ -29,7 +29,7 @@ msg::Obstacle sphere(std::uint32_t id, msg::ObstacleKind kind, double t_s) {
   o.position_m = Vec3(10, 5, 2);
   o.size_m = Vec3(0.5, 0, 0);
   o.velocity_mps = Vec3(1, 0, 0);
-  o.observed_time_s = t_s;
+  o.observed_wall_s = t_s;
   return o;
 }
 
@@ -50,7 +50,7 @@ TEST_F(Fixture, NewestDynamicObservationIsPredictedToTheWorldsEdge) {
   ASSERT_EQ(o.size(), 1u);
   EXPECT_EQ(o[0].id.value(), kObstacleIdBit | 7u);
   EXPECT_DOUBLE_EQ(o[0].required_m, 1.0);
-  EXPECT_DOUBLE_EQ(o[0].start_time_s, 200.0);
+  EXPECT_DOUBLE_EQ(o[0].start_sim_s, 200.0);
   // 1 m per simulated second from x = 10 until x = 20 + 0.5: 10.5 simulated seconds.
   EXPECT_NEAR(o[0].curve.tEnd(), 10.5, 1e-9);
   EXPECT_TRUE(o[0].curve.eval(o[0].curve.tEnd()).isApprox(Vec3(20.5, 5, 2)));

@@ -17,8 +17,8 @@ msg::Trajectory trajectoryOf(std::uint32_t id, double now_s) {
   msg::Trajectory t;
   t.vehicle = VehicleId(id);
   t.revision = 1;
-  t.launch_time_s = now_s;
-  t.start_time_s = now_s;
+  t.launch_wall_s = now_s;
+  t.start_wall_s = now_s;
   t.roadmap_digest = "d";
   t.control_points = std::vector<Vec3>(4, Vec3(id, 0, 2));
   t.knots = {0, 0, 0, 0, 1, 1, 1, 1};
@@ -28,7 +28,7 @@ msg::Trajectory trajectoryOf(std::uint32_t id, double now_s) {
 msg::VehicleState stateOf(std::uint32_t id, double sent_s, std::vector<VehicleId> heard) {
   msg::VehicleState s;
   s.vehicle = VehicleId(id);
-  s.time_s = sent_s;
+  s.sent_wall_s = sent_s;
   s.heard = std::move(heard);
   return s;
 }

@@ -39,10 +39,10 @@ TEST(DdsConvert, TrajectoryRoundTripsThroughCdrBytes) {
 TEST(DdsConvert, StateRoundTripsThroughCdrBytes) {
   msg::VehicleState s;
   s.vehicle = VehicleId(4);
-  s.time_s = 1.7e9 + 0.125;
-  s.sim_time_s = 12.5;
+  s.sent_wall_s = 1.7e9 + 0.125;
+  s.flight_sim_s = 12.5;
   s.position_m = Vec3(1.0, -2.0, 3.5);
-  s.velocity_mps = Vec3(0.1, 0.2, -0.3);
+  s.velocity_mps_wall = Vec3(0.1, 0.2, -0.3);
   s.phase = msg::Phase::kHolding;
   s.revision = 9;
   const auto wire =
@@ -50,10 +50,10 @@ TEST(DdsConvert, StateRoundTripsThroughCdrBytes) {
   const auto back = fromWire(wire);
   ASSERT_TRUE(back) << back.error;
   EXPECT_EQ(back.value->vehicle, s.vehicle);
-  EXPECT_EQ(back.value->time_s, s.time_s);
-  EXPECT_EQ(back.value->sim_time_s, s.sim_time_s);
+  EXPECT_EQ(back.value->sent_wall_s, s.sent_wall_s);
+  EXPECT_EQ(back.value->flight_sim_s, s.flight_sim_s);
   EXPECT_EQ(back.value->position_m, s.position_m);
-  EXPECT_EQ(back.value->velocity_mps, s.velocity_mps);
+  EXPECT_EQ(back.value->velocity_mps_wall, s.velocity_mps_wall);
   EXPECT_EQ(back.value->phase, s.phase);
   EXPECT_EQ(back.value->revision, s.revision);
 }
@@ -66,8 +66,8 @@ TEST(DdsConvert, ObstacleRoundTripsThroughCdrBytes) {
   o.position_m = Vec3(5, 6, 0);
   o.size_m = Vec3(0.5, 0, 3);
   o.velocity_mps = Vec3(0.5, 0, 0);
-  o.observed_time_s = 1.7e9;
-  o.lifetime_s = 4.0;
+  o.observed_wall_s = 1.7e9;
+  o.lifetime_wall_s = 4.0;
   o.withdrawn = true;
   const auto wire = throughCdr<swarm_idl::Obstacle, swarm_idl::ObstaclePubSubType>(toWire(o));
   const auto back = fromWire(wire);
@@ -78,8 +78,8 @@ TEST(DdsConvert, ObstacleRoundTripsThroughCdrBytes) {
   EXPECT_EQ(back.value->position_m, o.position_m);
   EXPECT_EQ(back.value->size_m, o.size_m);
   EXPECT_EQ(back.value->velocity_mps, o.velocity_mps);
-  EXPECT_EQ(back.value->observed_time_s, o.observed_time_s);
-  EXPECT_EQ(back.value->lifetime_s, o.lifetime_s);
+  EXPECT_EQ(back.value->observed_wall_s, o.observed_wall_s);
+  EXPECT_EQ(back.value->lifetime_wall_s, o.lifetime_wall_s);
   EXPECT_EQ(back.value->withdrawn, o.withdrawn);
 }
 

@@ -119,14 +119,14 @@ TEST(DelayTransport, HeldMessagesKeepTheirOrder) {
   for (int i = 1; i <= kStates; ++i) {
     msg::VehicleState s;
     s.vehicle = VehicleId(1);
-    s.time_s = 1.7e9 + i;
+    s.sent_wall_s = 1.7e9 + i;
     writer->publishState(s);
     std::this_thread::sleep_for(2ms);
   }
   std::vector<double> times;
   const auto deadline = Clock::now() + 10s;
   while (Clock::now() < deadline && (times.empty() || times.back() < 1.7e9 + kStates)) {
-    for (const auto& s : delayed->poll().states) times.push_back(s.time_s);
+    for (const auto& s : delayed->poll().states) times.push_back(s.sent_wall_s);
     std::this_thread::sleep_for(5ms);
   }
   ASSERT_FALSE(times.empty());

@@ -98,7 +98,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       swarm::msg::Trajectory t;
       t.vehicle = swarm::VehicleId(in.ConsumeIntegral<std::uint32_t>());
       t.revision = in.ConsumeIntegral<std::uint32_t>();
-      t.launch_time_s = in.ConsumeBool() ? now_s : consumeDouble(in);
+      t.launch_wall_s = in.ConsumeBool() ? now_s : consumeDouble(in);
       t.path_length_m = consumeDouble(in);
       t.roadmap_digest = in.ConsumeRandomLengthString(80);
       t.degree = in.ConsumeBool() ? 3 : in.ConsumeIntegral<std::uint8_t>();
@@ -112,7 +112,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         knot =
             coherent && in.ConsumeBool() ? knot + std::abs(consumeDouble(in)) : consumeDouble(in);
       }
-      t.start_time_s = in.ConsumeBool() ? now_s : consumeDouble(in);
+      t.start_wall_s = in.ConsumeBool() ? now_s : consumeDouble(in);
       t.time_scale = consumeDouble(in);
       t.status = static_cast<swarm::msg::TrajectoryStatus>(in.ConsumeIntegral<std::uint8_t>());
       if (swarm::msg::validateTrajectory(t, now_s).empty()) exerciseSpline(t, in);
@@ -121,10 +121,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case 1: {
       swarm::msg::VehicleState s;
       s.vehicle = swarm::VehicleId(in.ConsumeIntegral<std::uint32_t>());
-      s.time_s = consumeDouble(in);
-      s.sim_time_s = consumeDouble(in);
+      s.sent_wall_s = consumeDouble(in);
+      s.flight_sim_s = consumeDouble(in);
       s.position_m = consumeVec3(in);
-      s.velocity_mps = consumeVec3(in);
+      s.velocity_mps_wall = consumeVec3(in);
       s.phase = static_cast<swarm::msg::Phase>(in.ConsumeIntegral<std::uint8_t>());
       s.revision = in.ConsumeIntegral<std::uint32_t>();
       s.heard.resize(consumeCount(in));
@@ -143,8 +143,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       o.position_m = consumeVec3(in);
       o.size_m = consumeVec3(in);
       o.velocity_mps = consumeVec3(in);
-      o.observed_time_s = consumeDouble(in);
-      o.lifetime_s = consumeDouble(in);
+      o.observed_wall_s = consumeDouble(in);
+      o.lifetime_wall_s = consumeDouble(in);
       o.withdrawn = in.ConsumeBool();
       static_cast<void>(swarm::msg::validateObstacle(o));
       break;

@@ -125,7 +125,7 @@ swarm::msg::Trajectory syntheticTrajectory() {
                       swarm::Vec3(3.0, 2.5, 2.0), swarm::Vec3(4.0, 1.0, 2.0),
                       swarm::Vec3(6.0, 0.5, 1.0)};
   t.knots = {1.0, 1.0, 1.0, 1.0, 3.0, 5.2, 5.2, 5.2, 5.2};
-  t.start_time_s = 1700000000.25;
+  t.start_wall_s = 1700000000.25;
   t.time_scale = 2.0;
   return t;
 }
@@ -180,7 +180,7 @@ TEST(Ros2Mirror, PlainSubscriberReceivesPoseWithRosNames) {
   swarm::dds::Ros2Mirror mirror(options);
   swarm::msg::VehicleState s;
   s.vehicle = swarm::VehicleId(3);
-  s.time_s = 1700000001.5;
+  s.sent_wall_s = 1700000001.5;
   s.position_m = swarm::Vec3(1.0, -2.0, 3.5);
   swarm::agent::Inbox in;
   in.states.push_back(s);

@@ -74,7 +74,7 @@ int publish(Participant& p, fdds::Topic* topic, const swarm::dds::DdsOptions& op
   while (std::chrono::steady_clock::now() < deadline) {
     swarm::msg::Trajectory t = swarm::dds::testing::syntheticTrajectory(
         vehicle, kForgedRevisionBase + static_cast<std::uint32_t>(written));
-    t.start_time_s = wallSeconds() + 1.0;
+    t.start_wall_s = wallSeconds() + 1.0;
     swarm_idl::Trajectory w = swarm::dds::toWire(t);
     written +=
         writer->write(&w, fdds::HANDLE_NIL) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;

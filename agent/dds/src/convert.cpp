@@ -51,7 +51,7 @@ swarm_idl::Trajectory toWire(const msg::Trajectory& t) {
   w.vehicle_id(t.vehicle.value());
   w.format_version(kWireFormatVersion);
   w.revision(t.revision);
-  w.launch_time_s(t.launch_time_s);
+  w.launch_wall_s(t.launch_wall_s);
   w.path_length_m(t.path_length_m);
   w.roadmap_digest(t.roadmap_digest);
   w.degree(t.degree);
@@ -62,7 +62,7 @@ swarm_idl::Trajectory toWire(const msg::Trajectory& t) {
   }
   w.control_points(std::move(points));
   w.knots(t.knots);
-  w.start_time_s(t.start_time_s);
+  w.start_wall_s(t.start_wall_s);
   w.time_scale(t.time_scale);
   w.status(static_cast<std::uint8_t>(t.status));
   return w;
@@ -72,10 +72,10 @@ swarm_idl::VehicleState toWire(const msg::VehicleState& s) {
   swarm_idl::VehicleState w;
   w.vehicle_id(s.vehicle.value());
   w.format_version(kWireFormatVersion);
-  w.time_s(s.time_s);
-  w.sim_time_s(s.sim_time_s);
+  w.sent_wall_s(s.sent_wall_s);
+  w.flight_sim_s(s.flight_sim_s);
   w.position_m(toPoint(s.position_m));
-  w.velocity_mps(toPoint(s.velocity_mps));
+  w.velocity_mps(toPoint(s.velocity_mps_wall));
   w.phase(static_cast<std::uint8_t>(s.phase));
   w.revision(s.revision);
   std::vector<std::uint32_t> heard;
@@ -94,8 +94,8 @@ swarm_idl::Obstacle toWire(const msg::Obstacle& o) {
   w.position_m(toPoint(o.position_m));
   w.size_m(toPoint(o.size_m));
   w.velocity_mps(toPoint(o.velocity_mps));
-  w.observed_time_s(o.observed_time_s);
-  w.lifetime_s(o.lifetime_s);
+  w.observed_wall_s(o.observed_wall_s);
+  w.lifetime_wall_s(o.lifetime_wall_s);
   w.withdrawn(o.withdrawn);
   return w;
 }
@@ -122,7 +122,7 @@ Decoded<msg::Trajectory> fromWire(const swarm_idl::Trajectory& w) {
   R t;
   t.vehicle = VehicleId(w.vehicle_id());
   t.revision = w.revision();
-  t.launch_time_s = w.launch_time_s();
+  t.launch_wall_s = w.launch_wall_s();
   t.path_length_m = w.path_length_m();
   t.roadmap_digest = w.roadmap_digest();
   t.degree = w.degree();
@@ -131,7 +131,7 @@ Decoded<msg::Trajectory> fromWire(const swarm_idl::Trajectory& w) {
     t.control_points.push_back(toVec3(p));
   }
   t.knots = w.knots();
-  t.start_time_s = w.start_time_s();
+  t.start_wall_s = w.start_wall_s();
   t.time_scale = w.time_scale();
   t.status = static_cast<msg::TrajectoryStatus>(w.status());
   return accept(std::move(t));
@@ -147,10 +147,10 @@ Decoded<msg::VehicleState> fromWire(const swarm_idl::VehicleState& w) {
   }
   R s;
   s.vehicle = VehicleId(w.vehicle_id());
-  s.time_s = w.time_s();
-  s.sim_time_s = w.sim_time_s();
+  s.sent_wall_s = w.sent_wall_s();
+  s.flight_sim_s = w.flight_sim_s();
   s.position_m = toVec3(w.position_m());
-  s.velocity_mps = toVec3(w.velocity_mps());
+  s.velocity_mps_wall = toVec3(w.velocity_mps());
   s.phase = static_cast<msg::Phase>(w.phase());
   s.revision = w.revision();
   s.heard.reserve(w.heard_vehicles().size());
@@ -176,8 +176,8 @@ Decoded<msg::Obstacle> fromWire(const swarm_idl::Obstacle& w) {
   o.position_m = toVec3(w.position_m());
   o.size_m = toVec3(w.size_m());
   o.velocity_mps = toVec3(w.velocity_mps());
-  o.observed_time_s = w.observed_time_s();
-  o.lifetime_s = w.lifetime_s();
+  o.observed_wall_s = w.observed_wall_s();
+  o.lifetime_wall_s = w.lifetime_wall_s();
   o.withdrawn = w.withdrawn();
   return accept(std::move(o));
 }

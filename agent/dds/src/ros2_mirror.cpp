@@ -63,7 +63,7 @@ geometry_msgs::msg::PoseStamped toRosPose(const Vec3& p_world, double unix_s) {
 /// that would exceed kRos2PathMaxPoses) plus its end point, stamped with wall flight times.
 nav_msgs::msg::Path toRosPath(const msg::Trajectory& t, const spline::BSpline& curve) {
   nav_msgs::msg::Path path;
-  path.header().stamp(toRosTime(t.start_time_s));
+  path.header().stamp(toRosTime(t.start_wall_s));
   path.header().frame_id(kRos2FrameId);
   const double duration_s = curve.duration();
   const double step_s =
@@ -74,7 +74,7 @@ nav_msgs::msg::Path toRosPath(const msg::Trajectory& t, const spline::BSpline& c
   for (std::size_t i = 0; i <= intervals; ++i) {
     const double offset_s = std::min(static_cast<double>(i) * step_s, duration_s);
     const double u = curve.tBegin() + offset_s;
-    path.poses().push_back(toRosPose(curve.eval(u), t.start_time_s + offset_s / scale));
+    path.poses().push_back(toRosPose(curve.eval(u), t.start_wall_s + offset_s / scale));
   }
   return path;
 }
@@ -107,7 +107,7 @@ class Ros2Mirror::Impl {
   void publish(const agent::Inbox& in) {
     for (const msg::Trajectory& t : in.trajectories) {
       if (!spline::BSpline::validate(t.degree, t.control_points, t.knots).empty() ||
-          !std::isfinite(t.start_time_s) || !std::isfinite(t.time_scale)) {
+          !std::isfinite(t.start_wall_s) || !std::isfinite(t.time_scale)) {
         ++skipped_trajectories_;
         continue;
       }
@@ -116,7 +116,7 @@ class Ros2Mirror::Impl {
       write(writerFor(path_writers_, ros2PathTopic(t.vehicle), path_type_, true), &path);
     }
     for (const msg::VehicleState& s : in.states) {
-      geometry_msgs::msg::PoseStamped pose = toRosPose(s.position_m, s.time_s);
+      geometry_msgs::msg::PoseStamped pose = toRosPose(s.position_m, s.sent_wall_s);
       write(writerFor(pose_writers_, ros2PoseTopic(s.vehicle), pose_type_, false), &pose);
     }
   }

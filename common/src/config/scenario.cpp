@@ -184,12 +184,13 @@ void readScripted(Reader r, std::vector<ScriptedObstacle>& out) {
     r.fail(r.field("kind"), "must be static or dynamic", kind);
   }
   o.dynamic = kind == "dynamic";
-  o.appear_at_s = r.get<double>("appear_at_s");
-  o.vanish_at_s = r.get<double>("vanish_at_s", 0.0);
+  o.appear_at_sim_s = r.get<double>("appear_at_s");
+  o.vanish_at_sim_s = r.get<double>("vanish_at_s", 0.0);
   o.velocity_mps = r.has("velocity_mps") ? r.vec3("velocity_mps") : Vec3::Zero();
-  if (!(o.appear_at_s >= 0.0)) r.fail(r.field("appear_at_s"), "must be >= 0", str(o.appear_at_s));
-  if (o.vanish_at_s != 0.0 && !(o.vanish_at_s > o.appear_at_s)) {
-    r.fail(r.field("vanish_at_s"), "must be after appear_at_s", str(o.vanish_at_s));
+  if (!(o.appear_at_sim_s >= 0.0))
+    r.fail(r.field("appear_at_s"), "must be >= 0", str(o.appear_at_sim_s));
+  if (o.vanish_at_sim_s != 0.0 && !(o.vanish_at_sim_s > o.appear_at_sim_s)) {
+    r.fail(r.field("vanish_at_s"), "must be after appear_at_s", str(o.vanish_at_sim_s));
   }
   if (!o.dynamic && o.velocity_mps != Vec3::Zero()) {
     r.fail(r.field("velocity_mps"), "a static obstacle cannot move", str(o.velocity_mps));
@@ -289,15 +290,16 @@ Scenario parseRoot(const YAML::Node& root, const std::string& origin) {
     Reader t = r.child("runtime");
     RuntimeOptions& o = s.runtime;
     o.time_scale = t.get<double>("time_scale", o.time_scale);
-    o.negotiation_window_s = t.get<double>("negotiation_window_s", o.negotiation_window_s);
-    o.launch_guard_s = t.get<double>("launch_guard_s", o.launch_guard_s);
-    o.peer_wait_s = t.get<double>("peer_wait_s", o.peer_wait_s);
+    o.negotiation_window_wall_s =
+        t.get<double>("negotiation_window_s", o.negotiation_window_wall_s);
+    o.launch_guard_wall_s = t.get<double>("launch_guard_s", o.launch_guard_wall_s);
+    o.peer_wait_wall_s = t.get<double>("peer_wait_s", o.peer_wait_wall_s);
     o.state_rate_hz = t.get<double>("state_rate_hz", o.state_rate_hz);
-    o.max_delay_s = t.get<double>("max_delay_s", o.max_delay_s);
-    o.timeout_s = t.get<double>("timeout_s", o.timeout_s);
-    o.replan_delay_s = t.get<double>("replan_delay_s", o.replan_delay_s);
-    o.check_period_s = t.get<double>("check_period_s", o.check_period_s);
-    o.peer_silence_s = t.get<double>("peer_silence_s", o.peer_silence_s);
+    o.max_delay_sim_s = t.get<double>("max_delay_s", o.max_delay_sim_s);
+    o.timeout_wall_s = t.get<double>("timeout_s", o.timeout_wall_s);
+    o.replan_delay_wall_s = t.get<double>("replan_delay_s", o.replan_delay_wall_s);
+    o.check_period_wall_s = t.get<double>("check_period_s", o.check_period_wall_s);
+    o.peer_silence_wall_s = t.get<double>("peer_silence_s", o.peer_silence_wall_s);
     t.finish();
   }
   if (r.has("network")) {
@@ -369,21 +371,21 @@ void Scenario::validate() const {
   requirePositive(s, "separation_m", separation_m);
   requirePositive(s, "grid.voxel_size_m", grid.voxel_size_m);
   requirePositive(s, "runtime.time_scale", runtime.time_scale);
-  requirePositive(s, "runtime.negotiation_window_s", runtime.negotiation_window_s);
-  if (!(runtime.launch_guard_s >= 0.0)) {
-    fail(s, "runtime.launch_guard_s", "must be non-negative", str(runtime.launch_guard_s));
+  requirePositive(s, "runtime.negotiation_window_s", runtime.negotiation_window_wall_s);
+  if (!(runtime.launch_guard_wall_s >= 0.0)) {
+    fail(s, "runtime.launch_guard_s", "must be non-negative", str(runtime.launch_guard_wall_s));
   }
-  if (!(runtime.peer_wait_s >= 0.0)) {
-    fail(s, "runtime.peer_wait_s", "must be non-negative", str(runtime.peer_wait_s));
+  if (!(runtime.peer_wait_wall_s >= 0.0)) {
+    fail(s, "runtime.peer_wait_s", "must be non-negative", str(runtime.peer_wait_wall_s));
   }
   requirePositive(s, "runtime.state_rate_hz", runtime.state_rate_hz);
-  requirePositive(s, "runtime.max_delay_s", runtime.max_delay_s);
-  requirePositive(s, "runtime.timeout_s", runtime.timeout_s);
-  requirePositive(s, "runtime.replan_delay_s", runtime.replan_delay_s);
-  requirePositive(s, "runtime.check_period_s", runtime.check_period_s);
-  if (!(runtime.peer_silence_s * runtime.state_rate_hz >= 3.0)) {
+  requirePositive(s, "runtime.max_delay_s", runtime.max_delay_sim_s);
+  requirePositive(s, "runtime.timeout_s", runtime.timeout_wall_s);
+  requirePositive(s, "runtime.replan_delay_s", runtime.replan_delay_wall_s);
+  requirePositive(s, "runtime.check_period_s", runtime.check_period_wall_s);
+  if (!(runtime.peer_silence_wall_s * runtime.state_rate_hz >= 3.0)) {
     fail(s, "runtime.peer_silence_s", "must cover at least 3 state periods (1/state_rate_hz)",
-         str(runtime.peer_silence_s));
+         str(runtime.peer_silence_wall_s));
   }
   if (network.discovery == DiscoveryMode::kInitialPeers && network.initial_peers.empty()) {
     fail(s, "network.initial_peers", "must list at least one peer for initial_peers", "");

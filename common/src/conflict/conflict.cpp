@@ -5,10 +5,10 @@
 
 namespace swarm::conflict {
 
-Vec3 TimedCurve::positionAt(double t_abs) const { return curve->eval(t_abs - start_time_s); }
+Vec3 TimedCurve::positionAt(double t_abs) const { return curve->eval(t_abs - start_sim_s); }
 
-TimedCurve makeTimedCurve(const spline::BSpline& curve, double start_time_s) {
-  return TimedCurve{&curve, start_time_s, curve.derivativeCurve().hullNormBound()};
+TimedCurve makeTimedCurve(const spline::BSpline& curve, double start_sim_s) {
+  return TimedCurve{&curve, start_sim_s, curve.derivativeCurve().hullNormBound()};
 }
 
 SeparationReport checkSeparation(const TimedCurve& a, const TimedCurve& b, double required_m,

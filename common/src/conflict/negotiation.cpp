@@ -144,19 +144,19 @@ bool hullsApart(const spline::BSpline& a, const spline::BSpline& b, double requi
   return boxesApart(a_lo, a_hi, b_lo, b_hi, required_m);
 }
 
-Obstruction makeObstruction(VehicleId id, spline::BSpline curve, double start_time_s,
+Obstruction makeObstruction(VehicleId id, spline::BSpline curve, double start_sim_s,
                             double required_m) {
   const double bound = curve.derivativeCurve().hullNormBound();
-  return Obstruction{id, std::move(curve), start_time_s, required_m, bound};
+  return Obstruction{id, std::move(curve), start_sim_s, required_m, bound};
 }
 
 Obstruction clippedFrom(const Obstruction& o, double t0) {
-  const double rel = t0 - o.start_time_s;
+  const double rel = t0 - o.start_sim_s;
   if (rel <= o.curve.tBegin()) return o;
   if (rel < o.curve.tEnd())
-    return makeObstruction(o.id, o.curve.tailFrom(rel), o.start_time_s, o.required_m);
+    return makeObstruction(o.id, o.curve.tailFrom(rel), o.start_sim_s, o.required_m);
   const Vec3 end = o.curve.eval(o.curve.tEnd());
-  return makeObstruction(o.id, spline::BSpline::constant(end, rel, rel + 1), o.start_time_s,
+  return makeObstruction(o.id, spline::BSpline::constant(end, rel, rel + 1), o.start_sim_s,
                          o.required_m);
 }
 
@@ -166,7 +166,7 @@ std::optional<FirstConflict> firstConflict(const TimedCurve& mine,
   for (const Obstruction& o : higher) {
     if (hullsApart(*mine.curve, o.curve, o.required_m)) continue;
     const SeparationReport s = checkSeparation(mine, o.timed(), o.required_m);
-    if (s.inConflict() && (!first || *s.t_conflict_s < first->t_s)) {
+    if (s.inConflict() && (!first || *s.t_conflict_s < first->t_sim_s)) {
       first = FirstConflict{o.id, *s.t_conflict_s};
     }
   }
@@ -178,14 +178,14 @@ namespace {
 /// One search family: `next` proposes the following timing from the conflict, or false when
 /// timing cannot help.
 template <typename Next>
-RescaleResult search(const spline::BSpline& base, double start_time_s,
+RescaleResult search(const spline::BSpline& base, double start_sim_s,
                      const std::vector<Obstruction>& higher, const RescaleOptions& options,
                      Next next) {
   RescaleResult r;
   for (r.iterations = 0; r.iterations < options.max_iterations; ++r.iterations) {
     const spline::BSpline curve = r.apply(base);
     const std::optional<FirstConflict> first =
-        firstConflict(makeTimedCurve(curve, start_time_s), higher);
+        firstConflict(makeTimedCurve(curve, start_sim_s), higher);
     if (!first) {
       r.resolved = true;
       return r;
@@ -194,21 +194,21 @@ RescaleResult search(const spline::BSpline& base, double start_time_s,
     const double required = std::find_if(higher.begin(), higher.end(), [&](const Obstruction& o) {
                               return o.id == first->with;
                             })->required_m;
-    if (!next(r, curve, first->t_s - start_time_s, required)) return r;  // knot time
+    if (!next(r, curve, first->t_sim_s - start_sim_s, required)) return r;  // knot time
   }
   return r;
 }
 
 }  // namespace
 
-RescaleResult rescaleToPassAfter(const spline::BSpline& base, double start_time_s,
+RescaleResult rescaleToPassAfter(const spline::BSpline& base, double start_sim_s,
                                  const std::vector<Obstruction>& higher,
                                  const RescaleOptions& options) {
   const double v_bar = std::max(base.derivativeCurve().hullNormBound(), 1e-6);
   auto stepFor = [&](double required) { return std::max(options.min_step_s, required / v_bar); };
   // t_knot: knot time of the conflict on the current curve.
   const RescaleResult stretched =
-      search(base, start_time_s, higher, options,
+      search(base, start_sim_s, higher, options,
              [&](RescaleResult& r, const spline::BSpline& curve, double t_knot, double required) {
                const double elapsed = t_knot - curve.tBegin();
                if (elapsed <= 1e-9 || t_knot >= curve.tEnd()) return false;
@@ -218,7 +218,7 @@ RescaleResult rescaleToPassAfter(const spline::BSpline& base, double start_time_
                return true;
              });
   const RescaleResult shifted =
-      search(base, start_time_s, higher, options,
+      search(base, start_sim_s, higher, options,
              [&](RescaleResult& r, const spline::BSpline& curve, double t_knot, double required) {
                if (t_knot <= curve.tBegin() + 1e-9 || t_knot >= curve.tEnd()) return false;
                const double delay = r.delay_s + stepFor(required);

@@ -6,7 +6,7 @@ namespace swarm::env {
 
 Vec3 predictedPosition(const msg::Obstacle& o, double t_s, double time_scale) {
   if (o.kind == msg::ObstacleKind::kStatic) return o.position_m;
-  return o.position_m + o.velocity_mps * ((t_s - o.observed_time_s) * time_scale);
+  return o.position_m + o.velocity_mps * ((t_s - o.observed_wall_s) * time_scale);
 }
 
 Shape shapeAt(const msg::Obstacle& o, const Vec3& position_m) {

@@ -60,8 +60,8 @@ Vec3 displacement(const config::ScriptedObstacle& o, double epoch_wall_s, double
 
 bool LaunchEpoch::observe(const msg::Trajectory& t) {
   if (t.status != msg::TrajectoryStatus::kCommitted) return false;
-  if (epoch_s_ && *epoch_s_ <= t.launch_time_s) return false;
-  epoch_s_ = t.launch_time_s;
+  if (epoch_s_ && *epoch_s_ <= t.launch_wall_s) return false;
+  epoch_s_ = t.launch_wall_s;
   return true;
 }
 
@@ -70,13 +70,13 @@ double scriptWallTime_s(double script_s, double epoch_wall_s, double time_scale)
 }
 
 double appearWallTime_s(const config::ScriptedObstacle& o, double epoch_wall_s, double time_scale) {
-  return scriptWallTime_s(o.appear_at_s, epoch_wall_s, time_scale);
+  return scriptWallTime_s(o.appear_at_sim_s, epoch_wall_s, time_scale);
 }
 
 std::optional<double> vanishWallTime_s(const config::ScriptedObstacle& o, double epoch_wall_s,
                                        double time_scale) {
-  if (o.vanish_at_s == 0.0) return std::nullopt;
-  return scriptWallTime_s(o.vanish_at_s, epoch_wall_s, time_scale);
+  if (o.vanish_at_sim_s == 0.0) return std::nullopt;
+  return scriptWallTime_s(o.vanish_at_sim_s, epoch_wall_s, time_scale);
 }
 
 std::optional<Shape> scriptedShapeAt(const config::ScriptedObstacle& o, double epoch_wall_s,
@@ -96,11 +96,11 @@ std::optional<msg::Obstacle> observe(const config::ScriptedObstacle& o, double e
   m.id = o.id;
   m.kind = o.dynamic ? msg::ObstacleKind::kDynamic : msg::ObstacleKind::kStatic;
   describe(translated(o.shape, displacement(o, epoch_wall_s, now_wall_s, time_scale)), o.id, m);
-  m.observed_time_s = now_wall_s;
+  m.observed_wall_s = now_wall_s;
   m.withdrawn = gone;
   if (!gone) {
     m.velocity_mps = o.dynamic ? o.velocity_mps : Vec3::Zero();
-    m.lifetime_s = vanish ? *vanish - now_wall_s : 0.0;
+    m.lifetime_wall_s = vanish ? *vanish - now_wall_s : 0.0;
   }
   return m;
 }

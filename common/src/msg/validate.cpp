@@ -37,10 +37,10 @@ std::string validateTrajectory(const Trajectory& t, double now_s, const Validati
   } catch (const std::invalid_argument&) {
     return "derivatives not finite";
   }
-  if (!std::isfinite(t.start_time_s) || std::abs(t.start_time_s - now_s) > l.max_start_offset_s) {
+  if (!std::isfinite(t.start_wall_s) || std::abs(t.start_wall_s - now_s) > l.max_start_offset_s) {
     return "start time absurdly far from now";
   }
-  if (!std::isfinite(t.launch_time_s) || std::abs(t.launch_time_s - now_s) > l.max_start_offset_s) {
+  if (!std::isfinite(t.launch_wall_s) || std::abs(t.launch_wall_s - now_s) > l.max_start_offset_s) {
     return "launch time absurdly far from now";
   }
   if (!(t.time_scale >= 1e-3) || !(t.time_scale <= 1000.0))
@@ -54,9 +54,9 @@ std::string validateTrajectory(const Trajectory& t, double now_s, const Validati
 }
 
 std::string validateState(const VehicleState& s, const ValidationLimits& l) {
-  if (!std::isfinite(s.time_s) || !std::isfinite(s.sim_time_s)) return "non-finite time";
+  if (!std::isfinite(s.sent_wall_s) || !std::isfinite(s.flight_sim_s)) return "non-finite time";
   if (!withinLimits(s.position_m, l)) return "position not finite or beyond limit";
-  if (!s.velocity_mps.allFinite()) return "velocity not finite";
+  if (!s.velocity_mps_wall.allFinite()) return "velocity not finite";
   if (static_cast<int>(s.phase) > static_cast<int>(Phase::kFailed)) return "unknown phase";
   if (s.heard.size() > l.max_heard_vehicles) return "heard list longer than its limit";
   for (std::size_t i = 1; i < s.heard.size(); ++i) {
@@ -81,7 +81,8 @@ std::string validateObstacle(const Obstacle& o, const ValidationLimits& l) {
   }
   if (o.shape == ObstacleShape::kCylinder && !(o.size_m.z() > 0.0))
     return "cylinder height not positive";
-  if (!std::isfinite(o.observed_time_s) || !(o.lifetime_s >= 0.0) || !std::isfinite(o.lifetime_s)) {
+  if (!std::isfinite(o.observed_wall_s) || !(o.lifetime_wall_s >= 0.0) ||
+      !std::isfinite(o.lifetime_wall_s)) {
     return "bad observation time or lifetime";
   }
   return "";

@@ -186,7 +186,7 @@ bool trajectoryClear(const spline::BSpline& curve, double start_sim_s, double fr
   const auto c = conflict::firstConflict(conflict::makeTimedCurve(piece, start_sim_s), clipped);
   if (c && why) {
     *why = "obstruction " + std::to_string(c->with.value()) + " at t " +
-           core::fmt(c->t_s - start_sim_s);
+           core::fmt(c->t_sim_s - start_sim_s);
   }
   return !c;
 }
@@ -212,7 +212,7 @@ double firstConflictTime(const spline::BSpline& curve, double start_sim_s, doubl
   for (const conflict::Obstruction& o : threats.moving) clipped.push_back(clippedFrom(o, t0));
   if (const auto c =
           conflict::firstConflict(conflict::makeTimedCurve(piece, start_sim_s), clipped)) {
-    first = std::min(first, c->t_s - start_sim_s);
+    first = std::min(first, c->t_sim_s - start_sim_s);
   }
   return first;
 }
@@ -327,9 +327,9 @@ std::optional<Replan> bestDetour(const ReplanInput& in, const Threats& threats,
   for (const conflict::Obstruction& c : clipped) {
     if (c.id == first->with) o = &c;
   }
-  const double tc = std::clamp(first->t_s - in.start_sim_s, t_s, cur.tEnd());
+  const double tc = std::clamp(first->t_sim_s - in.start_sim_s, t_s, cur.tEnd());
   const Vec3 qm = cur.eval(tc);
-  const Vec3 qo = o->timed().positionAt(first->t_s);
+  const Vec3 qo = o->timed().positionAt(first->t_sim_s);
   Vec3 tau = cur.derivative(tc, 1);
   if (tau.norm() < 1e-6) tau = cur.eval(cur.tEnd()) - qm;
   if (tau.norm() < 1e-6) return std::nullopt;

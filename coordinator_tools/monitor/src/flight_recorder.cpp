@@ -163,8 +163,8 @@ FlightRecorder::FlightRecorder(const config::Scenario& scenario, plan::World& wo
                         {"kind", o.dynamic ? "dynamic" : "static"},
                         {"shape", shapeJson(o.shape)},
                         {"velocity_mps", vec(o.velocity_mps)},
-                        {"appear_at_s", o.appear_at_s},
-                        {"vanish_at_s", o.vanish_at_s}});
+                        {"appear_at_s", o.appear_at_sim_s},
+                        {"vanish_at_s", o.vanish_at_sim_s}});
   }
   header["scripted_obstacles"] = scripted;
   header["sensing_mode"] = std::string(config::toString(scenario.sensing.mode));
@@ -241,8 +241,8 @@ void FlightRecorder::onObstacle(const msg::Obstacle& o, double now_s) {
                          {"position", vec(o.position_m)},
                          {"size", vec(o.size_m)},
                          {"velocity", vec(o.velocity_mps)},
-                         {"observed_time_s", o.observed_time_s},
-                         {"lifetime_s", o.lifetime_s},
+                         {"observed_time_s", o.observed_wall_s},
+                         {"lifetime_s", o.lifetime_wall_s},
                          {"withdrawn", o.withdrawn}}
               .dump()
        << '\n';
@@ -288,14 +288,14 @@ void FlightRecorder::onTrajectory(const msg::Trajectory& t, double now_s) {
          << '\n';
   }
   const bool timing_changed = !r.trajectory || r.trajectory->knots != t.knots ||
-                              r.trajectory->launch_time_s != t.launch_time_s ||
+                              r.trajectory->launch_wall_s != t.launch_wall_s ||
                               r.trajectory->control_points != t.control_points;
   if (timing_changed) {
     ++r.timing_revisions;
     last_timing_change_s_ = now_s;
   }
   if (!r.first_trajectory) r.first_trajectory = t;
-  if (t.status == msg::TrajectoryStatus::kCommitted) r.launch_wall_s = t.start_time_s;
+  if (t.status == msg::TrajectoryStatus::kCommitted) r.launch_wall_s = t.start_wall_s;
   r.trajectory = t;
   nlohmann::json cps = nlohmann::json::array();
   for (const Vec3& p : t.control_points) cps.push_back(vec(p));
@@ -304,8 +304,8 @@ void FlightRecorder::onTrajectory(const msg::Trajectory& t, double now_s) {
                          {"vehicle", t.vehicle.value()},
                          {"revision", t.revision},
                          {"status", statusName(t.status)},
-                         {"launch_time_s", t.launch_time_s},
-                         {"start_time_s", t.start_time_s},
+                         {"launch_time_s", t.launch_wall_s},
+                         {"start_time_s", t.start_wall_s},
                          {"time_scale", t.time_scale},
                          {"path_length_m", t.path_length_m},
                          {"roadmap_digest", t.roadmap_digest},
@@ -331,7 +331,7 @@ void FlightRecorder::onState(const msg::VehicleState& s, double now_s) {
   }
   VehicleRecord& r = vehicles_[s.vehicle];
   ++r.state_messages;
-  if (!r.samples.empty() && s.time_s <= r.samples.back().t_s) return;  // reordered or repeated
+  if (!r.samples.empty() && s.sent_wall_s <= r.samples.back().t_s) return;  // reordered or repeated
   if (!r.clock) {
     agent::ClockOffsetOptions clock;
     clock.tolerance_s = options_.clock_offset_tolerance_s;
@@ -340,27 +340,28 @@ void FlightRecorder::onState(const msg::VehicleState& s, double now_s) {
     clock.window_s = kWholeRunS;
     r.clock.emplace(clock);
   }
-  r.clock->add(s.time_s, now_s);
+  r.clock->add(s.sent_wall_s, now_s);
   if (s.phase == msg::Phase::kFlying) {
     // velocity_mps is metres per wall second (curve derivative × time scale); in simulated
     // units v = v_wall / k and Δt = Δt_wall · k, so a = |Δv_wall| / (k² Δt_wall).
     const double k = scenario_.runtime.time_scale;
-    const double speed = s.velocity_mps.norm() / k;
+    const double speed = s.velocity_mps_wall.norm() / k;
     r.max_flown_speed_mps = std::max(r.max_flown_speed_mps.value_or(speed), speed);
     if (r.last_state && r.last_state->phase == msg::Phase::kFlying) {
-      const double dt_wall = s.time_s - r.last_state->time_s;
-      const double a = (s.velocity_mps - r.last_state->velocity_mps).norm() / (k * k * dt_wall);
+      const double dt_wall = s.sent_wall_s - r.last_state->sent_wall_s;
+      const double a =
+          (s.velocity_mps_wall - r.last_state->velocity_mps_wall).norm() / (k * k * dt_wall);
       r.max_flown_acceleration_mps2 = std::max(r.max_flown_acceleration_mps2.value_or(a), a);
     }
   }
-  r.samples.push_back({s.time_s, s.position_m});
+  r.samples.push_back({s.sent_wall_s, s.position_m});
   r.last_state = s;
-  if (s.phase == msg::Phase::kArrived && !r.arrival_wall_s) r.arrival_wall_s = s.time_s;
+  if (s.phase == msg::Phase::kArrived && !r.arrival_wall_s) r.arrival_wall_s = s.sent_wall_s;
   for (const auto& [id, other] : vehicles_) {
     if (id == s.vehicle || !other.last_state) continue;
     // The other's latest state, carried to this sample's time with its velocity.
     const msg::VehicleState& o = *other.last_state;
-    const Vec3 there = o.position_m + o.velocity_mps * (s.time_s - o.time_s);
+    const Vec3 there = o.position_m + o.velocity_mps_wall * (s.sent_wall_s - o.sent_wall_s);
     live_min_separation_m_ = std::min(live_min_separation_m_, (there - s.position_m).norm());
   }
   std::vector<std::uint32_t> heard;
@@ -368,10 +369,10 @@ void FlightRecorder::onState(const msg::VehicleState& s, double now_s) {
   out_ << nlohmann::json{{"type", "state"},
                          {"recv_time_s", now_s},
                          {"vehicle", s.vehicle.value()},
-                         {"time_s", s.time_s},
-                         {"sim_time_s", s.sim_time_s},
+                         {"time_s", s.sent_wall_s},
+                         {"sim_time_s", s.flight_sim_s},
                          {"position", vec(s.position_m)},
-                         {"velocity", vec(s.velocity_mps)},
+                         {"velocity", vec(s.velocity_mps_wall)},
                          {"phase", msg::toString(s.phase)},
                          {"revision", s.revision},
                          {"heard", heard}}
@@ -413,10 +414,10 @@ Progress FlightRecorder::progress(double now_s) const {
     }
     if (r.trajectory && r.last_state) {
       const double end = r.trajectory->knots.back();  // knots are seconds from the start
-      v.progress = end > 0.0 ? std::clamp(r.last_state->sim_time_s / end, 0.0, 1.0) : 0.0;
+      v.progress = end > 0.0 ? std::clamp(r.last_state->flight_sim_s / end, 0.0, 1.0) : 0.0;
       if (v.phase == msg::Phase::kFlying) {
         v.eta_s =
-            std::max(0.0, r.trajectory->start_time_s + end / r.trajectory->time_scale - now_s);
+            std::max(0.0, r.trajectory->start_wall_s + end / r.trajectory->time_scale - now_s);
       }
     }
     p.vehicles[id] = v;

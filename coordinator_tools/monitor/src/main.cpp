@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
   return swarm::cli::runGuarded("swarm_monitor", [&]() -> int {
     swarm::cli::initLogging("monitor", log_level);
     const swarm::config::Scenario scenario = swarm::config::loadScenario(config_path);
-    if (timeout_s <= 0.0) timeout_s = scenario.runtime.timeout_s + 30.0;
+    if (timeout_s <= 0.0) timeout_s = scenario.runtime.timeout_wall_s + 30.0;
     std::filesystem::create_directories(out_dir);
     swarm::plan::World world(scenario);
     auto transport =

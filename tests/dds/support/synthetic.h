@@ -14,7 +14,7 @@ inline msg::Trajectory syntheticTrajectory(std::uint32_t vehicle, std::uint32_t 
   msg::Trajectory t;
   t.vehicle = VehicleId(vehicle);
   t.revision = revision;
-  t.launch_time_s = 1.7e9 + vehicle;
+  t.launch_wall_s = 1.7e9 + vehicle;
   t.path_length_m = 10.0 + 0.5 * vehicle;
   t.roadmap_digest = "0123456789abcdef";
   t.degree = 3;
@@ -25,7 +25,7 @@ inline msg::Trajectory syntheticTrajectory(std::uint32_t vehicle, std::uint32_t 
   for (int i = 0; i < knots; ++i) {
     t.knots.push_back(0.5 * i * (1.0 + 0.1 * revision));
   }
-  t.start_time_s = 1.7e9 + 30.0;
+  t.start_wall_s = 1.7e9 + 30.0;
   t.time_scale = 5.0;
   t.status =
       (revision % 2 == 0) ? msg::TrajectoryStatus::kCommitted : msg::TrajectoryStatus::kNegotiating;
@@ -34,10 +34,10 @@ inline msg::Trajectory syntheticTrajectory(std::uint32_t vehicle, std::uint32_t 
 
 /// Field-by-field equality (exact: the wire carries doubles bit for bit).
 inline bool sameTrajectory(const msg::Trajectory& a, const msg::Trajectory& b) {
-  return a.vehicle == b.vehicle && a.revision == b.revision && a.launch_time_s == b.launch_time_s &&
+  return a.vehicle == b.vehicle && a.revision == b.revision && a.launch_wall_s == b.launch_wall_s &&
          a.path_length_m == b.path_length_m && a.roadmap_digest == b.roadmap_digest &&
          a.degree == b.degree && a.control_points == b.control_points && a.knots == b.knots &&
-         a.start_time_s == b.start_time_s && a.time_scale == b.time_scale && a.status == b.status;
+         a.start_wall_s == b.start_wall_s && a.time_scale == b.time_scale && a.status == b.status;
 }
 
 }  // namespace swarm::dds::testing

@@ -42,22 +42,22 @@ struct NetworkOptions {
 
 /// Parameters of the decentralized runtime.
 struct RuntimeOptions {
-  double time_scale = 1.0;            ///< simulated seconds per wall second
-  double negotiation_window_s = 3.0;  ///< wall time from start-up to the proposed launch
-  double launch_guard_s = 1.0;        ///< a launch this close is no longer moved later
-  double peer_wait_s = 5.0;           ///< extra wall time to wait for silent scenario vehicles
-  double state_rate_hz = 20.0;        ///< VehicleState publication rate, wall clock
-  double max_delay_s = 120.0;         ///< largest delay a vehicle accepts before failing
-  double timeout_s = 120.0;           ///< wall time after which a vehicle gives up
+  double time_scale = 1.0;                 ///< simulated seconds per wall second
+  double negotiation_window_wall_s = 3.0;  ///< wall time from start-up to the proposed launch
+  double launch_guard_wall_s = 1.0;        ///< a launch this close is no longer moved later
+  double peer_wait_wall_s = 5.0;           ///< extra wall time to wait for silent scenario vehicles
+  double state_rate_hz = 20.0;             ///< VehicleState publication rate, wall clock
+  double max_delay_sim_s = 120.0;          ///< largest delay (simulated seconds) a vehicle accepts
+  double timeout_wall_s = 120.0;           ///< wall time after which a vehicle gives up
   /// An in-flight change takes effect this long (wall) after it is decided and published, so
   /// peers hear of it before it matters (the splice lies this far ahead of the vehicle).
-  double replan_delay_s = 0.4;
+  double replan_delay_wall_s = 0.4;
   /// Period of the in-flight check against predicted obstacles and peers, wall seconds.
-  double check_period_s = 0.2;
+  double check_period_wall_s = 0.2;
   /// A peer whose states stop this long (wall) without saying it ended is lost: its last
   /// trajectory and its last position become obstacles. States are the heartbeat (DDS writer
   /// liveliness also reports, but Fast DDS 2.9 can miss it with several writers per participant).
-  double peer_silence_s = 1.0;
+  double peer_silence_wall_s = 1.0;
 };
 
 /// An obstacle the scenario scripts: it appears, may move, and may vanish (replayable runs).
@@ -66,8 +66,8 @@ struct ScriptedObstacle {
   env::Shape shape;      ///< box, sphere or cylinder at its position when it appears
   bool dynamic = false;  ///< dynamic obstacles move; static ones are new map content
   Vec3 velocity_mps = Vec3::Zero();
-  double appear_at_s = 0.0;  ///< simulated seconds after the swarm's launch
-  double vanish_at_s = 0.0;  ///< 0: never
+  double appear_at_sim_s = 0.0;  ///< simulated seconds after the swarm's launch
+  double vanish_at_sim_s = 0.0;  ///< simulated seconds after the swarm's launch; 0: never
 };
 
 /// How vehicles learn of scripted obstacles.

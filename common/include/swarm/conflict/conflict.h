@@ -11,15 +11,15 @@ namespace swarm::conflict {
 /// point, after it at the last one (a vehicle waits at its start and hovers at its goal).
 struct TimedCurve {
   const spline::BSpline* curve = nullptr;
-  double start_time_s = 0.0;     ///< absolute time of knot time 0 (knots are seconds from it)
+  double start_sim_s = 0.0;  ///< absolute simulated time of knot time 0 (knots are seconds from it)
   double speed_bound_mps = 0.0;  ///< upper bound on the speed, e.g. hullNormBound of C'
   Vec3 positionAt(double t_abs) const;
-  double beginTime() const { return start_time_s + curve->tBegin(); }
-  double endTime() const { return start_time_s + curve->tEnd(); }
+  double beginTime() const { return start_sim_s + curve->tBegin(); }
+  double endTime() const { return start_sim_s + curve->tEnd(); }
 };
 
 /// Builds a TimedCurve with its speed bound from the derivative's convex hull.
-TimedCurve makeTimedCurve(const spline::BSpline& curve, double start_time_s);
+TimedCurve makeTimedCurve(const spline::BSpline& curve, double start_sim_s);
 
 /// Result of one pair check.
 struct SeparationReport {

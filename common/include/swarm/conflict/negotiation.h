@@ -94,12 +94,12 @@ struct RescaleResult {
 /// A higher-ranked vehicle's trajectory (owned) with the separation it requires.
 struct Obstruction {
   VehicleId id;
-  spline::BSpline curve;      ///< knots in simulated seconds
-  double start_time_s = 0.0;  ///< absolute simulated time of curve.tBegin()
+  spline::BSpline curve;     ///< knots in simulated seconds
+  double start_sim_s = 0.0;  ///< absolute simulated time of curve.tBegin()
   double required_m = 0.0;
   double speed_bound_mps = 0.0;  ///< hull bound of the curve's speed
   /// The curve as a TimedCurve (points into this object).
-  TimedCurve timed() const { return TimedCurve{&curve, start_time_s, speed_bound_mps}; }
+  TimedCurve timed() const { return TimedCurve{&curve, start_sim_s, speed_bound_mps}; }
 };
 
 /// The obstruction seen only from absolute time t0 on: its curve's part after t0 (or a hover at
@@ -108,13 +108,13 @@ struct Obstruction {
 Obstruction clippedFrom(const Obstruction& o, double t0);
 
 /// Builds an obstruction and its speed bound.
-Obstruction makeObstruction(VehicleId id, spline::BSpline curve, double start_time_s,
+Obstruction makeObstruction(VehicleId id, spline::BSpline curve, double start_sim_s,
                             double required_m);
 
 /// The earliest conflict of `mine` with any obstruction.
 struct FirstConflict {
   VehicleId with;
-  double t_s = 0.0;  ///< absolute simulated time
+  double t_sim_s = 0.0;  ///< absolute simulated time
 };
 
 /// Earliest time `mine` comes closer to an obstruction than it requires, if ever.
@@ -128,7 +128,7 @@ std::optional<FirstConflict> firstConflict(const TimedCurve& mine,
 /// and shifting them (hovering at the start, then flying at the planned speed). The one that
 /// arrives earlier wins. Conflicts while holding at the start or parked at the goal cannot be
 /// fixed by timing and leave the result unresolved.
-RescaleResult rescaleToPassAfter(const spline::BSpline& base, double start_time_s,
+RescaleResult rescaleToPassAfter(const spline::BSpline& base, double start_sim_s,
                                  const std::vector<Obstruction>& higher,
                                  const RescaleOptions& options = {});
 

@@ -3,7 +3,7 @@
 /// (thesis §1.1: a dynamic obstacle is extrapolated from its last observation).
 ///
 /// Units: positions in world metres; velocity_mps in metres per SIMULATED second (like the
-/// vehicle limits); observed_time_s is wall time. At wall time t the predicted position is
+/// vehicle limits); observed_wall_s is wall time. At wall time t the predicted position is
 /// p + v·(t − t_obs)·time_scale.
 
 #include "swarm/env/obstacles.h"

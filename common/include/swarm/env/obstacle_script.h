@@ -5,12 +5,13 @@
 /// messages.
 ///
 /// Time base:
-/// - The swarm's launch ("epoch") is the earliest `launch_time_s` (wall, UNIX seconds) among the
+/// - The swarm's launch ("epoch") is the earliest `launch_wall_s` (wall, UNIX seconds) among the
 ///   kCommitted trajectories heard so far (LaunchEpoch). It can only move earlier: a committed
 ///   trajectory of an earlier launch group that arrives late corrects it.
-/// - `appear_at_s` and `vanish_at_s` are SIMULATED seconds after the epoch, so at wall time
-///   t_appear = epoch + appear_at_s / time_scale the obstacle appears; it is gone from
-///   t_vanish = epoch + vanish_at_s / time_scale on (vanish_at_s = 0: never). It exists on
+/// - `appear_at_sim_s` and `vanish_at_sim_s` (YAML `appear_at_s`, `vanish_at_s`) are SIMULATED
+/// seconds after the epoch, so at wall time
+///   t_appear = epoch + appear_at_sim_s / time_scale the obstacle appears; it is gone from
+///   t_vanish = epoch + vanish_at_sim_s / time_scale on (vanish_at_sim_s = 0: never). It exists on
 ///   [t_appear, t_vanish).
 /// - velocity_mps is metres per simulated second: at wall time t in that interval the reference
 ///   point (sphere/box centre, cylinder base centre) is
@@ -57,10 +58,10 @@ std::optional<Shape> scriptedShapeAt(const config::ScriptedObstacle& o, double e
 /// While it exists: kind from `dynamic`, shape/position/size from the solid at now (sphere:
 /// position = centre, size = (r,0,0); box: position = centre, size = half extents; cylinder:
 /// position = base centre, size = (r,0,h)), velocity_mps = the scripted velocity (zero for a
-/// static obstacle), observed_time_s = now, lifetime_s = wall seconds from now until it vanishes
-/// (0: until withdrawn). From its vanishing on: withdrawn = true, the solid where it vanished,
-/// zero velocity, observed_time_s = now, lifetime_s = 0. env::shapeAt(message, position)
-/// reproduces the solid, so env::predictedPosition extrapolates it exactly.
+/// static obstacle), observed_wall_s = now, lifetime_wall_s = wall seconds from now until it
+/// vanishes (0: until withdrawn). From its vanishing on: withdrawn = true, the solid where it
+/// vanished, zero velocity, observed_wall_s = now, lifetime_wall_s = 0. env::shapeAt(message,
+/// position) reproduces the solid, so env::predictedPosition extrapolates it exactly.
 std::optional<msg::Obstacle> observe(const config::ScriptedObstacle& o, double epoch_wall_s,
                                      double now_wall_s, double time_scale);
 

@@ -32,19 +32,19 @@ enum class Phase : std::uint8_t {
 const char* toString(Phase p);
 
 /// A vehicle's trajectory: only the spline's control points and knots describe the motion.
-/// Knots are simulated seconds from `start_time_s`; positions are world metres.
+/// Knots are simulated seconds from `start_wall_s`; positions are world metres.
 struct Trajectory {
   VehicleId vehicle;
   std::uint32_t revision = 0;
   /// Priority data: wall time (UNIX seconds) the vehicle's launch group starts (earlier groups
   /// pass first) and the geometric path length, shared so every vehicle ranks pairs alike.
-  double launch_time_s = 0.0;
+  double launch_wall_s = 0.0;
   double path_length_m = 0.0;
   std::string roadmap_digest;
   std::uint8_t degree = 3;
   std::vector<Vec3> control_points;
   std::vector<double> knots;
-  double start_time_s = 0.0;  ///< wall time (UNIX seconds) at which knot time tBegin is flown
+  double start_wall_s = 0.0;  ///< wall time (UNIX seconds) at which knot time tBegin is flown
   double time_scale = 1.0;    ///< simulated seconds per wall second
   TrajectoryStatus status = TrajectoryStatus::kNegotiating;
 };
@@ -52,10 +52,10 @@ struct Trajectory {
 /// A vehicle's flown state, published at ≥ 10 Hz.
 struct VehicleState {
   VehicleId vehicle;
-  double time_s = 0.0;      ///< sender's wall clock (UNIX seconds) when sampled
-  double sim_time_s = 0.0;  ///< simulated seconds since the vehicle's trajectory start
+  double sent_wall_s = 0.0;   ///< sender's wall clock (UNIX seconds) when sampled
+  double flight_sim_s = 0.0;  ///< simulated seconds since the vehicle's trajectory start
   Vec3 position_m = Vec3::Zero();
-  Vec3 velocity_mps = Vec3::Zero();
+  Vec3 velocity_mps_wall = Vec3::Zero();  ///< metres per WALL second (sim velocity × time_scale)
   Phase phase = Phase::kPlanning;
   std::uint32_t revision = 0;  ///< trajectory revision being flown
   /// Vehicles whose trajectories the sender holds (not lost, arrived or failed), ascending: a
@@ -72,12 +72,12 @@ struct Obstacle {
   std::uint32_t id = 0;
   ObstacleKind kind = ObstacleKind::kStatic;
   ObstacleShape shape = ObstacleShape::kSphere;
-  Vec3 position_m = Vec3::Zero();  ///< sphere centre, box centre, or cylinder base centre
-  Vec3 size_m = Vec3::Zero();      ///< sphere: (r,·,·); box: half extents; cylinder: (r,·,h)
-  Vec3 velocity_mps = Vec3::Zero();
-  double observed_time_s = 0.0;  ///< wall time of the observation
-  double lifetime_s = 0.0;       ///< 0: until withdrawn
-  bool withdrawn = false;        ///< the obstacle vanished
+  Vec3 position_m = Vec3::Zero();    ///< sphere centre, box centre, or cylinder base centre
+  Vec3 size_m = Vec3::Zero();        ///< sphere: (r,·,·); box: half extents; cylinder: (r,·,h)
+  Vec3 velocity_mps = Vec3::Zero();  ///< metres per SIMULATED second
+  double observed_wall_s = 0.0;      ///< wall time of the observation
+  double lifetime_wall_s = 0.0;      ///< wall seconds from observed_wall_s; 0: until withdrawn
+  bool withdrawn = false;            ///< the obstacle vanished
 };
 
 }  // namespace swarm::msg

@@ -14,7 +14,7 @@
 namespace swarm::dds {
 
 /// Wire format version written by this build; see idl/swarm.idl for the growth rules.
-constexpr std::uint16_t kWireFormatVersion = 2;
+constexpr std::uint16_t kWireFormatVersion = 3;
 /// Longest roadmap digest accepted on the wire (digests are short hex strings).
 constexpr std::size_t kMaxDigestChars = 128;
 

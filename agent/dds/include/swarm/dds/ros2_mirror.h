@@ -45,8 +45,8 @@ class Ros2Mirror {
 
   /// Publishes each trajectory as a Path (the spline sampled every kRos2PathSampleStep_s
   /// simulated seconds plus its end point; header and pose stamps are the wall times the
-  /// samples are flown, header stamp = start_time_s; frame kRos2FrameId) and each state as a
-  /// PoseStamped (stamp = time_s, identity orientation). Trajectories whose spline is invalid
+  /// samples are flown, header stamp = start_wall_s; frame kRos2FrameId) and each state as a
+  /// PoseStamped (stamp = sent_wall_s, identity orientation). Trajectories whose spline is invalid
   /// are skipped and counted. Throws std::runtime_error only if creating a vehicle's writer
   /// fails (middleware setup); failed writes are counted, never thrown.
   void publish(const agent::Inbox& in);
