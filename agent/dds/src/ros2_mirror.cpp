@@ -17,6 +17,7 @@
 
 #include "ros2_msgs.h"
 #include "ros2_msgsPubSubTypes.h"
+#include "swarm/core/sim_clock.h"
 #include "swarm/dds/qos.h"
 #include "swarm/spline/bspline.h"
 
@@ -74,7 +75,8 @@ nav_msgs::msg::Path toRosPath(const msg::Trajectory& t, const spline::BSpline& c
   for (std::size_t i = 0; i <= intervals; ++i) {
     const double offset_s = std::min(static_cast<double>(i) * step_s, duration_s);
     const double u = curve.tBegin() + offset_s;
-    path.poses().push_back(toRosPose(curve.eval(u), t.start_wall_s + offset_s / scale));
+    path.poses().push_back(
+        toRosPose(curve.eval(u), t.start_wall_s + SimClock(scale).toWall_s(offset_s)));
   }
   return path;
 }

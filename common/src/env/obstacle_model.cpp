@@ -2,11 +2,13 @@
 
 #include <cmath>
 
+#include "swarm/core/sim_clock.h"
+
 namespace swarm::env {
 
 Vec3 predictedPosition(const msg::Obstacle& o, double t_s, double time_scale) {
   if (o.kind == msg::ObstacleKind::kStatic) return o.position_m;
-  return o.position_m + o.velocity_mps * ((t_s - o.observed_wall_s) * time_scale);
+  return o.position_m + o.velocity_mps * SimClock(time_scale).elapsedSim_s(o.observed_wall_s, t_s);
 }
 
 Shape shapeAt(const msg::Obstacle& o, const Vec3& position_m) {

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "swarm/core/sim_clock.h"
+
 namespace swarm::env {
 namespace {
 
@@ -53,7 +55,7 @@ Vec3 displacement(const config::ScriptedObstacle& o, double epoch_wall_s, double
   const double appear = appearWallTime_s(o, epoch_wall_s, time_scale);
   double t = std::max(t_wall_s, appear);
   if (const auto vanish = vanishWallTime_s(o, epoch_wall_s, time_scale)) t = std::min(t, *vanish);
-  return o.velocity_mps * ((t - appear) * time_scale);
+  return o.velocity_mps * SimClock(time_scale).elapsedSim_s(appear, t);
 }
 
 }  // namespace
@@ -66,7 +68,7 @@ bool LaunchEpoch::observe(const msg::Trajectory& t) {
 }
 
 double scriptWallTime_s(double script_s, double epoch_wall_s, double time_scale) {
-  return epoch_wall_s + script_s / time_scale;
+  return epoch_wall_s + SimClock(time_scale).toWall_s(script_s);
 }
 
 double appearWallTime_s(const config::ScriptedObstacle& o, double epoch_wall_s, double time_scale) {

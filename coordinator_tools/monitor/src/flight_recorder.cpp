@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "swarm/core/sim_clock.h"
 #include "swarm/env/obstacle_model.h"
 #include "swarm/msg/validate.h"
 
@@ -416,8 +417,8 @@ Progress FlightRecorder::progress(double now_s) const {
       const double end = r.trajectory->knots.back();  // knots are seconds from the start
       v.progress = end > 0.0 ? std::clamp(r.last_state->flight_sim_s / end, 0.0, 1.0) : 0.0;
       if (v.phase == msg::Phase::kFlying) {
-        v.eta_s =
-            std::max(0.0, r.trajectory->start_wall_s + end / r.trajectory->time_scale - now_s);
+        v.eta_s = std::max(0.0, r.trajectory->start_wall_s +
+                                    SimClock(r.trajectory->time_scale).toWall_s(end) - now_s);
       }
     }
     p.vehicles[id] = v;
@@ -519,7 +520,8 @@ RunReport FlightRecorder::report(double now_s) const {
       v.timing = std::move(t);
     }
     if (r.arrival_wall_s && r.launch_wall_s) {
-      v.arrival_time_s = (*r.arrival_wall_s - *r.launch_wall_s) * scenario_.runtime.time_scale;
+      v.arrival_time_s =
+          SimClock(scenario_.runtime.time_scale).elapsedSim_s(*r.launch_wall_s, *r.arrival_wall_s);
     }
     j.per_vehicle[id] = std::move(v);
   }
@@ -568,7 +570,8 @@ RunReport FlightRecorder::report(double now_s) const {
     j.agreement_time_s = *last_timing_change_s_ - *first_trajectory_s_;
   }
   if (first_launch && last_arrival) {
-    j.makespan_s = (*last_arrival - *first_launch) * scenario_.runtime.time_scale;
+    j.makespan_s =
+        SimClock(scenario_.runtime.time_scale).elapsedSim_s(*first_launch, *last_arrival);
     j.makespan_wall_s = *last_arrival - *first_launch;
   }
   j.trajectory_messages = trajectory_messages_;
