@@ -8,17 +8,17 @@
 namespace swarm::agent {
 
 void ClockOffsetOptions::validate() const {
-  if (!(tolerance_s > 0.0) || !std::isfinite(tolerance_s)) {
-    throw std::invalid_argument("clock.tolerance_s must be positive and finite (" +
-                                std::to_string(tolerance_s) + ")");
+  if (!(tolerance_wall_s > 0.0) || !std::isfinite(tolerance_wall_s)) {
+    throw std::invalid_argument("clock.tolerance_wall_s must be positive and finite (" +
+                                std::to_string(tolerance_wall_s) + ")");
   }
-  if (!(window_s > 0.0) || !std::isfinite(window_s)) {
-    throw std::invalid_argument("clock.window_s must be positive and finite (" +
-                                std::to_string(window_s) + ")");
+  if (!(window_wall_s > 0.0) || !std::isfinite(window_wall_s)) {
+    throw std::invalid_argument("clock.window_wall_s must be positive and finite (" +
+                                std::to_string(window_wall_s) + ")");
   }
-  if (!(latency_floor_s >= 0.0) || !(latency_floor_s < tolerance_s)) {
-    throw std::invalid_argument("clock.latency_floor_s must be in [0, tolerance_s) (" +
-                                std::to_string(latency_floor_s) + ")");
+  if (!(latency_floor_wall_s >= 0.0) || !(latency_floor_wall_s < tolerance_wall_s)) {
+    throw std::invalid_argument("clock.latency_floor_wall_s must be in [0, tolerance_wall_s) (" +
+                                std::to_string(latency_floor_wall_s) + ")");
   }
   if (min_samples < 1) {
     throw std::invalid_argument("clock.min_samples must be at least 1 (" +
@@ -36,7 +36,7 @@ void ClockOffsetEstimator::add(double sent_wall_s, double received_wall_s) {
   window_.emplace_back(received_wall_s, sample);
   while (!minima_.empty() && minima_.back().second >= sample) minima_.pop_back();
   minima_.emplace_back(received_wall_s, sample);
-  const double oldest = received_wall_s - options_.window_s;
+  const double oldest = received_wall_s - options_.window_wall_s;
   while (!window_.empty() && window_.front().first < oldest) window_.pop_front();
   while (!minima_.empty() && minima_.front().first < oldest) minima_.pop_front();
 }
@@ -48,7 +48,7 @@ std::optional<double> ClockOffsetEstimator::estimate_s() const {
 
 double ClockOffsetEstimator::correction_s() const {
   const std::optional<double> e = estimate_s();
-  return e && std::abs(*e) > options_.tolerance_s ? *e : 0.0;
+  return e && std::abs(*e) > options_.tolerance_wall_s ? *e : 0.0;
 }
 
 double ClockOffsetEstimator::uncertainty_s() const {
@@ -56,7 +56,7 @@ double ClockOffsetEstimator::uncertainty_s() const {
   if (!e) return 0.0;
   // A corrected peer is off by the smallest latency at most (its clock is distrusted anyway); an
   // uncorrected one by as much as the whole estimate, if that was offset and not latency.
-  return corrected() ? 0.0 : std::max(0.0, std::abs(*e) - options_.latency_floor_s);
+  return corrected() ? 0.0 : std::max(0.0, std::abs(*e) - options_.latency_floor_wall_s);
 }
 
 }  // namespace swarm::agent

@@ -15,11 +15,11 @@ void LaunchOptions::validate() const {
                                   " must be finite and not negative (" + core::fmt(v) + ")");
     }
   };
-  check(negotiation_window_s, "negotiation_window_s");
-  check(launch_guard_s, "launch_guard_s");
-  check(peer_wait_s, "peer_wait_s");
-  check(wait_step_s, "wait_step_s");
-  check(late_launch_s, "late_launch_s");
+  check(negotiation_window_wall_s, "negotiation_window_wall_s");
+  check(launch_guard_wall_s, "launch_guard_wall_s");
+  check(peer_wait_wall_s, "peer_wait_wall_s");
+  check(wait_step_wall_s, "wait_step_wall_s");
+  check(late_launch_wall_s, "late_launch_wall_s");
   rejoin.validate();
 }
 
@@ -27,20 +27,21 @@ LaunchAgreement::LaunchAgreement(LaunchOptions options, VehicleId self, double b
     : options_(options),
       self_(self),
       ready_wall_s_(boot_wall_s),
-      launch_wall_s_(boot_wall_s + options.negotiation_window_s),
+      launch_wall_s_(boot_wall_s + options.negotiation_window_wall_s),
       rejoin_(options.rejoin) {
   options_.validate();
 }
 
 void LaunchAgreement::planReady(double now_wall_s) {
   ready_wall_s_ = now_wall_s;
-  launch_wall_s_ = now_wall_s + options_.negotiation_window_s;
+  launch_wall_s_ = now_wall_s + options_.negotiation_window_wall_s;
 }
 
 bool LaunchAgreement::consider(double proposed_wall_s, double deadband_s, double now_wall_s) {
   if (proposed_wall_s > launch_wall_s_ + deadband_s &&
-      now_wall_s < launch_wall_s_ - options_.launch_guard_s &&
-      proposed_wall_s - now_wall_s <= options_.negotiation_window_s + options_.launch_guard_s) {
+      now_wall_s < launch_wall_s_ - options_.launch_guard_wall_s &&
+      proposed_wall_s - now_wall_s <=
+          options_.negotiation_window_wall_s + options_.launch_guard_wall_s) {
     launch_wall_s_ = proposed_wall_s;
     return true;
   }
@@ -49,10 +50,11 @@ bool LaunchAgreement::consider(double proposed_wall_s, double deadband_s, double
 
 LaunchDecision LaunchAgreement::decide(double now_wall_s, const LaunchSituation& s) {
   if (now_wall_s < launch_wall_s_) return LaunchDecision::kNotYet;
-  const double wait_until = ready_wall_s_ + options_.negotiation_window_s + options_.peer_wait_s;
+  const double wait_until =
+      ready_wall_s_ + options_.negotiation_window_wall_s + options_.peer_wait_wall_s;
   if (!s.roster_complete && now_wall_s < wait_until) {
     // Someone of the scenario is still silent: a plan made without it may be unsafe.
-    launch_wall_s_ = now_wall_s + options_.launch_guard_s + options_.wait_step_s;
+    launch_wall_s_ = now_wall_s + options_.launch_guard_wall_s + options_.wait_step_wall_s;
     return LaunchDecision::kWaitForSilent;
   }
   if (s.unheard) {
@@ -70,18 +72,18 @@ LaunchDecision LaunchAgreement::decide(double now_wall_s, const LaunchSituation&
   if (holding_) {
     holding_ = false;
     rejoin_.reset();
-    launch_wall_s_ = now_wall_s + options_.negotiation_window_s;
+    launch_wall_s_ = now_wall_s + options_.negotiation_window_wall_s;
     return LaunchDecision::kHoldEnded;
   }
   if (!s.resolved) {
     ++relaunches_;
-    launch_wall_s_ = now_wall_s + options_.negotiation_window_s;
+    launch_wall_s_ = now_wall_s + options_.negotiation_window_wall_s;
     return LaunchDecision::kRelaunch;
   }
   if (!s.above_settled) {
     // Never fly on a plan that may still change.
-    if (now_wall_s - launch_wall_s_ > options_.late_launch_s) {
-      launch_wall_s_ = now_wall_s + options_.launch_guard_s + options_.wait_step_s;
+    if (now_wall_s - launch_wall_s_ > options_.late_launch_wall_s) {
+      launch_wall_s_ = now_wall_s + options_.launch_guard_wall_s + options_.wait_step_wall_s;
     }
     return LaunchDecision::kWaitForAbove;
   }

@@ -20,9 +20,9 @@ void NegotiatorOptions::validate() const {
     throw std::invalid_argument("negotiation.keep_out_margin must be at least 1 (" +
                                 core::fmt(keep_out_margin) + ")");
   }
-  if (!(max_delay_s >= 0.0) || !std::isfinite(max_delay_s)) {
-    throw std::invalid_argument("negotiation.max_delay_s must be finite and not negative (" +
-                                core::fmt(max_delay_s) + ")");
+  if (!(max_delay_sim_s >= 0.0) || !std::isfinite(max_delay_sim_s)) {
+    throw std::invalid_argument("negotiation.max_delay_sim_s must be finite and not negative (" +
+                                core::fmt(max_delay_sim_s) + ")");
   }
 }
 
@@ -96,7 +96,7 @@ NegotiationRound Negotiator::rescale(const std::vector<conflict::Obstruction>& o
   }
   last_inputs_ = round.inputs;
   conflict::RescaleOptions ro;
-  ro.max_delay_s = options_.max_delay_s;
+  ro.max_delay_s = options_.max_delay_sim_s;
   const conflict::RescaleResult r =
       conflict::rescaleToPassAfter(base_->curve, launch_sim_s, obstructions, ro);
   round.changed = r.factor != timing_.factor || r.delay_s != timing_.delay_s;
@@ -144,7 +144,7 @@ bool Negotiator::adoptIfResolves(spline::BSpline curve, std::vector<Vec3> route,
                                  const std::vector<conflict::Obstruction>& obstructions,
                                  double launch_sim_s) {
   conflict::RescaleOptions ro;
-  ro.max_delay_s = options_.max_delay_s;
+  ro.max_delay_s = options_.max_delay_sim_s;
   const conflict::RescaleResult r =
       conflict::rescaleToPassAfter(curve, launch_sim_s, obstructions, ro);
   if (!r.resolved) return false;

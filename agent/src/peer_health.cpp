@@ -17,10 +17,10 @@ void PeerHealthOptions::validate() const {
                                   core::fmt(v) + ")");
     }
   };
-  check(peer_silence_s, 0.0, "peer_silence_s");
-  check(loop_stall_s, 0.0, "loop_stall_s");
-  check(digest_grace_s, 0.0, "digest_grace_s");
-  check(deaf_republish_s, 0.0, "deaf_republish_s");
+  check(peer_silence_wall_s, 0.0, "peer_silence_wall_s");
+  check(loop_stall_wall_s, 0.0, "loop_stall_wall_s");
+  check(digest_grace_wall_s, 0.0, "digest_grace_wall_s");
+  check(deaf_republish_wall_s, 0.0, "deaf_republish_wall_s");
   check(distrust_separation_factor, 0.0, "distrust_separation_factor");
   clock.validate();
 }
@@ -32,7 +32,7 @@ PeerHealth::PeerHealth(VehicleId self, std::set<VehicleId> roster, PeerHealthOpt
 }
 
 void PeerHealth::beginStep(double now_wall_s, PeerTable& peers) {
-  if (last_step_wall_s_ > 0.0 && now_wall_s - last_step_wall_s_ > options_.loop_stall_s) {
+  if (last_step_wall_s_ > 0.0 && now_wall_s - last_step_wall_s_ > options_.loop_stall_wall_s) {
     peers.forgiveSilence(now_wall_s - last_step_wall_s_);
   }
   last_step_wall_s_ = now_wall_s;
@@ -47,7 +47,7 @@ HealthReview PeerHealth::review(const Inbox& in, PeerTable& peers, double now_wa
     if (off && corrected_.insert(pid).second) {
       log_("error", "CLOCK OFFSET: vehicle " + std::to_string(pid.value()) + "'s states arrive " +
                         core::fmt(peer.clock.correction_s()) + " s off this clock (tolerance " +
-                        core::fmt(options_.clock.tolerance_s) +
+                        core::fmt(options_.clock.tolerance_wall_s) +
                         " s): reading its trajectories shifted by that much, at a wider "
                         "separation");
       r.changed = true;
@@ -66,11 +66,11 @@ HealthReview PeerHealth::review(const Inbox& in, PeerTable& peers, double now_wa
       continue;
     }
     const double since = deaf_since_wall_s_.emplace(pid, now_wall_s).first->second;
-    deaf_too_long = deaf_too_long || now_wall_s - since >= options_.deaf_republish_s;
+    deaf_too_long = deaf_too_long || now_wall_s - since >= options_.deaf_republish_wall_s;
   }
   if (deaf_too_long) {
     log_("debug", "a peer has not listed this vehicle as heard for " +
-                      core::fmt(options_.deaf_republish_s) + " s: republishing");
+                      core::fmt(options_.deaf_republish_wall_s) + " s: republishing");
     deaf_since_wall_s_.clear();
     r.republish = true;
   }
@@ -88,7 +88,8 @@ HealthReview PeerHealth::review(const Inbox& in, PeerTable& peers, double now_wa
     r.republish = r.republish || published;
   }
   std::vector<VehicleId> lost_now = in.lost_vehicles;
-  for (VehicleId v : peers.silentPeers(now_wall_s, options_.peer_silence_s)) lost_now.push_back(v);
+  for (VehicleId v : peers.silentPeers(now_wall_s, options_.peer_silence_wall_s))
+    lost_now.push_back(v);
   for (VehicleId lost : lost_now) {
     if (peers.markLost(lost)) {
       heard_again_.erase(lost);
@@ -105,7 +106,7 @@ void PeerHealth::reviewDigests(const PeerTable& peers, double now_wall_s,
   for (const auto& [pid, peer] : peers.peers()) {
     if (!peer.digest_mismatch) {
       mismatch_logged_.erase(pid);
-    } else if (now_wall_s - peer.mismatch_since_s > options_.digest_grace_s &&
+    } else if (now_wall_s - peer.mismatch_since_s > options_.digest_grace_wall_s &&
                mismatch_logged_.insert(pid).second) {
       log_("error", "ROADMAP DIGEST MISMATCH: vehicle " + std::to_string(pid.value()) + " has " +
                         peer.trajectory.roadmap_digest + ", this vehicle " + own_digest +

@@ -13,7 +13,7 @@ void RejoinOptions::validate() const {
                                   std::to_string(min) + " (" + std::to_string(v) + ")");
     }
   };
-  check(first_after_s, 0.0, "first_after_s");
+  check(first_after_wall_s, 0.0, "first_after_wall_s");
   check(second_factor, 1.0, "second_factor");
   check(backoff_factor, 1.0, "backoff_factor");
 }
@@ -22,7 +22,7 @@ RejoinPolicy::RejoinPolicy(RejoinOptions options) : options_(options) { options_
 
 bool RejoinPolicy::due(double now_wall_s, bool first) {
   if (!since_wall_s_) since_wall_s_ = now_wall_s;
-  const double wait = options_.first_after_s * (first ? 1.0 : options_.second_factor) *
+  const double wait = options_.first_after_wall_s * (first ? 1.0 : options_.second_factor) *
                       std::pow(options_.backoff_factor, attempts_);
   if (now_wall_s - *since_wall_s_ < wait) return false;
   since_wall_s_ = now_wall_s;

@@ -78,7 +78,7 @@ TEST(ClockOffset, RealOffsetIsFoundEitherSignUnderLoad) {
 
 TEST(ClockOffset, OldSamplesLeaveTheWindow) {
   ClockOffsetOptions o;
-  o.window_s = 5.0;
+  o.window_wall_s = 5.0;
   ClockOffsetEstimator e(o);
   feed(e, 2.0, 10.0, [] { return 0.001; });
   EXPECT_TRUE(e.corrected());
@@ -98,10 +98,10 @@ TEST(ClockOffset, NonFiniteSamplesAreIgnored) {
 
 TEST(ClockOffset, OptionsAreValidated) {
   ClockOffsetOptions o;
-  o.tolerance_s = 0.0;
+  o.tolerance_wall_s = 0.0;
   EXPECT_THROW(ClockOffsetEstimator{o}, std::invalid_argument);
   o = {};
-  o.window_s = -1.0;
+  o.window_wall_s = -1.0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
   o = {};
   o.min_samples = 0;

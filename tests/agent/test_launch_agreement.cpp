@@ -95,7 +95,7 @@ TEST(LaunchAgreement, RelaunchesAnOpenConflictAndWaitsForThoseAbove) {
 
 TEST(LaunchAgreement, OptionsAreValidated) {
   LaunchOptions o;
-  o.launch_guard_s = -1.0;
+  o.launch_guard_wall_s = -1.0;
   EXPECT_THROW(LaunchAgreement(o, VehicleId(1), kBoot), std::invalid_argument);
 }
 

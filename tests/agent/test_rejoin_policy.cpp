@@ -50,7 +50,7 @@ TEST(RejoinPolicy, OptionsAreValidated) {
   o.backoff_factor = 0.5;
   EXPECT_THROW(RejoinPolicy{o}, std::invalid_argument);
   o = {};
-  o.first_after_s = std::numeric_limits<double>::infinity();
+  o.first_after_wall_s = std::numeric_limits<double>::infinity();
   EXPECT_THROW(o.validate(), std::invalid_argument);
 }
 

@@ -13,12 +13,12 @@ struct ClockOffsetOptions {
   /// Beyond this (either sign, wall seconds) the estimate is a clock offset and the peer's times
   /// are read shifted by it; below it offset and delivery latency cannot be told apart, so the
   /// peer's times are read as they are and the separation is widened by the estimate instead.
-  double tolerance_s = 0.5;
+  double tolerance_wall_s = 0.5;
   /// Samples older than this (wall seconds) leave the window.
-  double window_s = 10.0;
+  double window_wall_s = 10.0;
   /// Delivery takes this long without any evidence of an offset (wall seconds: a loop step and
   /// the lowest state period, 10 Hz); only the excess of an uncorrected estimate may be offset.
-  double latency_floor_s = 0.1;
+  double latency_floor_wall_s = 0.1;
   /// No estimate before this many samples are in the window.
   std::size_t min_samples = 10;
   /// Throws std::invalid_argument naming the bad field and value.

@@ -4,8 +4,8 @@
 /// relaunch. Publishes nothing and reads no clock: the vehicle acts on its decisions.
 ///
 /// Every vehicle proposes a launch at the time its plan is ready plus the negotiation window and
-/// adopts any later proposal it hears while its own launch is more than launch_guard_s away; so
-/// vehicles started within a window of each other launch together, at the latest proposal. A
+/// adopts any later proposal it hears while its own launch is more than launch_guard_wall_s away;
+/// so vehicles started within a window of each other launch together, at the latest proposal. A
 /// vehicle that hears of a launch only inside the guard, or after it, launches later in its own
 /// group and yields to the earlier one. Launch times are wall-clock UNIX seconds.
 
@@ -19,15 +19,15 @@ namespace swarm::agent {
 
 /// Options of the launch agreement, wall seconds.
 struct LaunchOptions {
-  double negotiation_window_s = 3.0;  ///< from readiness to the proposed launch
-  double launch_guard_s = 1.0;        ///< a launch this close is no longer moved later
-  double peer_wait_s = 5.0;           ///< extra time to wait for silent scenario vehicles
+  double negotiation_window_wall_s = 3.0;  ///< from readiness to the proposed launch
+  double launch_guard_wall_s = 1.0;        ///< a launch this close is no longer moved later
+  double peer_wait_wall_s = 5.0;           ///< extra time to wait for silent scenario vehicles
   /// How far a launch moves while a scenario vehicle is still silent or someone ranked above
   /// has not committed (beyond the guard, so peers still negotiating adopt it).
-  double wait_step_s = 0.5;
+  double wait_step_wall_s = 0.5;
   /// How late after its launch time a vehicle may still start (its simulated body jumps ahead
   /// by this much); beyond it the launch moves.
-  double late_launch_s = 0.1;
+  double late_launch_wall_s = 0.1;
   RejoinOptions rejoin;
   /// Throws std::invalid_argument naming the bad field and value.
   void validate() const;
@@ -75,7 +75,7 @@ class LaunchAgreement {
   double ready_wall_s() const { return ready_wall_s_; }
   /// Inside the guard the published trajectory stands: others may already rely on it.
   bool frozen(double now_wall_s) const {
-    return now_wall_s >= launch_wall_s_ - options_.launch_guard_s;
+    return now_wall_s >= launch_wall_s_ - options_.launch_guard_wall_s;
   }
   /// Holding until a vehicle others hear is heard here.
   bool holdingForUnheard() const { return holding_; }

@@ -19,8 +19,8 @@ namespace swarm::agent {
 
 /// Options of the negotiation.
 struct NegotiatorOptions {
-  double separation_m = 1.0;   ///< required distance between vehicle centres
-  double max_delay_s = 120.0;  ///< largest delay accepted, simulated seconds
+  double separation_m = 1.0;       ///< required distance between vehicle centres
+  double max_delay_sim_s = 120.0;  ///< largest delay accepted, simulated seconds
   /// A re-route keeps this multiple of an obstruction's required distance from what stands
   /// still (room for the spline's deviation from its waypoints).
   double keep_out_margin = 1.25;

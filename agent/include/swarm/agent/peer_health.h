@@ -20,16 +20,16 @@ namespace swarm::agent {
 /// Options of a vehicle's view of its peers' health.
 struct PeerHealthOptions {
   /// A peer whose states stop this long (wall) without saying it ended is lost.
-  double peer_silence_s = 1.0;
+  double peer_silence_wall_s = 1.0;
   /// A gap between two steps longer than this (wall seconds; the loop runs every 5 ms) is a
   /// stall of this vehicle, not silence of its peers.
-  double loop_stall_s = 0.1;
+  double loop_stall_wall_s = 0.1;
   /// A digest mismatch lasting longer than this is reported (shorter ones are peers applying a
   /// new static obstacle a moment before or after this vehicle), wall seconds.
-  double digest_grace_s = 2.0;
+  double digest_grace_wall_s = 2.0;
   /// A peer whose states have not listed this vehicle for this long (wall seconds) is sent its
   /// trajectory again.
-  double deaf_republish_s = 1.0;
+  double deaf_republish_wall_s = 1.0;
   /// A distrusted peer (digest mismatch, lost, corrected clock) is kept at this multiple of the
   /// separation.
   double distrust_separation_factor = 1.25;
@@ -52,7 +52,7 @@ class PeerHealth {
  public:
   PeerHealth(VehicleId self, std::set<VehicleId> roster, PeerHealthOptions options, LogFn log);
 
-  /// Start of a loop iteration: a gap longer than loop_stall_s since the last one was this
+  /// Start of a loop iteration: a gap longer than loop_stall_wall_s since the last one was this
   /// vehicle's own stall, so it does not count as the peers' silence.
   void beginStep(double now_wall_s, PeerTable& peers);
   /// After `in` was offered to the table: clock changes, lost and heard-again peers, peers deaf

@@ -13,18 +13,18 @@ namespace swarm::agent {
 
 /// Options of the rejoin remedy for a peer others hear but this participant does not.
 struct RejoinOptions {
-  double first_after_s = 5.0;   ///< wall seconds of waiting before the first rejoin
-  double second_factor = 2.0;   ///< the side that does not go first waits this much longer
-  double backoff_factor = 2.0;  ///< each further attempt waits this much longer again
+  double first_after_wall_s = 5.0;  ///< wall seconds of waiting before the first rejoin
+  double second_factor = 2.0;       ///< the side that does not go first waits this much longer
+  double backoff_factor = 2.0;      ///< each further attempt waits this much longer again
   /// Throws std::invalid_argument naming the bad field and value.
   void validate() const;
 };
 
 /// When to rejoin: Fast DDS 2.9 does not retry a discovery or security handshake that failed,
 /// so a participant that stays deaf to a peer others hear joins again as a new participant. Of a
-/// pair the side told `first` rejoins after first_after_s, the other after second_factor × that
-/// (in case the first is not waiting); every further attempt waits backoff_factor times longer,
-/// so a slow discovery is not restarted in a loop. Not thread-safe.
+/// pair the side told `first` rejoins after first_after_wall_s, the other after second_factor ×
+/// that (in case the first is not waiting); every further attempt waits backoff_factor times
+/// longer, so a slow discovery is not restarted in a loop. Not thread-safe.
 class RejoinPolicy {
  public:
   explicit RejoinPolicy(RejoinOptions options = {});
