@@ -101,6 +101,19 @@ struct Fixture : ::testing::Test {
   }
 };
 
+TEST_F(Fixture, AVehicleHeardByTheOthersButNotByTheMonitorIsNamed) {
+  EXPECT_FALSE(rec->heardOnlyByVehicles());
+  // Vehicle 1 holds the trajectories of 2 and of 9 (not in the scenario); the monitor has heard
+  // only vehicle 1.
+  msg::VehicleState s = state(1, kEpoch, Vec3(1, 5, 2));
+  s.heard = {VehicleId(2), VehicleId(9)};
+  feed(s, kEpoch);
+  ASSERT_TRUE(rec->heardOnlyByVehicles());
+  EXPECT_EQ(*rec->heardOnlyByVehicles(), VehicleId(2));
+  feed(state(2, kEpoch + 0.1, Vec3(1, 9, 2)), kEpoch + 0.1);
+  EXPECT_FALSE(rec->heardOnlyByVehicles());
+}
+
 TEST_F(Fixture, ClearanceAgainstGroundTruthOfEveryObstacleKind) {
   feed(committed(1, kEpoch), kEpoch);
   // Vehicle 1 (distances hand-computed from the scenario comment):

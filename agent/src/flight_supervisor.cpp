@@ -49,6 +49,11 @@ bool FlightSupervisor::arrivedAt(double now_wall_s) const {
          (curve_->eval(curve_->tEnd()) - goal_m_).norm() < options_.at_goal_m;
 }
 
+bool FlightSupervisor::parkedShortOfGoal(double now_wall_s) const {
+  return flightTime_sim_s(now_wall_s) >= curve_->tEnd() &&
+         (curve_->eval(curve_->tEnd()) - goal_m_).norm() >= options_.at_goal_m;
+}
+
 bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
                              const plan::World& world, const plan::PlanOptions& plan) {
   const plan::WorldValidity validity(world, plan);
@@ -63,8 +68,7 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
   in.route = route_;
   in.route_times = route_times_;
   in.goal_m = goal_m_;
-  const bool parked = t_rel >= curve_->tEnd() &&
-                      (curve_->eval(curve_->tEnd()) - goal_m_).norm() >= options_.at_goal_m;
+  const bool parked = parkedShortOfGoal(now_wall_s);
   const bool blocked = plan::routeBlocked(in, validity);
   std::string why = blocked ? "new static obstacle on the route" : "";
   const bool clear =

@@ -116,10 +116,9 @@ std::vector<roadmap::KeepOut> Negotiator::standingRegions(
     if ((k.centre_m - start).norm() < k.radius_m || (k.centre_m - goal).norm() < k.radius_m) {
       continue;
     }
-    bool near_path = false;
-    for (const Vec3& p : base_->path.points) {
-      near_path = near_path || (p - k.centre_m).norm() < k.radius_m;
-    }
+    const bool near_path =
+        std::any_of(base_->path.points.begin(), base_->path.points.end(),
+                    [&](const Vec3& p) { return (p - k.centre_m).norm() < k.radius_m; });
     if (near_path) out.push_back(k);
   }
   return out;

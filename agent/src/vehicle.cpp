@@ -355,8 +355,10 @@ void Vehicle::fly(double now_wall_s) {
     threats.validate.moving.insert(threats.validate.moving.end(), obstacles.begin(),
                                    obstacles.end());
     try {
-      threats.standing = negotiator_.standingRegions(
-          threats.validate.moving, flight_.position(now_wall_s), scenario_.vehicle(id_)->goal_m);
+      if (flight_.parkedShortOfGoal(now_wall_s)) {
+        threats.standing = negotiator_.standingRegions(
+            threats.validate.moving, flight_.position(now_wall_s), scenario_.vehicle(id_)->goal_m);
+      }
       if (flight_.check(now_wall_s, threats, world_, planOptions())) {
         publishTrajectory(flight_.curve(), msg::TrajectoryStatus::kCommitted);
       }

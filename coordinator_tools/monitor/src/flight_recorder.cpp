@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "swarm/agent/rejoin_policy.h"
 #include "swarm/core/sim_clock.h"
 #include "swarm/env/obstacle_model.h"
 #include "swarm/msg/validate.h"
@@ -382,13 +383,15 @@ void FlightRecorder::onState(const msg::VehicleState& s, double now_s) {
 }
 
 std::optional<VehicleId> FlightRecorder::heardOnlyByVehicles() const {
+  std::vector<std::pair<VehicleId, const std::vector<VehicleId>*>> lists;
+  std::set<VehicleId> known;
   for (const auto& [id, r] : vehicles_) {
-    if (!r.last_state) continue;
-    for (VehicleId v : r.last_state->heard) {
-      if (expected_.count(v) != 0 && vehicles_.count(v) == 0) return v;
-    }
+    known.insert(id);
+    if (r.last_state) lists.emplace_back(id, &r.last_state->heard);
   }
-  return std::nullopt;
+  // The vehicles' own rule (agent/rejoin_policy.h); the monitor has no id of its own.
+  const auto unheard = agent::heardOnlyByOthers(lists, known, expected_, std::nullopt);
+  return unheard ? std::optional<VehicleId>(unheard->first) : std::nullopt;
 }
 
 bool FlightRecorder::allDone() const {

@@ -58,6 +58,9 @@ class FlightSupervisor {
   Vec3 velocity_mps_wall(double now_wall_s) const;
   /// The curve has ended at the goal.
   bool arrivedAt(double now_wall_s) const;
+  /// The curve has ended short of the goal (after a stop on the path): only then does a check
+  /// plan on around FlightThreats::standing.
+  bool parkedShortOfGoal(double now_wall_s) const;
 
   /// Something new was heard: check at the next opportunity.
   void markDirty() { dirty_ = true; }
