@@ -92,8 +92,18 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
     plan::ReplanResult stop = plan::stopOnPath(in, validity, plan, options_.replan);
     const double now_conflict =
         plan::firstConflictTime(*curve_, start_sim, in.splice_time_s, threats.validate, validity);
-    if (stop.ok() && plan::firstConflictTime(stop.replan.curve, start_sim, in.splice_time_s,
-                                             threats.validate, validity) > now_conflict) {
+    // Nor brake into where a lost peer flies by its published plan while flying on keeps clear
+    // of it: cut off from each other, two vehicles that both keep their agreed plans stay apart.
+    const auto intoLostPlans = [&] {
+      return plan::firstConflictTime(stop.replan.curve, start_sim, in.splice_time_s,
+                                     threats.lost_plans, validity) <
+             plan::firstConflictTime(*curve_, start_sim, in.splice_time_s, threats.lost_plans,
+                                     validity);
+    };
+    if (stop.ok() &&
+        plan::firstConflictTime(stop.replan.curve, start_sim, in.splice_time_s, threats.validate,
+                                validity) > now_conflict &&
+        !intoLostPlans()) {
       stop.replan.note = "nothing clear, braking";
       result = std::move(stop);
     } else {

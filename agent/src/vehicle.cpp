@@ -355,6 +355,9 @@ void Vehicle::fly(double now_wall_s) {
     threats.validate.moving.insert(threats.validate.moving.end(), obstacles.begin(),
                                    obstacles.end());
     try {
+      for (const auto& [pid, peer] : peers_.peers()) {
+        if (peer.lost) threats.lost_plans.moving.push_back(view_.trajectoryOf(peer));
+      }
       if (flight_.parkedShortOfGoal(now_wall_s)) {
         threats.standing = negotiator_.standingRegions(
             threats.validate.moving, flight_.position(now_wall_s), scenario_.vehicle(id_)->goal_m);

@@ -35,6 +35,8 @@ struct FlightThreats {
   /// Where vehicles stand still for ever: a vehicle parked short of its goal plans its way on
   /// around these (timing cannot pass them).
   std::vector<roadmap::KeepOut> standing;
+  /// The published trajectories of lost peers: cut off, they most likely fly on by them.
+  plan::Threats lost_plans;
 };
 
 /// One vehicle's flight. Not thread-safe: owned by the vehicle loop.
