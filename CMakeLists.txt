@@ -25,11 +25,16 @@ find_package(fastrtps REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
+find_package(octomap REQUIRED)
 
 # OMPL 1.5 ships no imported target: wrap its variables once.
 add_library(ompl_iface INTERFACE)
 target_include_directories(ompl_iface SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(ompl_iface INTERFACE ${OMPL_LIBRARIES})
+# OctoMap 1.9 (map files, issue 16) likewise sets only variables.
+add_library(octomap_iface INTERFACE)
+target_include_directories(octomap_iface SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(octomap_iface INTERFACE ${OCTOMAP_LIBRARIES})
 
 set(SWARM_VERSION ${PROJECT_VERSION})
 enable_testing()

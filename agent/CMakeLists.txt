@@ -4,12 +4,14 @@ add_library(swarm_vehicle
   src/flight_supervisor.cpp
   src/in_memory_bus.cpp
   src/launch_agreement.cpp
+  src/membership.cpp
   src/negotiator.cpp
   src/obstacle_tracker.cpp
   src/peer_health.cpp
   src/peer_obstructions.cpp
   src/peer_table.cpp
   src/rejoin_policy.cpp
+  src/state_beacon.cpp
   src/vehicle.cpp
 )
 target_include_directories(swarm_vehicle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -9,9 +9,9 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libnanoflann-dev libompl-dev libboost-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
-  libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev
+  liboctomap-dev libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  iproute2 docker-compose openssl
+  iproute2 docker-compose openssl libssl-dev
   chromium clang clang-format-14 libclang-rt-14-dev nftables
 )
 # Node.js and npm from Debian unless a Node.js with npm is already installed (a nodesource
@@ -30,7 +30,9 @@ if ((${#missing[@]})); then
   apt-get install -y --no-install-recommends "${missing[@]}"
 fi
 
-# npm projects of the report (test tools: @mcap/core, playwright-core driving /usr/bin/chromium).
+# npm project of the report: @foxglove/schemas (pinned; the build embeds its official JSON Schemas
+# in the MCAP export, so this runs before cmake) and test tools (@mcap/core, ajv, playwright-core
+# driving /usr/bin/chromium).
 # Skipped when node_modules was installed from the current lock file (stamp = copy of the lock).
 for web in tests/report; do
   if [[ -f "$web/package.json" ]] && ! cmp -s "$web/package-lock.json" "$web/node_modules/.setup-stamp" 2>/dev/null; then

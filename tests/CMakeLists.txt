@@ -14,6 +14,8 @@ add_subdirectory(grid)
 add_subdirectory(dds)
 
 swarm_unit_test(test_bspline swarm_common)
+swarm_unit_test(test_trajectory_timing swarm_common)
+swarm_unit_test(test_thesis_spline swarm_common)
 swarm_unit_test(test_clearance_map swarm_common)
 swarm_unit_test(test_roadmap swarm_common)
 swarm_unit_test(test_conflict swarm_common)
@@ -32,9 +34,13 @@ add_subdirectory(ros2)
 add_subdirectory(netns)
 add_subdirectory(fuzz)
 add_subdirectory(security)
+add_subdirectory(hostile)
 add_subdirectory(delay)
 # Last: it lists the test executables of the directories above.
 add_subdirectory(sanitize)
 
 add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(format_check PROPERTIES LABELS core)
+
+# Map files (issue 16): OctoMap, point clouds, MovingAI voxel maps, and their scenario fields.
+swarm_unit_test(test_maps swarm_common octomap_iface)

@@ -101,6 +101,64 @@ struct Fixture : ::testing::Test {
   }
 };
 
+TEST_F(Fixture, PartitionMismatchesAreCountedAndDroppedWithTheirSender) {
+  agent::Inbox in;
+  in.trajectories = {committed(2, kEpoch)};
+  in.trajectory_writers = {"p2|t"};
+  in.partition_mismatches = {{VehicleId(2), "trajectory", "p3|t", "vehicle_3"},
+                             {VehicleId(2), "state", "p3|s", "vehicle_3"}};
+  rec->ingest(in, kEpoch);
+  const RunReport r = rec->report(kEpoch + 1.0);
+  EXPECT_EQ(r.trajectory_messages, 1u) << "only vehicle 2's own writer is recorded";
+  EXPECT_EQ(r.partition_mismatch_messages, 2u);
+  EXPECT_EQ(r.duplicate_writer_messages, 0u);
+  EXPECT_EQ(r.dropped_messages.by_sender.at("vehicle 2 (writer p3|t)"), 1u);
+  EXPECT_EQ(r.dropped_messages.by_reason.at("writer in partition vehicle_3 may not speak for "
+                                            "vehicle 2"),
+            2u);
+  RunReport back;
+  from_json(nlohmann::json(r), back);
+  EXPECT_EQ(back.partition_mismatch_messages, 2u);
+}
+
+TEST_F(Fixture, SecondWritersAreListedApartAndDroppedSendersNamed) {
+  agent::Inbox in;
+  msg::Trajectory stranger = committed(1, kEpoch);
+  stranger.vehicle = VehicleId(9);
+  in.trajectories = {committed(1, kEpoch), stranger};
+  in.trajectory_writers = {"p1|t", "p9|t"};
+  in.duplicate_writers = {{VehicleId(1), "trajectory", "px|t", "p1"},
+                          {VehicleId(1), "state", "px|s", "p1"},
+                          {VehicleId(1), "trajectory", "px|t", "p1"}};
+  rec->ingest(in, kEpoch);
+  const RunReport r = rec->report(kEpoch + 1.0);
+  EXPECT_EQ(r.trajectory_messages, 1u) << "only vehicle 1's own writer is recorded";
+  EXPECT_EQ(r.per_vehicle.at(VehicleId(1)).trajectory_messages, 1u);
+  EXPECT_EQ(r.unknown_vehicle_messages, 1u);
+  EXPECT_EQ(r.duplicate_writer_messages, 3u);
+  ASSERT_EQ(r.duplicate_writers.size(), 2u);
+  EXPECT_EQ(r.duplicate_writers[0].vehicle, VehicleId(1));
+  EXPECT_EQ(r.duplicate_writers[0].sender, "px|s");
+  EXPECT_EQ(r.duplicate_writers[0].bound_sender, "p1");
+  EXPECT_EQ(r.duplicate_writers[0].messages, 1u);
+  EXPECT_EQ(r.duplicate_writers[1].sender, "px|t");
+  EXPECT_EQ(r.duplicate_writers[1].messages, 2u);
+  EXPECT_EQ(r.dropped_messages.by_sender.at("vehicle 9 (writer p9|t)"), 1u);
+  EXPECT_EQ(r.dropped_messages.by_sender.at("vehicle 1 (writer px|t)"), 2u);
+  EXPECT_EQ(r.dropped_messages.by_reason.at("two writers claim vehicle 1"), 3u);
+  // The report round-trips with the new keys.
+  RunReport back;
+  from_json(nlohmann::json(r), back);
+  ASSERT_EQ(back.duplicate_writers.size(), 2u);
+  EXPECT_EQ(back.duplicate_writers[1].messages, 2u);
+  EXPECT_EQ(back.duplicate_writer_messages, 3u);
+  int events = 0;
+  for (const nlohmann::json& e : lines("event")) {
+    events += e["reason"] == "two writers claim vehicle 1";
+  }
+  EXPECT_EQ(events, 2) << "one event per sender (rate-limited)";
+}
+
 TEST_F(Fixture, AVehicleHeardByTheOthersButNotByTheMonitorIsNamed) {
   EXPECT_FALSE(rec->heardOnlyByVehicles());
   // Vehicle 1 holds the trajectories of 2 and of 9 (not in the scenario); the monitor has heard
@@ -132,6 +190,26 @@ TEST_F(Fixture, ClearanceAgainstGroundTruthOfEveryObstacleKind) {
   EXPECT_NEAR(r.obstacle_clearance_m.at(200).value(), 1.5, 1e-9);
   EXPECT_DOUBLE_EQ(r.launch_epoch_s.value(), kEpoch);
   EXPECT_NEAR(r.safety_distance_m, std::sqrt(3.0) * 0.15 + 0.5 + 0.1, 1e-9);
+  EXPECT_EQ(r.collisions, 0);
+}
+
+TEST_F(Fixture, AStaticObstacleAppliedLaterCountsOnlyFromItsAppearance) {
+  feed(committed(1, kEpoch), kEpoch);
+  // Vehicle 1 passes where obstacle 100 falls (wall 1005) before it falls.
+  feed(state(1, 1001.0, Vec3(5, 5, 2)), 1001.0);
+  msg::Obstacle debris;
+  debris.id = 100;
+  debris.position_m = Vec3(5, 5, 2);
+  debris.size_m = Vec3(0.5, 0.0, 0.0);
+  debris.observed_wall_s = 1005.0;
+  agent::Inbox in;
+  in.obstacles = {debris};
+  rec->ingest(in, 1005.0);
+  feed(state(1, 1006.0, Vec3(8, 5, 2)), 1006.0);  // 100: 2.5; wall 4
+  const RunReport r = rec->report(1010.0);
+  EXPECT_NEAR(r.min_static_obstacle_clearance_m.value(), 2.5, 1e-9);
+  EXPECT_NEAR(r.obstacle_clearance_m.at(100).value(), 2.5, 1e-9);
+  EXPECT_EQ(r.obstacle_contact_samples, 0u);
   EXPECT_EQ(r.collisions, 0);
 }
 
@@ -336,6 +414,9 @@ TEST_F(Fixture, RunReportJsonKeepsTheFormatAndReadsBackExactly) {
                                          "rejected_messages",
                                          "undecodable_messages",
                                          "unknown_vehicle_messages",
+                                         "duplicate_writer_messages",
+                                         "duplicate_writers",
+                                         "partition_mismatch_messages",
                                          "dropped_messages",
                                          "clock_offset_suspects",
                                          "clock_offset_tolerance_s",

@@ -461,7 +461,7 @@ TEST(SwarmNegotiation, NeverHeardVehicleInThePassageBlocksIt) {
   config::Scenario scenario =
       config::loadScenario(std::string(SWARM_SOURCE_DIR) + "/configs/scenarios/headon2.yaml");
   scenario.runtime.timeout_wall_s = 40.0;
-  const config::VehicleSpec silent{VehicleId(3), Vec3(15.0, 6.0, 2.5), Vec3(27.0, 6.0, 2.5)};
+  const config::VehicleSpec silent{VehicleId(3), Vec3(15.0, 6.0, 2.5), Vec3(27.0, 6.0, 2.5), {}};
   scenario.vehicles.push_back(silent);
   Swarm s(std::move(scenario));
   s.add(s.scenario.vehicles[0], 1000.0);
@@ -503,6 +503,41 @@ TEST(SwarmNegotiation, HeadOnInANarrowTunnelOneWaits) {
 
 namespace swarm {
 namespace {
+
+/// The thesis's first experiment: its construction, uniform [0, 10] knots and its knot shift end
+/// with exactly Table 4-1's knot vectors, the vehicles apart and home.
+TEST(SwarmNegotiation, ThesisTable41KnotVectorsAreReproduced) {
+  Swarm s(config::loadScenario(std::string(SWARM_SOURCE_DIR) +
+                               "/configs/scenarios/thesis_table41.yaml"));
+  ASSERT_EQ(s.scenario.reference.knots.size(), 5u);
+  for (const auto& v : s.scenario.vehicles) s.add(v, 1000.0);
+  s.run(1000.0, 1000.0 + s.scenario.runtime.timeout_wall_s, 0.02);
+  for (const auto& v : s.vehicles) {
+    EXPECT_EQ(v->phase(), msg::Phase::kArrived) << v->failureReason();
+    const msg::Trajectory& t = *v->published();
+    EXPECT_EQ(t.control_points.size(), 16u);
+    EXPECT_TRUE(s.scenario.reference.matches(t.vehicle, t.knots))
+        << "vehicle " << t.vehicle.value() << ": first interior knot " << t.knots[4] << ", last "
+        << t.knots.back();
+    EXPECT_EQ(v->summary().stretch_factor, 1.0);
+    EXPECT_EQ(v->summary().delay_s, 0.0);
+  }
+  EXPECT_GE(minPairSeparation(s), s.scenario.separation_m - 1e-3);
+  EXPECT_TRUE(s.errors.empty()) << s.errors.front();
+}
+
+/// The comparison cuts as the thesis prints: 10/13 is 0.769, not 0.770, and a knot off by a
+/// step (0.5) or a count off by one never matches.
+TEST(ReferenceKnots, CutToThePrintedDecimals) {
+  config::ReferenceKnots ref;
+  ref.decimals = 3;
+  ref.knots = {{VehicleId(1), {0, 0.769, 1.538, 10}}};
+  EXPECT_TRUE(ref.matches(VehicleId(1), {0, 10.0 / 13, 20.0 / 13, 10}));
+  EXPECT_FALSE(ref.matches(VehicleId(1), {0, 10.0 / 13 + 0.5, 20.0 / 13, 10}));
+  EXPECT_FALSE(ref.matches(VehicleId(1), {0, 10.0 / 13, 20.0 / 13}));
+  EXPECT_FALSE(ref.matches(VehicleId(2), {0, 10.0 / 13, 20.0 / 13, 10}));
+  EXPECT_FALSE(ref.matches(VehicleId(1), {0, 0.7705, 20.0 / 13, 10})) << "0.7705 prints 0.770";
+}
 
 TEST(SwarmNegotiation, ThirtyTwoVehiclesTerminateAndStayApart) {
   Swarm s(config::loadScenario(std::string(SWARM_SOURCE_DIR) + "/configs/scenarios/swarm32.yaml"));

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <optional>
 #include <vector>
 
@@ -11,6 +14,9 @@
 
 namespace swarm::plan {
 namespace {
+
+/// Largest distance of a retimed curve from the old curve's path (docs/architecture.md).
+constexpr double kRetimeDeviationBoundM = 0.01;
 
 constexpr const char* kHall = R"(
 name: hall
@@ -57,8 +63,9 @@ struct Replanning : ::testing::Test {
     return conflict::makeObstruction(VehicleId(900), line, t0, radius + world.safetyDistance());
   }
 
-  /// Checks C² continuity at the splice and that the head is the old curve.
-  void expectSplicedFrom(const Replan& r) const {
+  /// Checks C² continuity at the splice, that the head is the old curve and that the tail keeps
+  /// the limits and ends at `end` (the goal unless told otherwise).
+  void expectSplicedFrom(const Replan& r, const Vec3& end = Vec3(28, 6, 3)) const {
     const double ts = r.splice_time_s;
     for (double t = curve.tBegin(); t < ts; t += 0.05) {
       EXPECT_LT((r.curve.eval(t) - curve.eval(t)).norm(), 1e-9) << t;
@@ -73,7 +80,7 @@ struct Replanning : ::testing::Test {
     EXPECT_LE(tail.derivativeCurve().hullNormBound(), scenario.limits.v_max_mps * (1 + 1e-6));
     EXPECT_LE(tail.derivativeCurve().derivativeCurve().hullNormBound(),
               scenario.limits.a_max_mps2 * (1 + 1e-6));
-    EXPECT_LT((r.curve.eval(r.curve.tEnd()) - Vec3(28, 6, 3)).norm(), 1e-6);
+    EXPECT_LT((r.curve.eval(r.curve.tEnd()) - end).norm(), 1e-6);
   }
 
   /// Largest distance from the new curve after the splice to the old curve's path.
@@ -89,6 +96,36 @@ struct Replanning : ::testing::Test {
     return worst;
   }
 
+  /// Largest distance from the new curve after the splice to the old curve's path, to a tenth of
+  /// a millimetre: the new curve every 0.05 s, each point's nearest old-curve sample (every
+  /// 0.02 s) refined by a ternary search between the neighbouring samples.
+  double preciseDeviation(const Replan& r) const {
+    double worst = 0.0;
+    for (double t = r.splice_time_s; t <= r.curve.tEnd(); t += 0.05) {
+      const Vec3 p = r.curve.eval(t);
+      double best_u = curve.tBegin(), best = 1e9;
+      for (double u = curve.tBegin(); u <= curve.tEnd(); u += 0.02) {
+        const double d = (curve.eval(u) - p).norm();
+        if (d < best) {
+          best = d;
+          best_u = u;
+        }
+      }
+      double lo = std::max(curve.tBegin(), best_u - 0.02);
+      double hi = std::min(curve.tEnd(), best_u + 0.02);
+      for (int i = 0; i < 60; ++i) {
+        const double a = lo + (hi - lo) / 3.0, b = hi - (hi - lo) / 3.0;
+        if ((curve.eval(a) - p).norm() < (curve.eval(b) - p).norm()) {
+          hi = b;
+        } else {
+          lo = a;
+        }
+      }
+      worst = std::max(worst, std::min(best, (curve.eval(0.5 * (lo + hi)) - p).norm()));
+    }
+    return worst;
+  }
+
   static constexpr double kStart = 1000.0;
   config::Scenario scenario;
   World world;
@@ -100,6 +137,29 @@ struct Replanning : ::testing::Test {
   ReplanOptions options;
 };
 
+/// An operator's route: start → via → goal as given, through every via point, in both spline
+/// constructions; a leg through an obstacle is refused.
+TEST_F(Replanning, ViaRouteIsFlownAsGivenAndABlockedLegIsRefused) {
+  const std::vector<Vec3> via{Vec3(8, 9, 3), Vec3(20, 9, 3)};
+  for (config::SplineConstruction c :
+       {config::SplineConstruction::kInterpolation, config::SplineConstruction::kThesis}) {
+    PlanOptions o = plan_options;
+    o.spline = c;
+    const VehiclePlan p = planVehicle(world, Vec3(2, 6, 3), Vec3(28, 6, 3), o, via);
+    ASSERT_EQ(p.status, PlanStatus::kOk) << config::toString(c);
+    ASSERT_EQ(p.waypoint_times.size(), p.waypoints.size());
+    for (const Vec3& v : via) {
+      const auto at = std::find(p.waypoints.begin(), p.waypoints.end(), v);
+      ASSERT_NE(at, p.waypoints.end()) << config::toString(c);
+      const double t = p.waypoint_times[static_cast<std::size_t>(at - p.waypoints.begin())];
+      EXPECT_LT((p.spline->eval(t) - v).norm(), 1e-6) << config::toString(c);
+    }
+  }
+  const VehiclePlan blocked = planVehicle(world, Vec3(2, 6, 3), Vec3(28, 6, 3), plan_options,
+                                          {Vec3(10, 1.5, 3), Vec3(16, 1.5, 3)});
+  EXPECT_EQ(blocked.status, PlanStatus::kNoPath);
+}
+
 TEST_F(Replanning, RetimingKeepsThePathAndIsSmoothAtTheSplice) {
   const double ts = 0.4 * curve.duration();
   const ReplanResult res = retimed(input(ts), 2.0, validity, plan_options, options);
@@ -108,6 +168,29 @@ TEST_F(Replanning, RetimingKeepsThePathAndIsSmoothAtTheSplice) {
   expectSplicedFrom(*r);
   EXPECT_LT(geometryDeviation(*r), 0.02);
   EXPECT_GT(r->curve.tEnd() - ts, 1.5 * (curve.tEnd() - ts));
+}
+
+TEST_F(Replanning, RetimingDeviatesFromTheOldPathByLessThanTheStatedBound) {
+  // The bound docs/architecture.md states for time scaling in flight, on a path that bends
+  // round the box (the fixture's own path is straight, where re-interpolation is exact): every
+  // slow factor of ReplanOptions, splices at a fifth to four fifths of the flight.
+  const VehiclePlan bent = planVehicle(world, Vec3(2, 1.5, 3), Vec3(28, 1.5, 3), plan_options);
+  ASSERT_EQ(bent.status, PlanStatus::kOk);
+  ASSERT_GE(bent.waypoints.size(), 3u);
+  curve = *bent.spline;
+  route = bent.waypoints;
+  route_times = waypointTimes(curve);
+  double worst = 0.0;
+  for (double f : options.slow_factors) {
+    for (double frac : {0.2, 0.4, 0.6, 0.8}) {
+      const ReplanResult res =
+          retimed(input(frac * curve.duration()), f, validity, plan_options, options);
+      ASSERT_EQ(res.status, ReplanStatus::kOk) << f << " " << frac;
+      worst = std::max(worst, preciseDeviation(res.replan));
+    }
+  }
+  std::printf("retimed: largest deviation from the old path %.2f mm\n", worst * 1e3);
+  EXPECT_LT(worst, kRetimeDeviationBoundM);
 }
 
 TEST_F(Replanning, CrossingObstacleIsPassedBySlowingDown) {
@@ -178,6 +261,43 @@ TEST_F(Replanning, StopOnPathComesToRestOnThePath) {
   }
 }
 
+/// The vehicle must wait where another still has to pass (a path along y = 6 through its
+/// position, with a goal there): it flies aside to a hover outside every needed region, clear
+/// of a vehicle that comes along that path and parks at the splice point for ever.
+TEST_F(Replanning, MakeWayHoversOffThePathsOthersStillFly) {
+  const double ts = 0.5 * curve.duration();
+  const Vec3 here = curve.eval(ts);
+  std::vector<roadmap::KeepOut> needed;
+  for (double x = 0.5; x < 29.5; x += 0.4) needed.push_back({Vec3(x, 6, 3), 1.25});
+  // The other vehicle flies along y = 6 from x = 28 and stands at `here` from then on.
+  const double arrive_s = kStart + ts + 10.0;
+  spline::BSpline comes(1, {Vec3(28, 6, 3), here, here}, {0, 0, arrive_s - kStart - ts, 1e6, 1e6});
+  Threats threats;
+  threats.moving.push_back(conflict::makeObstruction(VehicleId(7), comes, kStart + ts, 1.2));
+  const ReplanResult res = makeWay(input(ts), threats, needed, validity, plan_options);
+  ASSERT_EQ(res.status, ReplanStatus::kOk);
+  const Replan& r = res.replan;
+  EXPECT_EQ(r.kind, ReplanKind::kMakeWay);
+  const Vec3 rest = r.curve.eval(r.curve.tEnd());
+  EXPECT_FALSE(insideAny(rest, needed)) << rest.transpose();
+  EXPECT_LT(r.curve.derivative(r.curve.tEnd(), 1).norm(), 1e-9) << "it hovers there";
+  EXPECT_LE((rest - here).norm(), 6.0 + 1e-9);
+  EXPECT_TRUE(std::isinf(firstConflictTime(r.curve, kStart, ts, threats, validity)));
+  expectSplicedFrom(r, rest);
+  // Stopping on the path instead would stand in the other's way.
+  const ReplanResult stop = stopOnPath(input(ts), validity, plan_options, options);
+  ASSERT_TRUE(stop.ok());
+  EXPECT_TRUE(insideAny(stop.replan.curve.eval(stop.replan.curve.tEnd()), needed));
+}
+
+/// With every place within reach needed, there is no way to make.
+TEST_F(Replanning, MakeWayFindsNothingWhereEverythingIsNeeded) {
+  const double ts = 0.5 * curve.duration();
+  const std::vector<roadmap::KeepOut> needed{{curve.eval(ts), 7.0}};
+  const ReplanResult res = makeWay(input(ts), Threats{}, needed, validity, plan_options);
+  EXPECT_EQ(res.status, ReplanStatus::kNoClearDetour);
+}
+
 TEST_F(Replanning, NothingAheadOfTheEndIsRetimed) {
   const ReplanResult r = retimed(input(curve.tEnd() + 1.0), 2.0, validity, plan_options, options);
   EXPECT_EQ(r.status, ReplanStatus::kNothingAhead);
@@ -206,6 +326,26 @@ struct NoCurveIsFree final : ValidityChecker {
   }
   std::vector<Vec3> shortened(const std::vector<Vec3>& w) const override { return w; }
 };
+
+TEST_F(Replanning, AVehicleStillHoveringAtItsStartAfterALaunchDelayCanBeReplanned) {
+  const spline::BSpline delayed =
+      curve.shiftedInTime(10.0);  // launched, hovering at the start for 10 s
+  // The flight supervisor splices such a vehicle where its motion begins.
+  ReplanInput in = input(delayed.tBegin());
+  in.current = &delayed;
+  const ReplanResult slow = retimed(in, 1.5, validity, plan_options, options);
+  ASSERT_TRUE(slow.ok()) << toString(slow.status);
+  EXPECT_LT((slow.replan.curve.eval(delayed.tBegin()) - delayed.eval(0.0)).norm(), 1e-9);
+  EXPECT_LT((slow.replan.curve.eval(slow.replan.curve.tEnd()) - in.goal_m).norm(), 1e-6);
+  EXPECT_GT(slow.replan.curve.tEnd(), delayed.tEnd());
+  Threats threats;
+  threats.moving.push_back(movingSphere(delayed.eval(delayed.tBegin() + 0.5 * curve.duration()),
+                                        Vec3::Zero(), kStart, 1.0));
+  EXPECT_NO_THROW(avoidMoving(in, threats, validity, plan_options, options));
+  in.splice_time_s = 4.0;  // and a splice before it is no misuse
+  EXPECT_NO_THROW(avoidMoving(in, threats, validity, plan_options, options));
+  EXPECT_TRUE(retimed(in, 1.5, validity, plan_options, options).ok());
+}
 
 TEST_F(Replanning, ASpliceThatNeverClearsTheMapSaysSo) {
   const ReplanResult r =

@@ -1,10 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "swarm/core/random.h"
 #include "swarm/roadmap/query.h"
 #include "swarm/roadmap/roadmap.h"
+#include "swarm/roadmap/shorten.h"
 
 namespace swarm::roadmap {
 namespace {
@@ -214,6 +218,82 @@ TEST(KeepOut, QueryGoesAroundAndKeepsTheRoadmap) {
     EXPECT_TRUE(f.map.segmentFree(shortened[i - 1], shortened[i], f.d_safe));
   }
   EXPECT_EQ(rm.digest(), digest);
+}
+
+/// Distance from p to the segment a–b.
+double distanceToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double t = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+  return (a + t * d - p).norm();
+}
+
+TEST(Shorten, HandMadePathFollowsAlgorithm311) {
+  // A zigzag past a disc of radius 0.3 at (3, 0.2): from w0 the segments to w2 and w3 are free,
+  // the one to w4 grazes the disc, so w3 is kept and becomes the current waypoint; from w3 the
+  // segments to w5 and w6 are free. Result w0, w3, w6, after exactly the five checks the prose
+  // reading makes (current, after-next), in that order.
+  const std::vector<Vec3> w{{0, 0, 0}, {1, 1, 0}, {2, 0, 0}, {3, 1, 0},
+                            {4, 0, 0}, {5, 1, 0}, {6, 0, 0}};
+  const Vec3 disc(3, 0.2, 0);
+  std::vector<std::pair<Vec3, Vec3>> calls;
+  const auto free = [&](const Vec3& a, const Vec3& b) {
+    calls.emplace_back(a, b);
+    return distanceToSegment(disc, a, b) > 0.3;
+  };
+  const std::vector<Vec3> out = shortenWaypoints(w, free);
+  EXPECT_EQ(out, (std::vector<Vec3>{w[0], w[3], w[6]}));
+  const std::vector<std::pair<Vec3, Vec3>> expected{
+      {w[0], w[2]}, {w[0], w[3]}, {w[0], w[4]}, {w[3], w[5]}, {w[3], w[6]}};
+  EXPECT_EQ(calls, expected);
+}
+
+TEST(Shorten, StopsAtTheFirstBlockedSegmentNotTheFarthestVisible) {
+  // w0–w2 is blocked but w0–w3 is free: Alg. 3.1.1 keeps w1 (the next waypoint stays when the
+  // segment past it is blocked); a farthest-visible jump (TDC-JPS §3.3) would go w0–w3.
+  const std::vector<Vec3> w{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}};
+  const auto free = [&](const Vec3& a, const Vec3& b) { return !(a == w[0] && b == w[2]); };
+  EXPECT_EQ(shortenWaypoints(w, free), (std::vector<Vec3>{w[0], w[1], w[3]}));
+}
+
+TEST(Shorten, ThesisRuleRunsOnlyOnMoreThanFiveSegments) {
+  const auto always = [](const Vec3&, const Vec3&) { return true; };
+  std::vector<Vec3> five;
+  for (int i = 0; i <= 5; ++i) five.emplace_back(i, i % 2, 0);
+  std::vector<Vec3> six = five;
+  six.emplace_back(6, 0, 0);
+  ShortenOptions thesis;
+  thesis.min_segments = kThesisMinSegments;
+  EXPECT_EQ(shortenWaypoints(five, always, thesis), five);  // 5 segments: unchanged
+  EXPECT_EQ(shortenWaypoints(six, always, thesis), (std::vector<Vec3>{six.front(), six.back()}));
+  // The default (0) always runs, as the runtime did before the option existed.
+  EXPECT_EQ(shortenWaypoints(five, always), (std::vector<Vec3>{five.front(), five.back()}));
+  // Two points or fewer come back as they are.
+  EXPECT_EQ(shortenWaypoints(std::vector<Vec3>{}, always), std::vector<Vec3>{});
+  EXPECT_EQ(shortenWaypoints(std::vector<Vec3>{five[0], five[1]}, always),
+            (std::vector<Vec3>{five[0], five[1]}));
+}
+
+TEST(Shorten, NegativeMinSegmentsIsMisuse) {
+  ShortenOptions o;
+  o.min_segments = -1;
+  try {
+    o.validate();
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("min_segments"), std::string::npos);
+  }
+}
+
+TEST(Shorten, ClearanceMapPathHonoursTheThesisRule) {
+  // The roadmap's predicate through shortenPath's trailing options: a 5-segment path through
+  // the open half stays as it is under the thesis rule, and shortens to its ends without it.
+  Fixture f;
+  std::vector<Vec3> w;
+  for (int i = 0; i <= 5; ++i) w.emplace_back(12.0 + i, 5.0 + 0.5 * (i % 2), 2.0);
+  ShortenOptions thesis;
+  thesis.min_segments = kThesisMinSegments;
+  EXPECT_EQ(shortenPath(w, f.map, f.d_safe, {}, thesis), w);
+  EXPECT_EQ(shortenPath(w, f.map, f.d_safe), (std::vector<Vec3>{w.front(), w.back()}));
 }
 
 }  // namespace

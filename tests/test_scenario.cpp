@@ -54,6 +54,10 @@ TEST(Scenario, EnumeratedOptionsAreParsedOnceIntoTheirEnums) {
   EXPECT_EQ(d.sensing.mode, SensingMode::kBroadcast);
   EXPECT_EQ(d.network.discovery, DiscoveryMode::kMulticast);
   EXPECT_EQ(d.network.transport, TransportKind::kDefault);
+  EXPECT_EQ(d.membership, MembershipMode::kClosed);
+  const Scenario open =
+      parseScenario(replaced("separation_m: 1.0", "separation_m: 1.0\nmembership: open"), "u.yaml");
+  EXPECT_EQ(open.membership, MembershipMode::kOpen);
 }
 
 TEST(Kinds, EveryNameRoundTripsAndUnknownNamesAreRejected) {
@@ -133,6 +137,49 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"unknown_transport",
                 replaced("separation_m: 1.0", "separation_m: 1.0\nnetwork: {transport: tcp}"),
                 "bad.yaml: network.transport: must be default or udp \\(tcp\\)"},
+        BadCase{"unknown_membership",
+                replaced("separation_m: 1.0", "separation_m: 1.0\nmembership: anyone"),
+                "bad.yaml: membership: must be closed or open \\(anyone\\)"},
+        BadCase{"unknown_spline",
+                replaced("separation_m: 1.0", "separation_m: 1.0\ntrajectory: {spline: bezier}"),
+                "bad.yaml: trajectory.spline: must be interpolation or thesis \\(bezier\\)"},
+        BadCase{"duration_without_thesis",
+                replaced("separation_m: 1.0", "separation_m: 1.0\ntrajectory: {duration_s: 10}"),
+                "bad.yaml: trajectory.duration_s: applies to spline thesis only \\(10\\)"},
+        BadCase{"unknown_rescaling",
+                replaced("separation_m: 1.0", "separation_m: 1.0\ntrajectory: {rescaling: warp}"),
+                "bad.yaml: trajectory.rescaling: must be fastest or thesis \\(warp\\)"},
+        BadCase{"zero_rescale_step",
+                replaced("separation_m: 1.0",
+                         "separation_m: 1.0\ntrajectory: {rescaling: thesis, rescale_step_s: 0}"),
+                "bad.yaml: trajectory.rescale_step_s: must be positive \\(0\\)"},
+        BadCase{"via_outside_bounds",
+                replaced("goal: [19, 9, 2]}", "goal: [19, 9, 2], via: [[5, 5, 2], [25, 5, 2]]}"),
+                "bad.yaml: vehicles\\[0\\].via\\[1\\]: outside bounds \\(\\[25, 5, 2\\]\\)"},
+        BadCase{"via_inside_obstacle",
+                replaced("goal: [19, 9, 2]}", "goal: [19, 9, 2], via: [[15, 5, 2]]}"),
+                "bad.yaml: vehicles\\[0\\].via\\[0\\]: inside obstacles entry 1"},
+        BadCase{"via_not_a_point",
+                replaced("goal: [19, 9, 2]}", "goal: [19, 9, 2], via: [[5, 5]]}"),
+                "bad.yaml: vehicles\\[0\\].via\\[0\\]: must be \\[x, y, z\\]"},
+        BadCase{"via_repeats_a_point",
+                replaced("goal: [19, 9, 2]}", "goal: [19, 9, 2], via: [[5, 5, 2], [5, 5, 2]]}"),
+                "bad.yaml: vehicles\\[0\\].via\\[1\\]: repeats the point before it"},
+        BadCase{"reference_for_a_stranger",
+                replaced("separation_m: 1.0",
+                         "separation_m: 1.0\nreference_knots: {source: t, "
+                         "vehicles: {7: [0, 1]}}"),
+                "bad.yaml: reference_knots.vehicles.7: not a scenario vehicle"},
+        BadCase{"reference_decreasing",
+                replaced("separation_m: 1.0",
+                         "separation_m: 1.0\nreference_knots: {source: t, "
+                         "vehicles: {1: [0, 2, 1]}}"),
+                "bad.yaml: reference_knots.vehicles.1: must be finite and non-decreasing \\(1\\)"},
+        BadCase{"reference_bad_id",
+                replaced("separation_m: 1.0",
+                         "separation_m: 1.0\nreference_knots: {source: t, "
+                         "vehicles: {one: [0, 1]}}"),
+                "bad.yaml: reference_knots.vehicles.one: must be a vehicle id"},
         BadCase{"inverted_box", replaced("max: [10, 4, 5]", "max: [7, 4, 5]"),
                 "bad.yaml: obstacles\\[0\\].box.max: must exceed min"},
         BadCase{"not_yaml", "name: [unclosed", "bad.yaml: not valid YAML"},

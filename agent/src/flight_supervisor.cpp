@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "swarm/agent/state_beacon.h"
 #include "swarm/core/format.h"
 
 namespace swarm::agent {
@@ -29,6 +30,7 @@ void FlightSupervisor::launch(spline::BSpline curve, std::vector<Vec3> route,
                               std::vector<double> route_times, double launch_wall_s,
                               double now_wall_s) {
   curve_ = std::move(curve);
+  path_ = conflict::samplePath(*curve_);
   route_ = std::move(route);
   route_times_ = std::move(route_times);
   launch_wall_s_ = launch_wall_s;
@@ -36,12 +38,11 @@ void FlightSupervisor::launch(spline::BSpline curve, std::vector<Vec3> route,
 }
 
 Vec3 FlightSupervisor::position(double now_wall_s) const {
-  return curve_->eval(std::min(flightTime_sim_s(now_wall_s), curve_->tEnd()));
+  return bodyOnCurve(*curve_, flightTime_sim_s(now_wall_s));
 }
 
 Vec3 FlightSupervisor::velocity_mps_wall(double now_wall_s) const {
-  const double t = std::min(flightTime_sim_s(now_wall_s), curve_->tEnd());
-  return curve_->derivative(t, 1) * clock_.scale();
+  return bodyVelocityOnCurve_mps_wall(*curve_, flightTime_sim_s(now_wall_s), clock_);
 }
 
 bool FlightSupervisor::arrivedAt(double now_wall_s) const {
@@ -64,7 +65,9 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
   plan::ReplanInput in;
   in.current = &*curve_;
   in.start_sim_s = start_sim;
-  in.splice_time_s = t_rel + options_.replan_delay_wall_s * clock_.scale();
+  // A vehicle still hovering at its start after a launch delay changes what follows the hover.
+  in.splice_time_s =
+      std::max(t_rel + options_.replan_delay_wall_s * clock_.scale(), curve_->tBegin());
   in.route = route_;
   in.route_times = route_times_;
   in.goal_m = goal_m_;
@@ -87,9 +90,21 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
   } else {
     result = plan::avoidMoving(in, threats.validate, validity, plan, options_.replan);
   }
+  if (!result.ok() && parked && plan::insideAny(position(now_wall_s), threats.needed)) {
+    // Parked where another vehicle still has to pass: it may wait for this one to leave.
+    result = plan::makeWay(in, threats.validate, threats.needed, validity, plan, options_.make_way);
+    why = "parked in the way of others";
+  }
   if (!result.ok() && !parked) {
     // Nothing is clear: brake on the path if that meets the conflict later than flying on.
     plan::ReplanResult stop = plan::stopOnPath(in, validity, plan, options_.replan);
+    if (stop.ok() &&
+        plan::insideAny(stop.replan.curve.eval(stop.replan.curve.tEnd()), threats.needed)) {
+      // The stop would wait where another vehicle still has to pass: make way instead.
+      plan::ReplanResult aside =
+          plan::makeWay(in, threats.validate, threats.needed, validity, plan, options_.make_way);
+      if (aside.ok()) stop = std::move(aside);
+    }
     const double now_conflict =
         plan::firstConflictTime(*curve_, start_sim, in.splice_time_s, threats.validate, validity);
     // Nor brake into where a lost peer flies by its published plan while flying on keeps clear
@@ -104,7 +119,7 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
         plan::firstConflictTime(stop.replan.curve, start_sim, in.splice_time_s, threats.validate,
                                 validity) > now_conflict &&
         !intoLostPlans()) {
-      stop.replan.note = "nothing clear, braking";
+      if (stop.replan.kind == plan::ReplanKind::kStop) stop.replan.note = "nothing clear, braking";
       result = std::move(stop);
     } else {
       log_("warn", "no clear trajectory from the splice (" + why + ": " +
@@ -114,6 +129,7 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
   if (!result.ok()) return false;
   plan::Replan* r = &result.replan;
   curve_ = std::move(r->curve);
+  path_ = conflict::samplePath(*curve_);
   route_ = std::move(r->route);
   route_times_ = std::move(r->route_times);
   ++replans_;

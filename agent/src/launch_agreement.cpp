@@ -20,6 +20,12 @@ void LaunchOptions::validate() const {
   check(peer_wait_wall_s, "peer_wait_wall_s");
   check(wait_step_wall_s, "wait_step_wall_s");
   check(late_launch_wall_s, "late_launch_wall_s");
+  check(late_start_limit_wall_s, "late_start_limit_wall_s");
+  if (late_start_limit_wall_s < late_launch_wall_s) {
+    throw std::invalid_argument(
+        "launch: late_start_limit_wall_s (" + core::fmt(late_start_limit_wall_s) +
+        ") must be at least late_launch_wall_s (" + core::fmt(late_launch_wall_s) + ")");
+  }
   rejoin.validate();
 }
 
@@ -86,6 +92,10 @@ LaunchDecision LaunchAgreement::decide(double now_wall_s, const LaunchSituation&
       launch_wall_s_ = now_wall_s + options_.launch_guard_wall_s + options_.wait_step_wall_s;
     }
     return LaunchDecision::kWaitForAbove;
+  }
+  if (now_wall_s - launch_wall_s_ > options_.late_start_limit_wall_s) {
+    launch_wall_s_ = now_wall_s + options_.launch_guard_wall_s + options_.wait_step_wall_s;
+    return LaunchDecision::kLate;
   }
   return LaunchDecision::kLaunch;
 }

@@ -1,10 +1,12 @@
 /// swarm_agent: one vehicle process of the decentralized UAV swarm.
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -26,6 +28,44 @@ using swarm::cli::ExitCode;
 constexpr std::chrono::milliseconds kLoopPeriod{5};
 /// Period of the body-state file updates, wall seconds.
 constexpr double kBodyFilePeriodS = 0.1;
+/// How often the heartbeat thread looks whether a state is overdue (the beacon keeps the rate).
+constexpr std::chrono::milliseconds kHeartbeatPeriod{10};
+/// How long a state may be overdue before the heartbeat thread publishes it instead of the
+/// loop (which steps every 5 ms when it keeps up), wall seconds.
+constexpr double kHeartbeatLateS = 0.1;
+
+/// Ticks the vehicle's heartbeat from its own thread until destroyed (then joined), so states
+/// keep flowing while a step plans or negotiates for seconds on a loaded machine.
+class HeartbeatThread {
+ public:
+  HeartbeatThread(swarm::agent::Vehicle& vehicle, std::function<double()> now)
+      : thread_([this, &vehicle, now = std::move(now)] { run(vehicle, now); }) {}
+  ~HeartbeatThread() {
+    stop_.store(true);
+    thread_.join();
+  }
+  HeartbeatThread(const HeartbeatThread&) = delete;
+  HeartbeatThread& operator=(const HeartbeatThread&) = delete;
+
+ private:
+  void run(swarm::agent::Vehicle& vehicle, const std::function<double()>& now) {
+    bool failing = false;
+    while (!stop_.load()) {
+      try {
+        vehicle.heartbeat(now(), kHeartbeatLateS);
+        failing = false;
+      } catch (const std::exception& e) {
+        // The loop's own writes report the same middleware failure; log each spell once.
+        if (!failing) swarm::cli::logLine("error", std::string("heartbeat: ") + e.what());
+        failing = true;
+      }
+      std::this_thread::sleep_for(kHeartbeatPeriod);
+    }
+  }
+
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
 
 /// Options of a flying vehicle process beyond the network.
 struct FlyOptions {
@@ -86,14 +126,17 @@ int fly(const swarm::config::Scenario& scenario, swarm::VehicleId id,
       swarm::dds::makeFastDdsTransport(swarm::agent::ddsOptionsFor(scenario, net, name));
   swarm::agent::Vehicle vehicle(scenario, id, world, *transport, boot, swarm::cli::logLine, body);
   double next_body_s = 0.0;
-  while (!vehicle.finished() && !swarm::cli::stopRequested()) {
-    const double t = now();
-    vehicle.step(t);
-    if (!fo.body_file.empty() && t >= next_body_s) {
-      writeBody(fo.body_file, id, vehicle.bodyPosition(t));
-      next_body_s = t + kBodyFilePeriodS;
+  {
+    const HeartbeatThread heartbeat(vehicle, now);
+    while (!vehicle.finished() && !swarm::cli::stopRequested()) {
+      const double t = now();
+      vehicle.step(t);
+      if (!fo.body_file.empty() && t >= next_body_s) {
+        writeBody(fo.body_file, id, vehicle.bodyPosition(t));
+        next_body_s = t + kBodyFilePeriodS;
+      }
+      std::this_thread::sleep_for(kLoopPeriod);
     }
-    std::this_thread::sleep_for(kLoopPeriod);
   }
   if (!fo.body_file.empty() && vehicle.phase() == swarm::msg::Phase::kArrived) {
     std::remove(fo.body_file.c_str());  // landed: a later start begins from the scenario again
@@ -104,7 +147,10 @@ int fly(const swarm::config::Scenario& scenario, swarm::VehicleId id,
             << s.planned_duration_s << " s, flown " << s.flown_duration_s << " s, revisions "
             << s.revisions << ", relaunches " << s.relaunches << ", rejoins " << s.rejoins
             << ", peers mismatched " << s.mismatched_peers << ", rejected " << s.counters.rejected
-            << ", undecodable " << s.counters.undecodable;
+            << ", undecodable " << s.counters.undecodable << ", unknown_vehicle "
+            << s.membership.unknown_vehicle << ", duplicate_writer "
+            << s.membership.duplicate_writer << ", partition_mismatch "
+            << s.membership.partition_mismatch;
   if (!vehicle.failureReason().empty()) std::cout << ", reason: " << vehicle.failureReason();
   if (swarm::cli::stopRequested()) std::cout << ", stopped by signal";
   std::cout << std::endl;

@@ -20,19 +20,35 @@ void NegotiatorOptions::validate() const {
     throw std::invalid_argument("negotiation.keep_out_margin must be at least 1 (" +
                                 core::fmt(keep_out_margin) + ")");
   }
+  if (!(rescale_step_s > 0.0) || !std::isfinite(rescale_step_s)) {
+    throw std::invalid_argument("negotiation.rescale_step_s must be positive (" +
+                                core::fmt(rescale_step_s) + ")");
+  }
   if (!(max_delay_sim_s >= 0.0) || !std::isfinite(max_delay_sim_s)) {
     throw std::invalid_argument("negotiation.max_delay_sim_s must be finite and not negative (" +
                                 core::fmt(max_delay_sim_s) + ")");
   }
 }
 
-Negotiator::Negotiator(NegotiatorOptions options, VehicleId self) : options_(options), self_(self) {
+Negotiator::Negotiator(NegotiatorOptions options, VehicleId self,
+                       std::function<bool(const spline::BSpline&)> admissible)
+    : options_(options), self_(self), admissible_(std::move(admissible)) {
   options_.validate();
 }
 
-void Negotiator::setBase(spline::BSpline curve, std::vector<Vec3> route) {
+conflict::RescaleOptions Negotiator::rescaleOptions() const {
+  conflict::RescaleOptions ro;
+  ro.mode = options_.rescaling;
+  ro.max_delay_s = options_.max_delay_sim_s;
+  ro.thesis_step_s = options_.rescale_step_s;
+  ro.admissible = admissible_;
+  return ro;
+}
+
+void Negotiator::setBase(spline::BSpline curve, std::vector<Vec3> route,
+                         std::vector<double> route_times) {
   conflict::PathSamples path = conflict::samplePath(curve);
-  base_ = BasePlan{std::move(curve), std::move(route), std::move(path)};
+  base_ = BasePlan{std::move(curve), std::move(route), std::move(route_times), std::move(path)};
   timing_ = {};
   resolved_ = false;
   last_inputs_.reset();
@@ -95,11 +111,9 @@ NegotiationRound Negotiator::rescale(const std::vector<conflict::Obstruction>& o
     return round;
   }
   last_inputs_ = round.inputs;
-  conflict::RescaleOptions ro;
-  ro.max_delay_s = options_.max_delay_sim_s;
   const conflict::RescaleResult r =
-      conflict::rescaleToPassAfter(base_->curve, launch_sim_s, obstructions, ro);
-  round.changed = r.factor != timing_.factor || r.delay_s != timing_.delay_s;
+      conflict::rescaleToPassAfter(base_->curve, launch_sim_s, obstructions, rescaleOptions());
+  round.changed = !r.sameTimingAs(timing_);
   resolved_ = r.resolved;
   timing_ = r;
   return round;
@@ -124,6 +138,28 @@ std::vector<roadmap::KeepOut> Negotiator::standingRegions(
   return out;
 }
 
+std::vector<roadmap::KeepOut> Negotiator::pathRegions(
+    const std::vector<conflict::Obstruction>& obstructions, VehicleId blocker, const Vec3& start,
+    const Vec3& goal) {
+  std::vector<roadmap::KeepOut> out;
+  if (paths_kept_out_of_.count(blocker)) return out;
+  const conflict::Obstruction* path = nullptr;
+  for (const conflict::Obstruction& o : obstructions) {
+    if (o.id == blocker && o.curve.duration() > 0.0 && o.speed_bound_mps > 0.0 &&
+        (!path || o.curve.duration() > path->curve.duration())) {
+      path = &o;
+    }
+  }
+  if (!path) return out;
+  paths_kept_out_of_.insert(blocker);
+  const double radius = path->required_m * options_.keep_out_margin;
+  for (const Vec3& p : conflict::samplePath(path->curve, radius / 2.0).points) {
+    if ((p - start).norm() < 2.0 * radius || (p - goal).norm() < 2.0 * radius) continue;
+    out.push_back({p, radius});
+  }
+  return out;
+}
+
 bool Negotiator::keepOutOf(const std::vector<roadmap::KeepOut>& regions) {
   bool grew = false;
   for (const roadmap::KeepOut& k : regions) {
@@ -140,15 +176,14 @@ bool Negotiator::keepOutOf(const std::vector<roadmap::KeepOut>& regions) {
 }
 
 bool Negotiator::adoptIfResolves(spline::BSpline curve, std::vector<Vec3> route,
+                                 std::vector<double> route_times,
                                  const std::vector<conflict::Obstruction>& obstructions,
                                  double launch_sim_s) {
-  conflict::RescaleOptions ro;
-  ro.max_delay_s = options_.max_delay_sim_s;
   const conflict::RescaleResult r =
-      conflict::rescaleToPassAfter(curve, launch_sim_s, obstructions, ro);
+      conflict::rescaleToPassAfter(curve, launch_sim_s, obstructions, rescaleOptions());
   if (!r.resolved) return false;
   const std::optional<std::vector<double>> inputs = last_inputs_;
-  setBase(std::move(curve), std::move(route));
+  setBase(std::move(curve), std::move(route), std::move(route_times));
   timing_ = r;
   resolved_ = true;
   last_inputs_ = inputs;
@@ -162,9 +197,9 @@ void Negotiator::checkFrozen(const std::vector<conflict::Obstruction>& obstructi
 }
 
 std::vector<double> Negotiator::rescaledWaypointTimes() const {
-  std::vector<double> times = plan::waypointTimes(base_->curve);
+  std::vector<double> times = base_->route_times;
   const double t0 = base_->curve.tBegin();
-  for (double& t : times) t = t0 + timing_.factor * (t - t0) + timing_.delay_s;
+  for (double& t : times) t = timing_.timeOf(t, t0);
   return times;
 }
 

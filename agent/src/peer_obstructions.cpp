@@ -16,9 +16,11 @@ void PeerObstructionOptions::validate() const {
                                   " must be positive and finite (" + core::fmt(v) + ")");
     }
   };
-  check(lost_lookahead_sim_s, "lost_lookahead_sim_s");
+  check(lost_early_sim_s, "lost_early_sim_s");
   check(lost_sample_spacing_m, "lost_sample_spacing_m");
   check(lost_grace_sim_s, "lost_grace_sim_s");
+  check(give_way_wall_s, "give_way_wall_s");
+  check(in_flight_tie_sim_s, "in_flight_tie_sim_s");
 }
 
 PeerObstructions::PeerObstructions(PeerObstructionOptions options, const config::Scenario& scenario,
@@ -58,19 +60,23 @@ std::vector<conflict::Obstruction> PeerObstructions::lostRegion(const Peer& peer
     out.push_back(conflict::makeObstruction(pid, spline::BSpline::constant(peer.state->position_m),
                                             now_sim_s, sep));
   }
-  // Unheard, it may have stopped or slowed anywhere on its path since it was last heard of. Once
-  // its trajectory has ended by the grace period it has either arrived (it stays at its goal,
-  // the end of its trajectory) or crashed (it stays where it was last heard of): blocking its
-  // whole path for ever would leave everyone who must cross it parked.
+  // Unheard, it may have stopped or slowed anywhere on its path since it was last heard of, but
+  // it is nowhere ahead of its plan: each point binds from when the plan reaches it, so a curve
+  // clear of the region now stays clear as time goes on, and whoever flies ahead of it on the
+  // same path is not caught by it. Once its trajectory has ended by the grace period it has
+  // either arrived (it stays at its goal, the end of its trajectory) or crashed (it stays where
+  // it was last heard of): blocking its whole path for ever would leave everyone who must cross
+  // it parked.
   if (now_sim_s - start_sim_s > curve.tEnd() + options_.lost_grace_sim_s) return out;
   const double from = std::clamp(last_heard_sim_s - start_sim_s, curve.tBegin(), curve.tEnd());
-  const double to =
-      std::clamp(now_sim_s + options_.lost_lookahead_sim_s - start_sim_s, from, curve.tEnd());
   const double step =
       options_.lost_sample_spacing_m / std::max(curve.derivativeCurve().hullNormBound(), 1e-3);
-  for (double t = from; t <= to; t += step) {
-    out.push_back(
-        conflict::makeObstruction(pid, spline::BSpline::constant(curve.eval(t)), now_sim_s, sep));
+  for (double t = from;; t = std::min(t + step, curve.tEnd())) {
+    conflict::Obstruction o =
+        conflict::makeObstruction(pid, spline::BSpline::constant(curve.eval(t)), now_sim_s, sep);
+    o.binds_from_sim_s = start_sim_s + t - options_.lost_early_sim_s;
+    out.push_back(std::move(o));
+    if (t >= curve.tEnd()) break;
   }
   return out;
 }
@@ -95,8 +101,25 @@ std::vector<conflict::Obstruction> PeerObstructions::unheardStarts(const PeerTab
   return out;
 }
 
-std::vector<conflict::Obstruction> PeerObstructions::inFlight(const PeerTable& peers,
-                                                              double now_wall_s, bool all) const {
+std::set<VehicleId> PeerObstructions::aheadInFlight(const PeerTable& peers,
+                                                    const spline::BSpline& curve,
+                                                    const conflict::PathSamples& path,
+                                                    double launch_wall_s) const {
+  const conflict::TimedCurve mine = conflict::makeTimedCurve(curve, clock_.toSim_s(launch_wall_s));
+  std::set<VehicleId> ahead;
+  for (const auto& [pid, peer] : peers.peers()) {
+    if (peer.trajectory.status != msg::TrajectoryStatus::kCommitted) continue;
+    const conflict::Obstruction theirs = trajectoryOf(peer);
+    const std::optional<bool> first =
+        conflict::passesFirstInFlight(pid, peer.path, theirs.timed(), self_, path, mine,
+                                      theirs.required_m, options_.in_flight_tie_sim_s);
+    if (first.value_or(pid < self_)) ahead.insert(pid);
+  }
+  return ahead;
+}
+
+std::vector<conflict::Obstruction> PeerObstructions::inFlight(
+    const PeerTable& peers, double now_wall_s, bool all, const std::set<VehicleId>& ahead) const {
   std::vector<conflict::Obstruction> out;
   for (const auto& [pid, peer] : peers.peers()) {
     if (peer.trajectory.status == msg::TrajectoryStatus::kNegotiating && !peer.lost) {
@@ -109,14 +132,57 @@ std::vector<conflict::Obstruction> PeerObstructions::inFlight(const PeerTable& p
       if (health_.deafToMe(peer)) out.push_back(std::move(traj));
       continue;
     }
-    if (health_.cannotYield(peer) || all || pid < self_) {
+    if (health_.cannotYield(peer) || ahead.count(pid)) {
       out.push_back(trajectoryOf(peer));
+    } else if (all) {
+      // It gives way once it has heard this vehicle's new plan; until then, and where it parks
+      // at its end, it binds.
+      conflict::Obstruction flying = trajectoryOf(peer);
+      const double end_sim_s = flying.start_sim_s + flying.curve.tEnd();
+      conflict::Obstruction parked = conflict::makeObstruction(
+          pid, spline::BSpline::constant(flying.curve.eval(flying.curve.tEnd())),
+          clock_.toSim_s(now_wall_s), flying.required_m);
+      parked.binds_from_sim_s = end_sim_s;
+      flying.binds_until_sim_s = clock_.toSim_s(now_wall_s + options_.give_way_wall_s);
+      out.push_back(std::move(flying));
+      out.push_back(std::move(parked));
     }
     if (peer.lost) {
       for (conflict::Obstruction& o : lostRegion(peer, now_wall_s)) out.push_back(std::move(o));
     }
   }
   for (conflict::Obstruction& o : unheardStarts(peers, now_wall_s)) out.push_back(std::move(o));
+  return out;
+}
+
+std::vector<roadmap::KeepOut> PeerObstructions::stillNeeded(const PeerTable& peers,
+                                                            double now_wall_s,
+                                                            double margin) const {
+  std::vector<roadmap::KeepOut> out;
+  const double now_sim_s = clock_.toSim_s(now_wall_s);
+  for (const auto& [pid, peer] : peers.peers()) {
+    const msg::TrajectoryStatus status = peer.trajectory.status;
+    if (peer.lost || (status != msg::TrajectoryStatus::kNegotiating &&
+                      status != msg::TrajectoryStatus::kCommitted)) {
+      continue;
+    }
+    const conflict::Obstruction o = trajectoryOf(peer);
+    const double t_begin = o.curve.tBegin();
+    const double t_end = o.curve.tEnd();
+    const double from = status == msg::TrajectoryStatus::kNegotiating
+                            ? t_begin
+                            : t_begin + (now_sim_s - o.start_sim_s);
+    if (from >= t_end) continue;  // arrived: it stands at its goal
+    const double radius = o.required_m * margin;
+    const conflict::PathSamples path = conflict::samplePath(o.curve, radius / 2.0);
+    const std::size_t n = path.points.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double t =
+          n > 1 ? t_begin + (t_end - t_begin) * static_cast<double>(i) / static_cast<double>(n - 1)
+                : t_begin;
+      if (t >= from - 1e-9 || i + 1 == n) out.push_back({path.points[i], radius});
+    }
+  }
   return out;
 }
 

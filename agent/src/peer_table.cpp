@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "swarm/msg/validate.h"
+#include "swarm/spline/thesis_spline.h"
 
 namespace swarm::agent {
 
@@ -30,7 +31,7 @@ bool PeerTable::offer(const msg::Trajectory& t, double now_s, std::string& why) 
   const bool mismatch = !own_digests_.count(t.roadmap_digest);
   Peer peer{t,
             curve,
-            same_shape ? it->second.path : conflict::samplePath(curve),
+            same_shape ? it->second.path : conflict::samplePath(spline::withoutKnotShift(curve)),
             std::nullopt,
             mismatch,
             false,

@@ -1,6 +1,7 @@
 #include "swarm/agent/vehicle.h"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 #include "swarm/core/format.h"
@@ -25,19 +26,25 @@ std::string where(const Vec3& p) {
 VehicleOptions VehicleOptions::fromScenario(const config::Scenario& scenario) {
   const config::RuntimeOptions& rt = scenario.runtime;
   VehicleOptions o;
+  o.membership.mode = scenario.membership;
+  o.membership.stranger_radius_m = scenario.separation_m;
   o.health.peer_silence_wall_s = rt.peer_silence_wall_s;
   o.negotiation.separation_m = scenario.separation_m;
   o.negotiation.max_delay_sim_s = rt.max_delay_sim_s;
+  o.negotiation.rescaling = scenario.trajectory.rescaling;
+  o.negotiation.rescale_step_s = scenario.trajectory.rescale_step_s;
   o.launch.negotiation_window_wall_s = rt.negotiation_window_wall_s;
   o.launch.launch_guard_wall_s = rt.launch_guard_wall_s;
   o.launch.peer_wait_wall_s = rt.peer_wait_wall_s;
   o.flight.check_period_wall_s = rt.check_period_wall_s;
   o.flight.replan_delay_wall_s = rt.replan_delay_wall_s;
+  o.obstructions.give_way_wall_s = 2.0 * rt.check_period_wall_s + rt.replan_delay_wall_s;
   o.validate();
   return o;
 }
 
 void VehicleOptions::validate() const {
+  membership.validate();
   health.validate();
   obstructions.validate();
   negotiation.validate();
@@ -62,13 +69,16 @@ Vehicle::Vehicle(const config::Scenario& scenario, VehicleId id, plan::World& wo
       clock_(scenario.runtime.time_scale),
       boot_wall_s_(boot_time_s),
       resume_from_(resume_from),
+      membership_(options_.membership, rosterOf(scenario), log_),
       peers_(id, world.digest(), options_.health.clock),
       health_(id, rosterOf(scenario), options_.health, log_),
       view_(options_.obstructions, scenario, health_, id),
-      negotiator_(options_.negotiation, id),
+      negotiator_(options_.negotiation, id,
+                  [this](const spline::BSpline& c) { return admissible(c); }),
       launch_(options_.launch, id, boot_time_s),
       obstacles_(options_.obstacles, log_),
-      flight_(options_.flight, scenario.vehicle(id)->goal_m, clock_, log_) {}
+      flight_(options_.flight, scenario.vehicle(id)->goal_m, clock_, log_),
+      beacon_(transport, id, scenario.runtime.state_rate_hz, clock_) {}
 
 void Vehicle::step(double now_s) {
   if (finished_) return;
@@ -81,13 +91,31 @@ void Vehicle::step(double now_s) {
     decideLaunch(now_s);
   }
   if (phase_ == msg::Phase::kFlying || phase_ == msg::Phase::kArrived) fly(now_s);
-  if (phase_ == msg::Phase::kFailed) {
-    publishStateIfDue(now_s, failed_at_, Vec3::Zero(), 0.0);
-    if (now_s - finished_at_wall_s_ >= options_.final_announce_wall_s) finished_ = true;
+  if (phase_ == msg::Phase::kFailed &&
+      now_s - finished_at_wall_s_ >= options_.final_announce_wall_s) {
+    finished_ = true;
   }
   if (phase_ != msg::Phase::kFailed && phase_ != msg::Phase::kArrived &&
       now_s - boot_wall_s_ > scenario_.runtime.timeout_wall_s) {
     fail("timed out after " + fmt(scenario_.runtime.timeout_wall_s) + " s", now_s);
+  }
+  syncBeacon();
+  beacon_.tick(now_s);
+}
+
+void Vehicle::syncBeacon() {
+  if (phase_ == msg::Phase::kPlanning) return;
+  const BeaconFacts facts{phase_, published_ ? published_->revision : 0, health_.heardList(peers_)};
+  if (phase_ == msg::Phase::kNegotiating) {
+    // The heartbeat goes on while the vehicle waits at its start, whatever it waits for.
+    beacon_.standAt(negotiator_.base().curve.eval(negotiator_.base().curve.tBegin()), facts);
+  } else if (phase_ == msg::Phase::kFailed) {
+    beacon_.standAt(failed_at_, facts);
+  } else if (beacon_curve_revision_ != facts.revision) {
+    beacon_.fly(flight_.curve(), flight_.launch_wall_s(), facts);
+    beacon_curve_revision_ = facts.revision;
+  } else {
+    beacon_.update(facts);
   }
 }
 
@@ -95,16 +123,49 @@ Vec3 Vehicle::start() const {
   return resume_from_ ? *resume_from_ : scenario_.vehicle(id_)->start_m;
 }
 
+std::vector<Vec3> Vehicle::viaAhead() const {
+  const config::VehicleSpec& spec = *scenario_.vehicle(id_);
+  if (!resume_from_ || spec.via_m.empty()) return spec.via_m;
+  // Resumed from its body: the via points after the route segment nearest to it.
+  std::vector<Vec3> route{spec.start_m};
+  route.insert(route.end(), spec.via_m.begin(), spec.via_m.end());
+  route.push_back(spec.goal_m);
+  std::size_t nearest = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < route.size(); ++i) {
+    const Vec3 d = route[i + 1] - route[i];
+    const double u = std::clamp((*resume_from_ - route[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    const double dist = (route[i] + u * d - *resume_from_).norm();
+    if (dist < best) {
+      best = dist;
+      nearest = i;
+    }
+  }
+  return {spec.via_m.begin() + static_cast<long>(std::min(nearest, spec.via_m.size())),
+          spec.via_m.end()};
+}
+
+plan::VehiclePlan Vehicle::planRoute(const plan::PlanOptions& options) const {
+  return plan::planVehicle(world_, start(), scenario_.vehicle(id_)->goal_m, options, viaAhead());
+}
+
+bool Vehicle::admissible(const spline::BSpline& curve) const {
+  const plan::PlanOptions o = planOptions();
+  const spline::LimitBounds b = spline::limitBounds(curve, o.fit.bound_relative_tolerance);
+  return b.speed_mps <= o.fit.v_max_mps && b.accel_mps2 <= o.fit.a_max_mps2 &&
+         plan::curveFree(curve, {curve.tBegin(), curve.tEnd()}, world_.map(),
+                         world_.safetyDistance(), o.curve_check_tolerance_m);
+}
+
 void Vehicle::plan(double now_wall_s) {
   if (resume_from_) log_("info", "resuming from the body's position " + where(*resume_from_));
-  plan::VehiclePlan p = plan::planVehicle(world_, start(), scenario_.vehicle(id_)->goal_m,
-                                          plan::planOptionsFor(scenario_));
+  plan::VehiclePlan p = planRoute(plan::planOptionsFor(scenario_));
   if (p.status != PlanStatus::kOk) {
     fail(std::string("planning failed: ") + std::string(toString(p.status)), now_wall_s);
     return;
   }
   const std::size_t waypoints = p.waypoints.size();
-  negotiator_.setBase(std::move(*p.spline), std::move(p.waypoints));
+  negotiator_.setBase(std::move(*p.spline), std::move(p.waypoints), std::move(p.waypoint_times));
   launch_.planReady(now_wall_s);
   phase_ = msg::Phase::kNegotiating;
   log_("info", "vehicle " + std::to_string(id_.value()) + " planned: " + std::to_string(waypoints) +
@@ -116,6 +177,9 @@ void Vehicle::plan(double now_wall_s) {
 
 void Vehicle::ingest(double now_wall_s) {
   Inbox in = transport_.poll();
+  for (msg::Obstacle& o : membership_.screen(in, now_wall_s, clock_)) {
+    in.obstacles.push_back(std::move(o));
+  }
   peers_.countUndecodable(in.undecodable);
   for (const msg::Trajectory& t : in.trajectories) {
     std::string why;
@@ -176,15 +240,15 @@ void Vehicle::applyObstacles(const std::vector<msg::Obstacle>& obstacles, double
     const plan::PlanOptions opts = planOptions();
     if (!plan::curveFree(base, {base.tBegin(), base.tEnd()}, world_.map(), world_.safetyDistance(),
                          opts.curve_check_tolerance_m)) {
-      plan::VehiclePlan p =
-          plan::planVehicle(world_, start(), scenario_.vehicle(id_)->goal_m, opts);
+      plan::VehiclePlan p = planRoute(opts);
       if (p.status != PlanStatus::kOk) {
         fail(std::string("replanning around a new obstacle failed: ") +
                  std::string(toString(p.status)),
              now_wall_s);
         return;
       }
-      negotiator_.setBase(std::move(*p.spline), std::move(p.waypoints));
+      negotiator_.setBase(std::move(*p.spline), std::move(p.waypoints),
+                          std::move(p.waypoint_times));
       log_("info", "replanned before launch around a new obstacle: " +
                        fmt(negotiator_.base().length_m()) + " m");
       publishTrajectory(negotiator_.base().curve, msg::TrajectoryStatus::kNegotiating);
@@ -245,16 +309,20 @@ void Vehicle::negotiate(double now_wall_s) {
 
 bool Vehicle::reroute(const std::vector<conflict::Obstruction>& higher, double launch_sim_s) {
   const Vec3 goal = scenario_.vehicle(id_)->goal_m;
-  if (!negotiator_.keepOutOf(negotiator_.standingRegions(higher, start(), goal))) return false;
-  plan::VehiclePlan p = plan::planVehicle(world_, start(), goal, planOptions());
-  const std::string around =
-      std::to_string(negotiator_.keepOuts().size()) + " regions where vehicles stand still";
+  const std::optional<VehicleId> blocker = negotiator_.timing().blocker;
+  const bool grew =
+      negotiator_.keepOutOf(negotiator_.standingRegions(higher, start(), goal)) ||
+      (blocker && negotiator_.keepOutOf(negotiator_.pathRegions(higher, *blocker, start(), goal)));
+  if (!grew) return false;
+  plan::VehiclePlan p = planRoute(planOptions());
+  const std::string around = std::to_string(negotiator_.keepOuts().size()) +
+                             " regions where vehicles stand still or fly head-on";
   if (p.status != PlanStatus::kOk) {
     log_("warn", "no route around " + around + ": " + std::string(toString(p.status)));
     return false;
   }
-  if (!negotiator_.adoptIfResolves(std::move(*p.spline), std::move(p.waypoints), higher,
-                                   launch_sim_s)) {
+  if (!negotiator_.adoptIfResolves(std::move(*p.spline), std::move(p.waypoints),
+                                   std::move(p.waypoint_times), higher, launch_sim_s)) {
     log_("info", "a route around " + around + " exists but timing still cannot pass");
     return false;
   }
@@ -272,9 +340,6 @@ plan::PlanOptions Vehicle::planOptions() const {
 }
 
 void Vehicle::decideLaunch(double now_wall_s) {
-  // The heartbeat goes on while the vehicle waits at its start, whatever it waits for.
-  const Vec3 at_start = negotiator_.base().curve.eval(negotiator_.base().curve.tBegin());
-  publishStateIfDue(now_wall_s, at_start, Vec3::Zero(), 0.0);
   const double launch_before = launch_.launch_wall_s();
   LaunchSituation situation;
   situation.roster_complete = health_.neverHeard(peers_).empty();
@@ -331,6 +396,12 @@ void Vehicle::decideLaunch(double now_wall_s) {
       logLaunchedWithout();
       if (launch_.launch_wall_s() != launch_before) negotiation_dirty_ = true;
       return;
+    case LaunchDecision::kLate:
+      log_("info", "ready " + fmt(now_wall_s - launch_before) +
+                       " s after the launch time: negotiating for a launch at " +
+                       fmt(launch_.launch_wall_s()));
+      negotiation_dirty_ = true;
+      return;
     case LaunchDecision::kLaunch:
       break;
   }
@@ -341,7 +412,8 @@ void Vehicle::decideLaunch(double now_wall_s) {
   publishTrajectory(flight_.curve(), msg::TrajectoryStatus::kCommitted);
   epoch_.observe(*published_);
   log_("info", "launching: stretch " + fmt(negotiator_.timing().factor) + ", delay " +
-                   fmt(negotiator_.timing().delay_s) + " s, revision " +
+                   fmt(negotiator_.timing().delay_s) + " s, knot shift " +
+                   fmt(negotiator_.timing().knot_shift_s) + " s, revision " +
                    std::to_string(revision_ - 1));
 }
 
@@ -349,8 +421,14 @@ void Vehicle::fly(double now_wall_s) {
   if (phase_ == msg::Phase::kFlying && flight_.checkDue(now_wall_s)) {
     const std::vector<conflict::Obstruction> obstacles =
         obstacles_.obstructions(now_wall_s, clock_, world_.bounds(), world_.safetyDistance());
-    FlightThreats threats{{view_.inFlight(peers_, now_wall_s, false)},
-                          {view_.inFlight(peers_, now_wall_s, true)}};
+    const std::set<VehicleId> ahead =
+        view_.aheadInFlight(peers_, flight_.curve(), flight_.path(), flight_.launch_wall_s());
+    FlightThreats threats{
+        {view_.inFlight(peers_, now_wall_s, false, ahead)},
+        {view_.inFlight(peers_, now_wall_s, true, ahead)},
+        {},
+        {},
+        view_.stillNeeded(peers_, now_wall_s, options_.negotiation.keep_out_margin)};
     threats.trigger.moving.insert(threats.trigger.moving.end(), obstacles.begin(), obstacles.end());
     threats.validate.moving.insert(threats.validate.moving.end(), obstacles.begin(),
                                    obstacles.end());
@@ -374,13 +452,8 @@ void Vehicle::fly(double now_wall_s) {
   if (phase_ == msg::Phase::kFlying && flight_.arrivedAt(now_wall_s)) {
     phase_ = msg::Phase::kArrived;
     finished_at_wall_s_ = now_wall_s;
-    next_state_wall_s_ = now_wall_s;
     log_("info", "arrived");
   }
-  const double t = std::min(flight_.flightTime_sim_s(now_wall_s), flight_.curve().tEnd());
-  const Vec3 v =
-      phase_ == msg::Phase::kArrived ? Vec3::Zero() : flight_.velocity_mps_wall(now_wall_s);
-  publishStateIfDue(now_wall_s, flight_.position(now_wall_s), v, t);
   if (phase_ == msg::Phase::kArrived &&
       now_wall_s - finished_at_wall_s_ >= options_.final_announce_wall_s) {
     finished_ = true;
@@ -414,22 +487,6 @@ void Vehicle::publishHolding() {
   publishTrajectory(spline::BSpline::constant(start()), msg::TrajectoryStatus::kHolding);
 }
 
-void Vehicle::publishStateIfDue(double now_wall_s, const Vec3& p, const Vec3& v_mps_wall,
-                                double flight_time_sim_s) {
-  if (now_wall_s < next_state_wall_s_) return;
-  next_state_wall_s_ = now_wall_s + 1.0 / scenario_.runtime.state_rate_hz;
-  msg::VehicleState s;
-  s.vehicle = id_;
-  s.sent_wall_s = now_wall_s;
-  s.flight_sim_s = flight_time_sim_s;
-  s.position_m = p;
-  s.velocity_mps_wall = v_mps_wall;
-  s.phase = phase_;
-  s.revision = published_ ? published_->revision : 0;
-  s.heard = health_.heardList(peers_);
-  transport_.publishState(s);
-}
-
 void Vehicle::fail(const std::string& why, double now_wall_s) {
   failure_ = why;
   const msg::Phase before = phase_;
@@ -441,7 +498,6 @@ void Vehicle::fail(const std::string& why, double now_wall_s) {
   if (flight_.launched() && before == msg::Phase::kFlying) here = flight_.position(now_wall_s);
   publishTrajectory(spline::BSpline::constant(here), msg::TrajectoryStatus::kFailed);
   failed_at_ = here;
-  next_state_wall_s_ = 0.0;
 }
 
 Vec3 Vehicle::bodyPosition(double now_s) const {
@@ -466,6 +522,7 @@ VehicleSummary Vehicle::summary() const {
   s.static_obstacles = obstacles_.staticApplied();
   for (const auto& [id, peer] : peers_.peers()) s.mismatched_peers += peer.digest_mismatch;
   s.counters = peers_.counters();
+  s.membership = membership_.counters();
   return s;
 }
 

@@ -52,7 +52,7 @@ swarm::config::Scenario benchWorld(int samples) {
   s.limits = {0.3, 1.0, 1.0, 0.1};
   s.roadmap = {7, samples, 10, 6.0, 50};
   s.separation_m = 1.0;
-  s.vehicles = {{swarm::VehicleId(1), {1, 1, 1}, {59, 59, 11}}};
+  s.vehicles = {{swarm::VehicleId(1), {1, 1, 1}, {59, 59, 11}, {}}};
   return s;
 }
 

@@ -1,7 +1,10 @@
 /// swarm_paperbench: regenerates, on maps built like the papers' (dynamic-JPS forest;
-/// TDC-JPS 2D 60×50, 120×120 and 3D 20×20×10, 30×30×15), the comparison of A*, JPS, dynamic
-/// JPS and TDC-JPS — nodes, time, path length, maximum turning angle, minimum obstacle
-/// distance — plus the open-3D jump-bound sweep. Prints JSON, or Markdown tables with
+/// TDC-JPS 2D 60×50, 120×120 with the paper's start/goal and random ones, 3D 20×20×10,
+/// 30×30×15), the comparison of A*, JPS, dynamic JPS (search, and replanning from a motion
+/// state) and TDC-JPS — nodes, time, path length, maximum turning angle, minimum obstacle
+/// distance — plus the open-3D jump-bound sweep and MCTS's success rate and time against the
+/// risk grid's size (the MDP paper: solved up to 10×10, failed at 15×15). Prints JSON, or Markdown
+/// tables with
 /// --markdown. Timing is measured here, at the benchmark boundary, never inside the planners.
 
 #include <CLI/CLI.hpp>
@@ -18,8 +21,10 @@
 #include "swarm/core/random.h"
 #include "swarm/grid/distance_field.h"
 #include "swarm/grid/dynamic_jps.h"
+#include "swarm/grid/mcts.h"
 #include "swarm/grid/moves.h"
 #include "swarm/grid/path_utils.h"
+#include "swarm/grid/risk_map.h"
 #include "swarm/grid/search.h"
 #include "swarm/grid/tdc_jps.h"
 
@@ -115,6 +120,17 @@ BenchMap blocks(int nx, int ny, int nz, double fill, int queries, std::uint64_t 
   return m;
 }
 
+/// The map with the single query s → t (both made free), as the TDC-JPS paper's 2D tables run.
+BenchMap paperQuery(BenchMap m, const Voxel& s, const Voxel& t) {
+  m.grid.setBlocked(s, false);
+  m.grid.setBlocked(t, false);
+  m.name += " paper query (" + std::to_string(s.x) + "," + std::to_string(s.y) + ")→(" +
+            std::to_string(t.x) + "," + std::to_string(t.y) + ")";
+  m.queries.clear();
+  if (astar(m.grid, s, t).status == PlanStatus::kOk) m.queries.emplace_back(s, t);
+  return m;
+}
+
 /// Figures of one planner over one map, averaged over the queries it solved.
 struct Row {
   std::string planner;
@@ -139,7 +155,8 @@ nlohmann::json toJson(const Row& r) {
 /// best time kept) so machine noise hits them alike.
 std::vector<Row> runMap(const BenchMap& m, int repeats) {
   const DistanceField field(m.grid);
-  const std::vector<std::string> planners = {"astar", "jps", "dynamic_jps", "tdc_jps"};
+  const std::vector<std::string> planners = {"astar", "jps", "dynamic_jps", "dynamic_jps_replan",
+                                             "tdc_jps"};
   std::vector<Row> rows(planners.size());
   for (std::size_t pi = 0; pi < planners.size(); ++pi) rows[pi].planner = planners[pi];
   for (std::size_t qi = 0; qi < m.queries.size(); ++qi) {
@@ -161,10 +178,17 @@ std::vector<Row> runMap(const BenchMap& m, int repeats) {
         }
         const double t0 = nowMs();
         if (p == "tdc_jps") {
-          const TdcJpsResult r = tdcJps(m.grid, field, sw, tw);
+          const TdcJpsResult r = tdcJps(m.grid, sw, tw);
           ok = r.search.status == PlanStatus::kOk;
           nodes = r.search.expansions;
           path = r.smoothed_m;
+        } else if (p == "dynamic_jps_replan") {
+          // Replanning under way: 2 m/s towards the goal, no previous path (reference = JPS's).
+          const DynamicReplan r =
+              replanDynamicJps(m.grid, motionStateFrom(sw, (tw - sw).normalized() * 2.0), tw, {});
+          ok = r.search.status == PlanStatus::kOk;
+          nodes = r.search.expansions;
+          path = r.waypoints_m;
         } else {
           SearchResult r = p == "astar" ? astar(m.grid, s, t)
                            : p == "jps" ? jps(m.grid, s, t)
@@ -241,6 +265,56 @@ nlohmann::json openSweep(int n, int queries, int repeats) {
   return out;
 }
 
+/// MCTS on N×N risk grids (the MDP paper's setting: 8 moves, start lower left, goal upper right,
+/// random obstacles): success rate (goal reached), how often its path is optimal (equal to
+/// Dijkstra's risk cost), the mean cost ratio and time; risk A* timed on the same maps.
+nlohmann::json mctsSweep(const std::vector<int>& sizes, int maps, std::uint64_t seed) {
+  nlohmann::json out;
+  for (int n : sizes) {
+    int solved = 0, optimal = 0, tried = 0;
+    double mcts_ms = 0.0, astar_ms = 0.0, ratio = 0.0, nodes = 0.0;
+    for (int k = 0; k < maps; ++k) {
+      SeededRng rng(seed + 1000 * static_cast<std::uint64_t>(n) + static_cast<std::uint64_t>(k));
+      OccupancyGrid g(n, n, 1, 1.0);
+      while (static_cast<double>(g.blockedCount()) < 0.15 * n * n) {
+        const int x = static_cast<int>(rng.uniform01() * n),
+                  y = static_cast<int>(rng.uniform01() * n);
+        g.setBlocked(Voxel{x, y, 0}, true);
+      }
+      const Voxel s{0, 0, 0}, t{n - 1, n - 1, 0};
+      g.setBlocked(s, false);
+      g.setBlocked(t, false);
+      const DistanceField field(g);
+      const RiskMap risk(g, field, RiskMapOptions{});
+      const SearchResult best = riskSearch(g, risk, s, t, false);
+      if (best.status != PlanStatus::kOk) continue;
+      ++tried;
+      double t0 = nowMs();
+      const SearchResult a = riskSearch(g, risk, s, t, true);
+      astar_ms += nowMs() - t0;
+      t0 = nowMs();
+      const SearchResult m = mctsPlan(g, risk, s, t, MctsOptions{});
+      mcts_ms += nowMs() - t0;
+      nodes += static_cast<double>(m.expansions);
+      if (m.status != PlanStatus::kOk || a.status != PlanStatus::kOk) continue;
+      ++solved;
+      const double c = riskPathCost(g, risk, m.path);
+      ratio += c / best.cost;
+      if (c <= best.cost * (1.0 + 1e-9)) ++optimal;
+    }
+    const double d = std::max(1, tried);
+    out.push_back({{"size", n},
+                   {"maps", tried},
+                   {"solved", solved},
+                   {"optimal", optimal},
+                   {"mean_cost_vs_dijkstra", solved > 0 ? ratio / solved : 0.0},
+                   {"mean_mcts_ms", mcts_ms / d},
+                   {"mean_mcts_tree_nodes", nodes / d},
+                   {"mean_risk_astar_ms", astar_ms / d}});
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -249,13 +323,17 @@ int main(int argc, char** argv) {
   bool markdown = false;
   app.add_option("--queries", queries, "start/goal pairs per map");
   app.add_option("--repeats", repeats, "timing repeats per query (best is kept)");
+  int mcts_maps = 20;
   app.add_flag("--markdown", markdown, "print Markdown tables instead of JSON");
+  app.add_option("--mcts-maps", mcts_maps, "random risk maps per size in the MCTS sweep");
   CLI11_PARSE(app, argc, argv);
   return swarm::cli::runGuarded("swarm_paperbench", [&]() -> int {
     std::vector<BenchMap> maps;
     for (double c : {0.05, 0.10, 0.15}) maps.push_back(forest(c, queries, 11));
     maps.push_back(blocks(60, 50, 1, 0.25, queries, 21));
+    maps.push_back(paperQuery(blocks(60, 50, 1, 0.25, 0, 21), Voxel{4, 4, 0}, Voxel{57, 47, 0}));
     maps.push_back(blocks(120, 120, 1, 0.25, queries, 22));
+    maps.push_back(paperQuery(blocks(120, 120, 1, 0.25, 0, 22), Voxel{4, 4, 0}, Voxel{117, 97, 0}));
     maps.push_back(blocks(20, 20, 10, 0.15, queries, 23));
     maps.push_back(blocks(30, 30, 15, 0.15, queries, 24));
     nlohmann::json out;
@@ -282,6 +360,20 @@ int main(int argc, char** argv) {
         }
       }
       out["maps"].push_back(jm);
+    }
+    out["mcts"] = mctsSweep({5, 10, 15, 20, 25, 30}, mcts_maps, 31);
+    if (markdown) {
+      std::cout << "\n#### MCTS against grid size (" << mcts_maps
+                << " random maps per size, 15 % blocked)\n\n| size | maps | goal reached | "
+                   "optimal | cost vs Dijkstra | MCTS ms | MCTS tree nodes | risk A* ms |\n"
+                   "|---|---|---|---|---|---|---|---|\n";
+      for (const auto& r : out["mcts"]) {
+        std::printf("| %dx%d | %d | %d | %d | %.3f | %.1f | %.0f | %.3f |\n", r["size"].get<int>(),
+                    r["size"].get<int>(), r["maps"].get<int>(), r["solved"].get<int>(),
+                    r["optimal"].get<int>(), r["mean_cost_vs_dijkstra"].get<double>(),
+                    r["mean_mcts_ms"].get<double>(), r["mean_mcts_tree_nodes"].get<double>(),
+                    r["mean_risk_astar_ms"].get<double>());
+      }
     }
     out["open_3d"].push_back(openSweep(64, std::max(5, queries / 2), repeats));
     out["open_3d"].push_back(openSweep(128, std::max(3, queries / 4), repeats));

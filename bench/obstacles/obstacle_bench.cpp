@@ -5,9 +5,10 @@
 ///    trajectory change of the run after it (an upper bound of the re-agreement: any later
 ///    change of anyone counts).
 /// 2. In process, the replanning step itself against its baseline in the same run: the splice
-///    replan of the thesis (roadmap update + detour between the waypoints around the blocked
-///    part + whole-tail regeneration) against planning the vehicle again from scratch from the
-///    splice point (query to the goal, shortening, fit). Prints one JSON object.
+///    replan after thesis §3.4 (roadmap update + detour between the waypoints around the blocked
+///    part + regeneration of the tail from the splice, where the thesis regenerates all of it)
+///    against planning the vehicle again from scratch from the splice point (query to the goal,
+///    shortening, fit). Prints one JSON object.
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -82,7 +83,7 @@ nlohmann::json replanStep(const std::string& scenario_path, int repeats) {
   in.current = &*p.spline;
   in.splice_time_s = 0.4 * p.spline->duration();
   in.route = p.waypoints;
-  in.route_times = swarm::plan::waypointTimes(*p.spline);
+  in.route_times = p.waypoint_times;
   in.goal_m = v.goal_m;
   const swarm::plan::ReplanOptions ro;
   const swarm::plan::WorldValidity validity(world, opts);

@@ -1,4 +1,4 @@
-# corridor5 with the tdc_jps grid planner (issue 5) instead of the PRM. The thesis experiment: five vehicles start close together on the west side, fly through one
+# corridor5 with the tdc_jps grid planner (issue 5) instead of the PRM. After the thesis experiment (Ch. 4; the tunnel is ours): five vehicles start close together on the west side, fly through one
 # narrow tunnel in a thick wall (a collapsed building's only passage) and spread to goals on the
 # east side. Their roadmap paths converge in the tunnel, so they must be separated in time.
 name: corridor5_tdc_jps

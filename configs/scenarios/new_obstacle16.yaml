@@ -18,9 +18,9 @@ roadmap: {seed: 42, samples: 5000, k_neighbours: 12, max_edge_length_m: 5.0}
 separation_m: 1.0
 runtime: {time_scale: 10.0, negotiation_window_s: 5.0, timeout_s: 240, max_delay_s: 400}
 scripted_obstacles:
-  # Falling debris beyond the first tunnel's exit, 40 s after launch, where the lanes of
-  # vehicles 2, 9 and 10 (through the first tunnel) pass about 12 s later.
-  - {id: 100, kind: static, appear_at_s: 40.0, shape: {sphere: {center: [31.3, 6.0, 4.4], radius_m: 0.5}}}
+  # Falling debris beyond the first tunnel's exit, 12 s after launch, where the lanes of
+  # vehicles 2, 9 and 10 (through the first tunnel) pass 16 to 20 s later at near-limit speed.
+  - {id: 100, kind: static, appear_at_s: 12.0, shape: {sphere: {center: [31.3, 6.0, 4.4], radius_m: 0.5}}}
 sensing: {mode: broadcast}
 vehicles:
   - {id: 1, start: [2, 2.5, 2.5], goal: [38, 2.5, 2.5]}

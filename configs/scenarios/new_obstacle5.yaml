@@ -1,4 +1,4 @@
-# The thesis' second experiment: corridor5, plus a static obstacle (falling debris) that appears
+# After the thesis's second experiment (Ch. 4: a new obstacle on UAV 1's path): corridor5, plus a static obstacle (falling debris) that appears
 # on vehicle 1's final leg 20 s after launch. Vehicle 1 must replan around it; the others' paths
 # stay as they are.
 name: new_obstacle5

@@ -56,8 +56,10 @@ TEST(LaunchAgreement, WaitsForSilentVehiclesUntilThePeerWaitEnds) {
   s.roster_complete = false;
   EXPECT_EQ(a.decide(kBoot + 3.0, s), LaunchDecision::kWaitForSilent);
   EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 4.5);
-  // After window + peer wait it launches without them.
-  EXPECT_EQ(a.decide(kBoot + 8.0, s), LaunchDecision::kLaunch);
+  // After window + peer wait it launches without them, at a launch time still ahead.
+  EXPECT_EQ(a.decide(kBoot + 8.0, s), LaunchDecision::kLate);
+  EXPECT_GT(a.launch_wall_s(), kBoot + 8.0);
+  EXPECT_EQ(a.decide(a.launch_wall_s(), s), LaunchDecision::kLaunch);
 }
 
 TEST(LaunchAgreement, HoldsForAnUnheardVehicleAndRejoinsWithBackoff) {
@@ -93,10 +95,25 @@ TEST(LaunchAgreement, RelaunchesAnOpenConflictAndWaitsForThoseAbove) {
   EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 7.7);
 }
 
+TEST(LaunchAgreement, NeverLaunchesAPlanTimedFromALaunchAlreadyPast) {
+  LaunchAgreement a({}, VehicleId(1), kBoot);
+  a.planReady(kBoot);
+  const double launch = a.launch_wall_s();
+  EXPECT_EQ(a.decide(launch + 0.05, ready()), LaunchDecision::kLaunch);
+  LaunchAgreement late({}, VehicleId(1), kBoot);
+  late.planReady(kBoot);
+  EXPECT_EQ(late.decide(launch + 20.0, ready()), LaunchDecision::kLate);
+  EXPECT_GT(late.launch_wall_s(), launch + 20.0);
+  EXPECT_EQ(late.decide(late.launch_wall_s(), ready()), LaunchDecision::kLaunch);
+}
+
 TEST(LaunchAgreement, OptionsAreValidated) {
   LaunchOptions o;
   o.launch_guard_wall_s = -1.0;
   EXPECT_THROW(LaunchAgreement(o, VehicleId(1), kBoot), std::invalid_argument);
+  LaunchOptions tight;
+  tight.late_start_limit_wall_s = tight.late_launch_wall_s / 2.0;
+  EXPECT_THROW(LaunchAgreement(tight, VehicleId(1), kBoot), std::invalid_argument);
 }
 
 }  // namespace

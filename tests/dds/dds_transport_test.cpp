@@ -171,6 +171,8 @@ agent::Inbox pollUntil(agent::Transport& t, const std::function<bool(const agent
     for (auto& x : in.states) all.states.push_back(x);
     for (auto& x : in.obstacles) all.obstacles.push_back(x);
     for (auto& x : in.lost_vehicles) all.lost_vehicles.push_back(x);
+    for (auto& x : in.trajectory_writers) all.trajectory_writers.push_back(std::move(x));
+    for (auto& x : in.duplicate_writers) all.duplicate_writers.push_back(std::move(x));
     if (done(all)) {
       break;
     }
@@ -293,6 +295,50 @@ TEST(DdsTransport, StatesAndObstaclesArriveAndStatesCanBeSkipped) {
   EXPECT_EQ(at_c.obstacles[0].id, 31u);
   EXPECT_EQ(at_c.obstacles[0].shape, msg::ObstacleShape::kBox);
   EXPECT_TRUE(at_c.states.empty());
+}
+
+/// One participant per vehicle id (agent/sender_binding.h): a second participant publishing as
+/// vehicle 3 is refused and reported with its writer's GUID; once the first leaves without having
+/// said it finished (a rejoin), the second one's latest trajectory is delivered at once.
+/// A synthetic trajectory that starts now (only a valid sample binds an id).
+msg::Trajectory liveTrajectory(std::uint32_t vehicle, std::uint32_t revision) {
+  msg::Trajectory t = testing::syntheticTrajectory(vehicle, revision);
+  const double now =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  t.launch_wall_s = now;
+  t.start_wall_s = now;
+  return t;
+}
+
+TEST(DdsTransport, SecondWriterForABoundVehicleIsRefusedUntilTheFirstLeaves) {
+  DdsOptions o;
+  o.domain_id = 127;
+  auto real = makeFastDdsTransport(o);
+  auto spoof = makeFastDdsTransport(o);
+  auto reader = makeFastDdsTransport(o);
+  real->publishTrajectory(liveTrajectory(3, 1));
+  const agent::Inbox first = pollUntil(
+      *reader, [](const agent::Inbox& i) { return !i.trajectories.empty(); }, 10s);
+  ASSERT_EQ(first.trajectories.size(), 1u);
+  ASSERT_EQ(first.trajectory_writers.size(), 1u);
+  EXPECT_FALSE(first.trajectory_writers[0].empty());
+  spoof->publishTrajectory(liveTrajectory(3, 9));
+  const agent::Inbox refused = pollUntil(
+      *reader, [](const agent::Inbox& i) { return !i.duplicate_writers.empty(); }, 10s);
+  ASSERT_EQ(refused.duplicate_writers.size(), 1u);
+  EXPECT_TRUE(refused.trajectories.empty()) << "the spoof's revision 9 is not delivered";
+  const agent::DuplicateWriterSample& d = refused.duplicate_writers[0];
+  EXPECT_EQ(d.vehicle, VehicleId(3));
+  EXPECT_EQ(d.kind, "trajectory");
+  EXPECT_NE(d.sender, first.trajectory_writers[0]);
+  EXPECT_EQ(first.trajectory_writers[0].rfind(d.bound_sender, 0), 0u)
+      << "bound to the real writer's participant";
+  real.reset();
+  const agent::Inbox after = pollUntil(
+      *reader, [](const agent::Inbox& i) { return !i.trajectories.empty(); }, 10s);
+  ASSERT_EQ(after.trajectories.size(), 1u);
+  EXPECT_EQ(after.trajectories[0].revision, 9u);
+  EXPECT_TRUE(after.lost_vehicles.empty()) << "an orderly leave is not a loss";
 }
 
 }  // namespace

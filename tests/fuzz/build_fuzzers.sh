@@ -32,7 +32,7 @@ compile() {
 objs=()
 pids=()
 # swarm_common's sources: every module of common/src but plan (swarm_plan, which needs the grid).
-for cpp in "$src"/common/src/{config,conflict,core,env,msg,roadmap,spline}/*.cpp; do
+for cpp in "$src"/common/src/{config,conflict,core,env,maps,msg,roadmap,spline}/*.cpp; do
   obj="$out/obj/$(basename "${cpp%.cpp}").o"
   objs+=("$obj")
   compile "$cpp" "$obj" "-fsanitize=fuzzer-no-link" &
@@ -44,9 +44,9 @@ for cpp in "$src"/common/src/{config,conflict,core,env,msg,roadmap,spline}/*.cpp
 done
 for pid in "${pids[@]}"; do wait "$pid"; done
 
-for name in fuzz_message fuzz_scenario; do
+for name in fuzz_message fuzz_scenario fuzz_maps; do
   compile "$src/tests/fuzz/$name.cpp" "$out/obj/$name.main.o" "-fsanitize=fuzzer"
-  "$cxx" "${flags[@]}" -fsanitize=fuzzer "$out/obj/$name.main.o" "${objs[@]}" -lyaml-cpp -lpthread \
+  "$cxx" "${flags[@]}" -fsanitize=fuzzer "$out/obj/$name.main.o" "${objs[@]}" -lyaml-cpp -loctomap -loctomath -lpthread \
     -o "$out/$name"
 done
-echo "built $out/fuzz_message $out/fuzz_scenario with $cxx"
+echo "built $out/fuzz_message $out/fuzz_scenario $out/fuzz_maps with $cxx"

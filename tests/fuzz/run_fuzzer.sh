@@ -2,7 +2,7 @@
 # Runs one libFuzzer harness for a bounded time, seeded with the committed regression inputs
 # (and, for the scenario loader, the project's scenario files). A finding leaves its input in
 # OUT_DIR/artifacts/ and fails the test.
-# Usage: run_fuzzer.sh SOURCE_DIR FUZZ_BUILD_DIR NAME SECONDS   (NAME: message or scenario)
+# Usage: run_fuzzer.sh SOURCE_DIR FUZZ_BUILD_DIR NAME SECONDS   (NAME: message, scenario or maps)
 set -u -o pipefail
 src="$1"
 build="$2"

@@ -8,7 +8,7 @@ src="$1"
 build="$2"
 corpus="${3:-$src/tests/fuzz/corpus}"
 status=0
-for name in message scenario; do
+for name in message scenario maps; do
   binary="$build/fuzz_$name"
   [[ -d "$corpus/$name" ]] || continue
   [[ -x "$binary" ]] || {

@@ -20,3 +20,8 @@ target_compile_definitions(movingai_full_test PRIVATE SWARM_MOVINGAI_DIR="${SWAR
                                                       SWARM_MOVINGAI_FULL)
 add_test(NAME movingai_full_test COMMAND movingai_full_test)
 set_tests_properties(movingai_full_test PROPERTIES LABELS long TIMEOUT 7200)
+
+# The runtime hook of dynamic JPS (plan::WorldValidity::routeFrom).
+add_executable(dynamic_replan_test dynamic_replan_test.cpp)
+target_link_libraries(dynamic_replan_test PRIVATE swarm_plan GTest::gtest_main)
+gtest_discover_tests(dynamic_replan_test PROPERTIES LABELS grid DISCOVERY_TIMEOUT 60)

@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "grid_test_util.h"
 #include "swarm/core/constants.h"
 #include "swarm/grid/distance_field.h"
 #include "swarm/grid/dwa.h"
+#include "swarm/grid/moves.h"
 #include "swarm/grid/path_utils.h"
 
 namespace swarm::grid {
@@ -129,7 +131,7 @@ TEST(PlanOnGrid, MisuseThrowsNamingTheProblem) {
     EXPECT_NE(std::string(e.what()).find("DynamicJpsOptions: b0"), std::string::npos);
   }
   o = {};
-  o.tdc_jps.momentum = 1.0;
+  o.tdc_jps.mu = 1.0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
   o = {};
   o.risk.sigma_m = 0.0;
@@ -181,80 +183,250 @@ TEST(DynamicJps, AdaptiveWeightsGiveALegalBoundedSuboptimalPath) {
   EXPECT_NEAR(pathCost(open, dyn.path), dyn.cost, 1e-9);
 }
 
+TEST(DynamicJps, AdaptiveWeightsAreThePaperFormula) {
+  Priority p = adaptivePriority(DynamicJpsOptions{});
+  p.horizon = 10.0;  // D
+  // f = a0^(1−h/D)·g + b0^(h/D)·h with a0 = 1.5, b0 = 2, g = 3, h = 5.
+  EXPECT_NEAR(p(3.0, 5.0), std::pow(1.5, 0.5) * 3.0 + std::pow(2.0, 0.5) * 5.0, 1e-12);
+  EXPECT_NEAR(p(3.0, 0.0), 1.5 * 3.0, 1e-12);
+  EXPECT_NEAR(p(3.0, 10.0), 3.0 + 2.0 * 10.0, 1e-12);
+  // D is the Euclidean start–target distance: (0,0,0)→(3,4,0) is 5 voxels.
+  EXPECT_NEAR(euclideanDistance(Voxel{0, 0, 0}, Voxel{3, 4, 0}), 5.0, 1e-12);
+}
+
+TEST(DynamicJps, MotionModelAndWindowAreThePapers) {
+  DynamicJpsOptions o;
+  MotionState s;
+  s.v_mps = 2.0;
+  s.phi_rad = kPi / 2;
+  // x += v·cosθ·cosφ·Δt, y += v·cosθ·sinφ·Δt, z += v·sinθ·Δt, φ += ω_φ·Δt.
+  MotionState n = propagateMotion(s, 2.0, 0.0, 0.5, 0.1);
+  EXPECT_NEAR(n.position_m.x(), 0.0, 1e-12);
+  EXPECT_NEAR(n.position_m.y(), 0.2, 1e-12);
+  EXPECT_NEAR(n.phi_rad, kPi / 2 + 0.05, 1e-12);
+  s.theta_rad = kPi / 6;
+  n = propagateMotion(s, 2.0, 0.3, 0.0, 0.1);
+  EXPECT_NEAR(n.position_m.z(), 2.0 * 0.5 * 0.1, 1e-12);
+  EXPECT_NEAR(n.position_m.y(), 2.0 * std::cos(kPi / 6) * 0.1, 1e-12);
+  EXPECT_NEAR(n.theta_rad, kPi / 6 + 0.03, 1e-12);
+  // Window: v ± a_v·Δt, ω ± a_ω·Δt (a_v = 3, a_ω = 3, Δt = 0.1).
+  s.omega_phi_radps = 1.0;
+  const VelocityWindow w = velocityWindow(s, o);
+  EXPECT_NEAR(w.v_lo, 1.7, 1e-12);
+  EXPECT_NEAR(w.v_hi, 2.3, 1e-12);
+  EXPECT_NEAR(w.omega_phi_lo, 0.7, 1e-12);
+  EXPECT_NEAR(w.omega_phi_hi, 1.3, 1e-12);
+  EXPECT_NEAR(w.omega_theta_lo, -0.3, 1e-12);
+  // V: excess over v_max = 10 and ω_max = π/2, each over its limit.
+  EXPECT_NEAR(limitViolation(5.0, 0.0, 1.0, o), 0.0, 1e-12);
+  EXPECT_NEAR(limitViolation(10.5, 0.0, 0.0, o), 0.05, 1e-12);
+  EXPECT_NEAR(limitViolation(-1.0, 0.0, kPi, o), 0.1 + 1.0, 1e-12);
+  const MotionState m = motionStateFrom(Vec3(1, 2, 3), Vec3(0, 3, 4));
+  EXPECT_NEAR(m.v_mps, 5.0, 1e-12);
+  EXPECT_NEAR(m.phi_rad, kPi / 2, 1e-12);
+  EXPECT_NEAR(m.theta_rad, std::asin(0.8), 1e-12);
+}
+
 TEST(DynamicJps, EvaluationTerms) {
   DynamicJpsOptions o;
-  MotionState st;
-  st.velocity_mps = Vec3(1, 0, 0);
-  // Straight ahead along the previous path: E = 0.
-  const std::vector<Vec3> prev{Vec3(0, 0, 0), Vec3(10, 0, 0)};
-  const std::vector<Vec3> straight{Vec3(0, 0, 0), Vec3(5, 0, 0), Vec3(10, 0, 0)};
-  EXPECT_NEAR(evaluateCandidate(straight, st, prev, o).score, 0.0, 1e-12);
-  // Turning back (P = 1), 2 m off the old path on average, one 90° corner of one (V = 1).
-  const std::vector<Vec3> back{Vec3(0, 2, 0), Vec3(-4, 2, 0), Vec3(-4, 6, 0)};
-  const DynamicEvaluation e = evaluateCandidate(back, st, prev, o);
-  EXPECT_NEAR(e.heading_change, 1.0, 1e-12);
-  EXPECT_NEAR(e.violation, 1.0, 1e-12);
-  const double q = ((2.0) + std::hypot(4.0, 2.0) + std::hypot(4.0, 6.0)) / 3.0 / 2.0;
-  EXPECT_NEAR(e.deviation, q, 1e-12);
-  EXPECT_NEAR(e.score, 0.5 * 1.0 + 0.3 * q + 0.2 * 1.0, 1e-12);
+  const std::vector<Vec3> reference{Vec3(0, 0, 0), Vec3(10, 0, 0)};
+  // Flying along the reference at 2 m/s: P = 0, Q = 0, V = 0.
+  std::vector<MotionState> along{motionStateFrom(Vec3(0, 0, 0), Vec3(2, 0, 0))};
+  for (int k = 0; k < 4; ++k) along.push_back(propagateMotion(along.back(), 2.0, 0, 0, 0.5));
+  EXPECT_NEAR(evaluateCandidate(along, 2.0, 0, 0, reference, o).score, 0.0, 1e-12);
+  // 1 m beside it, heading 90° off, 11 m/s: P = 1/2, Q = 1/2, V = 0.1.
+  MotionState off = motionStateFrom(Vec3(3, 1, 0), Vec3(0, 11, 0));
+  const std::vector<MotionState> beside{off, off};
+  const DynamicEvaluation e = evaluateCandidate(beside, 11.0, 0, 0, reference, o);
+  EXPECT_NEAR(e.heading_change, 0.5, 1e-12);
+  EXPECT_NEAR(e.deviation, 1.0 / 2.0, 1e-12);
+  EXPECT_NEAR(e.violation, 0.1, 1e-12);
+  EXPECT_NEAR(e.score, 0.5 * 0.5 + 0.3 * 0.5 + 0.2 * 0.1, 1e-12);
 }
 
-TEST(DynamicJps, ReplanKeepsTheCandidateWithTheLowestEvaluation) {
+TEST(DynamicJps, ReplanStartsWithTheFreeCommandOfLowestPhi) {
   const World w;
-  MotionState st;
-  st.position_m = Vec3(2, 2, 3);
-  st.velocity_mps = Vec3(0, 1, 0);
+  const DynamicJpsOptions o;
+  const MotionState st = motionStateFrom(Vec3(2, 2, 3), Vec3(0, 2, 0));
   const Vec3 goal(18, 18, 3);
-  const DynamicReplan r = replanDynamicJps(w.grid, st, goal, {});
+  const std::vector<Vec3> previous{Vec3(2, 2, 3), Vec3(2, 10, 3), Vec3(18, 18, 3)};
+  const DynamicReplan r = replanDynamicJps(w.grid, st, goal, previous, o);
   ASSERT_EQ(r.search.status, PlanStatus::kOk);
-  ASSERT_GE(r.candidate, 0);
+  ASSERT_TRUE(r.command_found);
   EXPECT_EQ(r.waypoints_m.front(), st.position_m);
   EXPECT_EQ(r.waypoints_m.back(), goal);
+  EXPECT_TRUE(r.waypoints_m[1].isApprox(r.chosen.trajectory.back().position_m));
+  EXPECT_TRUE(pathFree(w.grid, r.waypoints_m));
   EXPECT_GE(w.minDistance(r.waypoints_m), w.d_safe);
-  // No candidate scores lower than the one kept.
-  const DynamicJpsOptions o;
-  const Voxel s = *w.grid.voxelAt(st.position_m), t = *w.grid.voxelAt(goal);
-  for (const Priority& p : {adaptivePriority(o), astarPriority()}) {
-    const SearchResult c = jps(w.grid, s, t, o.jps, p);
-    const auto cw = toWorld(w.grid, turningPoints(c.path), st.position_m, goal);
-    EXPECT_GE(evaluateCandidate(cw, st, {}, o).score, r.evaluation.score - 1e-12);
+  // The command lies in the window, and no free candidate of the window scores lower.
+  const VelocityWindow win = velocityWindow(st, o);
+  EXPECT_GE(r.chosen.v_mps, win.v_lo - 1e-12);
+  EXPECT_LE(r.chosen.v_mps, win.v_hi + 1e-12);
+  const auto all = dynamicWindow(w.grid, st, previous, o);
+  EXPECT_EQ(all.size(), 5u * 3u * 5u);
+  for (const DynamicCandidate& c : all) {
+    if (c.free) EXPECT_GE(c.evaluation.score, r.chosen.evaluation.score - 1e-12);
   }
-  st.position_m = Vec3(6.5, 5, 3);
-  EXPECT_EQ(replanDynamicJps(w.grid, st, goal, {}).search.status, PlanStatus::kStartInCollision);
+  // Flying along +y with the previous path ahead, the kept command keeps flying along it.
+  EXPECT_GT(r.chosen.trajectory.back().position_m.y(), st.position_m.y());
+  MotionState blocked = st;
+  blocked.position_m = Vec3(6.5, 5, 3);
+  EXPECT_EQ(replanDynamicJps(w.grid, blocked, goal, {}).search.status,
+            PlanStatus::kStartInCollision);
 }
 
-TEST(TdcJps, ConeFormulaAndClamp) {
+TEST(TdcJps, ConeAngleIsThePaperFormulaUnclamped) {
   TdcJpsOptions o;
-  // Θ = c1·ρ·θ_base + θ_scale/(‖T_c‖ + c2).
-  EXPECT_NEAR(coneHalfAngle(5.0, 0.2, o), 2.0 * 0.2 * (kPi / 2) + 3.0 / 6.0, 1e-12);
-  EXPECT_NEAR(coneHalfAngle(1e6, 0.0, o), o.theta_min_rad, 1e-12);
-  EXPECT_NEAR(coneHalfAngle(0.0, 1.0, o), kPi, 1e-12);
+  // Θ = c1·ρ·θ_base + θ_scale/(‖T_c‖ + c2) (§3.2), no clamp.
+  EXPECT_NEAR(coneAngle(5.0, 0.2, o), 5.0 * 0.2 * (kPi / 2) + 3.0 / 6.0, 1e-12);
+  EXPECT_NEAR(coneAngle(1e6, 0.0, o), 3.0 / (1e6 + 1.0), 1e-15);
+  EXPECT_NEAR(coneAngle(0.0, 1.0, o), 5.0 * kPi / 2 + 3.0, 1e-12);
 }
 
-TEST(TdcJps, DensificationGrowsWithTheTurn) {
-  TdcJpsOptions o;
-  const std::vector<Vec3> gentle{Vec3(0, 0, 0), Vec3(10, 0, 0), Vec3(20, 1, 0)};
-  const std::vector<Vec3> sharp{Vec3(0, 0, 0), Vec3(10, 0, 0), Vec3(10, 10, 0)};
-  EXPECT_EQ(densifyCorners(gentle, o).size(), 3u);           // 5.7° < 15°: untouched
-  EXPECT_EQ(densifyCorners(sharp, o).size(), 3u + 2u * 3u);  // 90°: 3 points per side
+TEST(TdcJps, ConeKeepsTwoOfSevenInThePapersExample) {
+  // §3.2: a node reached by a volumetric-diagonal move has 7 candidate directions (the move
+  // and its sub-moves); T_c = (2/3, 1/3, 2/3), Θ = 90° keeps 2 of them.
+  std::uint32_t candidates = 0;
+  for (int dz = 0; dz <= 1; ++dz) {
+    for (int dy = 0; dy <= 1; ++dy) {
+      for (int dx = 0; dx <= 1; ++dx) {
+        if (dx + dy + dz > 0) candidates |= 1u << directionIndex(dx, dy, dz);
+      }
+    }
+  }
+  ASSERT_EQ(__builtin_popcount(candidates), 7);
+  const std::uint32_t kept = coneSuccessors(candidates, Vec3(2.0, 1.0, 2.0) / 3.0, kPi / 2);
+  // θ((1,1,1), T_c) = acos(5/(3√3)) = 15.8°, θ((1,0,1), T_c) = acos(4/(3√2)) = 19.5°; the next
+  // closest, (1,1,0) and (0,1,1), lie at 45° = Θ/2 exactly and are pruned.
+  EXPECT_EQ(kept, (1u << directionIndex(1, 1, 1)) | (1u << directionIndex(1, 0, 1)));
+  // The wider cone Θ = 95° takes in the two at 45° as well, but not (1,0,0) at 48.2°.
+  EXPECT_EQ(__builtin_popcount(coneSuccessors(candidates, Vec3(2, 1, 2), 95.0 * kPi / 180)), 4);
 }
 
-TEST(TdcJps, SmoothingRoundsCornersAndStaysFree) {
+TEST(TdcJps, ConeSearchIsCompleteThroughItsDeferredSuccessors) {
   const World w;
-  const DistanceField field(w.grid);
-  const TdcJpsResult r = tdcJps(w.grid, field, Vec3(2, 2, 3), Vec3(18, 18, 3));
+  const Voxel s = *w.grid.voxelAt(Vec3(2, 2, 3)), t = *w.grid.voxelAt(Vec3(18, 18, 3));
+  // The walls force detours away from the goal direction that the cone prunes at first.
+  const SearchResult cone = tdcJpsSearch(w.grid, s, t, TdcJpsOptions{});
+  ASSERT_EQ(cone.status, PlanStatus::kOk);
+  EXPECT_TRUE(cone.used_deferred);
+  EXPECT_NEAR(pathCost(w.grid, cone.path), cone.cost, 1e-9);
+  EXPECT_GE(cone.cost, jps(w.grid, s, t).cost - 1e-9);
+  // In open space the cone goes straight at the goal: one expansion per jump point.
+  const OccupancyGrid open(30, 30, 1, 1.0);
+  const SearchResult straight = tdcJpsSearch(open, Voxel{0, 0, 0}, Voxel{29, 29, 0}, {});
+  ASSERT_EQ(straight.status, PlanStatus::kOk);
+  EXPECT_FALSE(straight.used_deferred);
+  EXPECT_NEAR(straight.cost, 29 * kSqrt2, 1e-9);
+  EXPECT_LE(straight.expansions, jps(open, Voxel{0, 0, 0}, Voxel{29, 29, 0}).expansions);
+}
+
+TEST(TdcJps, DensificationStepIsThePaperFormula) {
+  TdcJpsOptions o;
+  o.ds_min_m = 0.1;
+  o.ds_max_m = 1.0;
+  o.corner_range_m = 1.0;
+  // step = max(Δs_min, Δs_max·(1 − 0.8·min(1, angle/(π/4)))).
+  EXPECT_NEAR(densifyStep(kPi / 2, o), 0.2, 1e-12);
+  EXPECT_NEAR(densifyStep(kPi / 8, o), 0.6, 1e-12);
+  o.ds_min_m = 0.3;
+  EXPECT_NEAR(densifyStep(kPi / 2, o), 0.3, 1e-12);
+  o.ds_min_m = 0.1;
+  // 90° corner at (10,0,0): 9 m at Δs_max = 1 then 1 m (R) at 0.2 on each side: 1 + 2·(9 + 5).
+  const std::vector<Vec3> sharp{Vec3(0, 0, 0), Vec3(10, 0, 0), Vec3(10, 10, 0)};
+  const std::vector<Vec3> d = densifyCorners(sharp, o);
+  ASSERT_EQ(d.size(), 29u);
+  EXPECT_TRUE(d[9].isApprox(Vec3(9, 0, 0)));
+  EXPECT_TRUE(d[10].isApprox(Vec3(9.2, 0, 0)));
+  EXPECT_TRUE(d[14].isApprox(Vec3(10, 0, 0)));
+  // 5.7° ≤ π/6 is no corner: uniform Δs_max only (10 m and 10.05 m: 10 pieces each).
+  const std::vector<Vec3> gentle{Vec3(0, 0, 0), Vec3(10, 0, 0), Vec3(20, 1, 0)};
+  EXPECT_EQ(densifyCorners(gentle, o).size(), 1u + 10u + 10u);
+}
+
+TEST(TdcJps, CurvatureIsTheTableOneFormula) {
+  TdcJpsOptions o;
+  // Unit circle, 90° apart: A = p3 − p1 = (−2,0,0), B = p3 − 2p2 + p1 = (0,−2,0);
+  // ṗ = A/(2h), p̈ = B/h², κ = ‖ṗ × p̈‖/‖ṗ‖³ = 4‖A×B‖/‖A‖³ = 4·4/8 = 2.
+  const std::vector<Vec3> quarter{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 0)};
+  const SmoothingObjective q = smoothingObjective(quarter, quarter, o);
+  EXPECT_NEAR(q.kappa[1], 2.0, 1e-12);
+  // End point i = 1: ṗ = (p2 − p1)/h, p̈ = (p3 − 2p2 + p1)/h²: ‖(−1,1,0) × (0,−2,0)‖/(√2)³.
+  EXPECT_NEAR(q.kappa[0], 2.0 / std::pow(std::sqrt(2.0), 3), 1e-12);
+  // 60° steps on a circle of radius 2: κ = 2/(R(1 + cos δ)) = 2/3.
+  const double r = 2.0;
+  std::vector<Vec3> arc;
+  for (int k = 0; k < 3; ++k)
+    arc.emplace_back(r * std::cos(k * kPi / 3), r * std::sin(k * kPi / 3), 0);
+  EXPECT_NEAR(smoothingObjective(arc, arc, o).kappa[1], 2.0 / 3.0, 1e-12);
+  // J terms by hand: κ = (1/√2, 2, 1/√2), κ_max = 1, h_2 = √2:
+  // J_c = 1, J_cs = 2(2 − 1/√2)², J_ps = ‖(0,−2,0)‖²/h⁴ = 1, J_de = 0.
+  EXPECT_NEAR(q.j_c, 1.0, 1e-12);
+  EXPECT_NEAR(q.j_cs, 2.0 * std::pow(2.0 - 1.0 / std::sqrt(2.0), 2), 1e-12);
+  EXPECT_NEAR(q.j_ps, 1.0, 1e-12);
+  EXPECT_NEAR(q.j_de, 0.0, 1e-12);
+  EXPECT_NEAR(q.j, o.alpha * q.j_c + o.beta * q.j_cs + o.gamma * q.j_ps, 1e-12);
+}
+
+TEST(TdcJps, AnalyticGradientMatchesFiniteDifferences) {
+  TdcJpsOptions o;
+  o.kappa_max_per_m = 0.3;  // so that J_c is active
+  std::vector<Vec3> p_init, p;
+  for (int i = 0; i < 8; ++i) {
+    p_init.emplace_back(i, 0.3 * (i % 3), 0.1 * i * i / 8.0);
+    p.push_back(p_init.back() + Vec3(0.05 * std::sin(i), 0.07 * std::cos(2 * i), 0.03 * i));
+  }
+  const SmoothingObjective obj = smoothingObjective(p, p_init, o);
+  EXPECT_GT(obj.j_c, 0.0);
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      std::vector<Vec3> plus = p, minus = p;
+      plus[i][a] += 1e-6;
+      minus[i][a] -= 1e-6;
+      const double fd =
+          (smoothingObjective(plus, p_init, o).j - smoothingObjective(minus, p_init, o).j) / 2e-6;
+      EXPECT_NEAR(obj.gradient[i][a], fd, 1e-5 * std::max(1.0, std::abs(fd))) << i << " " << a;
+    }
+  }
+  EXPECT_EQ(obj.gradient.front(), Vec3::Zero());
+  EXPECT_EQ(obj.gradient.back(), Vec3::Zero());
+}
+
+TEST(TdcJps, SmoothingLowersJConvergesAndNeverComesCloserThanDSafe) {
+  const World w;
+  const TdcJpsOptions o;
+  const TdcJpsResult r = tdcJps(w.grid, Vec3(2, 2, 3), Vec3(18, 18, 3), o);
   ASSERT_EQ(r.search.status, PlanStatus::kOk);
-  EXPECT_LT(r.repaired_points, r.smoothed_m.size() / 2);
+  ASSERT_EQ(r.smoothed_m.size(), r.densified_m.size());
+  EXPECT_LT(r.iterations, o.max_iterations);  // stopped by a convergence test
+  const double j0 = smoothingObjective(r.densified_m, r.densified_m, o).j;
+  const double j1 = smoothingObjective(r.smoothed_m, r.densified_m, o).j;
+  EXPECT_LT(j1, j0);
   EXPECT_LT(maxTurningAngle(r.smoothed_m), maxTurningAngle(r.reconstructed_m));
-  EXPECT_LE(
-      pathLength(r.reconstructed_m),
-      pathLength(toWorld(
-          w.grid,
-          turningPoints(
-              jps(w.grid, *w.grid.voxelAt(Vec3(2, 2, 3)), *w.grid.voxelAt(Vec3(18, 18, 3))).path),
-          Vec3(2, 2, 3), Vec3(18, 18, 3))) +
-          1e-9);
+  // Reconstruction (§3.3) never lengthens the cone search's path (which, pruned, may be
+  // longer than JPS's optimum, as in the paper's Table 2).
+  EXPECT_LE(pathLength(r.reconstructed_m), pathLength(toWorld(w.grid, turningPoints(r.search.path),
+                                                              Vec3(2, 2, 3), Vec3(18, 18, 3))) +
+                                               1e-9);
+  EXPECT_TRUE(pathFree(w.grid, r.smoothed_m));
   EXPECT_GE(w.minDistance(r.smoothed_m), w.d_safe);
+  EXPECT_EQ(r.smoothed_m.front(), Vec3(2, 2, 3));
+  EXPECT_EQ(r.smoothed_m.back(), Vec3(18, 18, 3));
+}
+
+TEST(TdcJps, LearningRateDecaysAndMaxIterationsStop) {
+  const std::vector<Vec3> corner{Vec3(1, 1, 1), Vec3(5, 1, 1), Vec3(5, 5, 1)};
+  const OccupancyGrid open(12, 12, 3, 0.5);
+  TdcJpsOptions o;
+  o.j_threshold = 0.0;
+  o.j_tolerance = 0.0;
+  o.max_iterations = 7;
+  int iterations = 0;
+  smoothPath(open, densifyCorners(corner, o), o, &iterations);
+  EXPECT_EQ(iterations, 7);
+  o = {};
+  smoothPath(open, densifyCorners(corner, o), o, &iterations);
+  EXPECT_LT(iterations, o.max_iterations);
 }
 
 TEST(RiskMap, AstarMatchesDijkstraAndKeepsMoreClearanceThanShortest) {
@@ -274,6 +446,26 @@ TEST(RiskMap, AstarMatchesDijkstraAndKeepsMoreClearanceThanShortest) {
   };
   EXPECT_GT(minClearance(field, world(a), 0.5), minClearance(field, world(shortest), 0.5));
   EXPECT_GT(risk.probability(Voxel{-1, 0, 0}), 0.99);
+}
+
+TEST(RiskMap, ClearanceCostSwitchesAtTheSafeRadius) {
+  // Eq. 9: P_c·100/r inside r_s, P_c·1/r outside.
+  EXPECT_NEAR(clearanceCost(0.5, 0.5, 1.0), 100.0, 1e-12);
+  EXPECT_NEAR(clearanceCost(0.5, 2.0, 1.0), 0.25, 1e-12);
+  EXPECT_NEAR(clearanceCost(0.8, 1.0, 1.0), 0.8, 1e-12);  // r = r_s is outside
+  EXPECT_NEAR(clearanceCost(0.0, 0.5, 1.0), 0.0, 1e-12);
+  // A 1×1×1 grid: the cell centre is 0.5 voxel (0.5 m) from the outside, which counts as
+  // blocked: p = exp(−0.25/2), factor = 1 + w_r·p + w_c·p·100/0.5.
+  const OccupancyGrid one(1, 1, 1, 1.0);
+  const DistanceField field(one);
+  RiskMapOptions o;
+  const RiskMap risk(one, field, o);
+  const double p = std::exp(-field.metres(Voxel{0, 0, 0}) * field.metres(Voxel{0, 0, 0}) / 2.0);
+  EXPECT_NEAR(risk.probability(Voxel{0, 0, 0}), p, 1e-12);
+  EXPECT_NEAR(risk.enterCost(one.index(Voxel{0, 0, 0}), 1.0),
+              1.0 + o.risk_weight * p +
+                  o.clearance_weight * clearanceCost(p, field.metres(Voxel{0, 0, 0}), o.r_s_m),
+              1e-12);
 }
 
 TEST(Mcts, SameSeedSamePathAndReachesTheGoal) {
@@ -300,6 +492,7 @@ TEST(Dwa, FollowsTheGlobalPathPastAnObstacleWithoutTouchingIt) {
     }
   }
   const DistanceField field(g);
+  const RiskMap risk(g, field, RiskMapOptions{});
   const Vec3 start(1.0, 5.0, 1.125), goal(9.0, 5.0, 1.125);
   const GridPlanResult global = planOnGrid(config::PlannerKind::kRiskAstar, g, start, goal);
   ASSERT_EQ(global.status, PlanStatus::kOk);
@@ -310,7 +503,7 @@ TEST(Dwa, FollowsTheGlobalPathPastAnObstacleWithoutTouchingIt) {
   int steps = 0;
   for (; steps < 1000 && (s.position_m - goal).norm() > 0.3; ++steps) {
     const Vec3 sub_goal = lookaheadPoint(global.waypoints, s.position_m, 1.0);
-    const DwaCommand c = dwaStep(s, sub_goal, field, o);
+    const DwaCommand c = dwaStep(s, sub_goal, field, risk, o);
     s = dwaPropagate(s, c.v_mps, c.omega_radps, o.dt_s);
     closest = std::min(closest, field.interpolate(s.position_m));
   }
@@ -318,11 +511,35 @@ TEST(Dwa, FollowsTheGlobalPathPastAnObstacleWithoutTouchingIt) {
   EXPECT_GE(closest, o.min_clearance_m - 1e-9);
   o.v_max_mps = -1.0;
   try {
-    dwaStep(s, goal, field, o);
+    dwaStep(s, goal, field, risk, o);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("v_max_mps"), std::string::npos);
   }
+}
+
+TEST(Dwa, CostIsThePapersG) {
+  // 9×9×9 free voxels of 1 m: the centre is 5 m from the outside (blocked), P_c = exp(−25/2).
+  const OccupancyGrid g(9, 9, 9, 1.0);
+  const DistanceField field(g);
+  const RiskMap risk(g, field, RiskMapOptions{});
+  DwaState centre;
+  centre.position_m = Vec3(4.5, 4.5, 4.5);
+  DwaOptions o;
+  o.alpha = 2.0;
+  // G = α·√(3² + 4²) + β·P_c·1/r (r = 5 ≥ r_s) + γ·(v_max − v) (Eq. 6–10).
+  const DwaCost c = dwaCost({centre, centre}, 0.4, Vec3(7.5, 8.5, 4.5), field, risk, o);
+  const double p_c = std::exp(-12.5);
+  EXPECT_NEAR(c.to_goal, 5.0, 1e-12);
+  EXPECT_NEAR(c.clearance, p_c / 5.0, 1e-12);
+  EXPECT_NEAR(c.velocity, 0.6, 1e-12);
+  EXPECT_NEAR(c.g, 2.0 * 5.0 + p_c / 5.0 + 0.6, 1e-12);
+  // The command stays inside the dynamic window: |Δv| ≤ a_max·dt, |Δω| ≤ alpha_max·dt.
+  centre.v_mps = 0.5;
+  const DwaCommand cmd = dwaStep(centre, Vec3(7.5, 8.5, 4.5), field, risk, o);
+  ASSERT_TRUE(cmd.admissible);
+  EXPECT_LE(std::abs(cmd.v_mps - 0.5), o.a_max_mps2 * o.dt_s + 1e-12);
+  EXPECT_LE(std::abs(cmd.omega_radps), o.alpha_max_radps2 * o.dt_s + 1e-12);
 }
 
 TEST(Dwa, LookaheadWalksAlongThePath) {

@@ -1,5 +1,5 @@
 /// A plain Fast DDS subscriber, with its own participant and only ROS 2 topic and type names,
-/// receives the Path and PoseStamped a swarm::dds::Ros2Mirror publishes (issue 7).
+/// receives the Path, PoseStamped and tf_static a swarm::dds::Ros2Mirror publishes (issues 7, 17).
 
 #include <gtest/gtest.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -27,6 +27,7 @@ using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 
 constexpr int kPathDomain = 163;
 constexpr int kPoseDomain = 164;
+constexpr int kTfDomain = 165;
 constexpr auto kWait = std::chrono::seconds(10);
 
 /// A subscriber that knows nothing of the swarm: own participant, one topic, one reader
@@ -198,6 +199,28 @@ TEST(Ros2Mirror, PlainSubscriberReceivesPoseWithRosNames) {
   EXPECT_EQ(pose->header().stamp().sec(), 1700000001);
   EXPECT_EQ(pose->header().stamp().nanosec(), 500000000u);
   EXPECT_EQ(pose->header().frame_id(), "world");
+}
+
+TEST(Ros2Mirror, LateSubscriberReceivesTfStaticMapToWorld) {
+  swarm::dds::DdsOptions options;
+  options.domain_id = kTfDomain;
+  swarm::dds::Ros2Mirror mirror(options);  // publishes tf_static before anyone listens
+  // A latched subscriber that joins afterwards, as RViz's tf listener does.
+  PlainReader<tf2_msgs::msg::TFMessagePubSubType> reader(kTfDomain, "rt/tf_static", true);
+  EXPECT_EQ(reader.typeName(), "tf2_msgs::msg::dds_::TFMessage_");
+  ASSERT_TRUE(reader.waitMatched(kWait)) << "the mirror's tf_static writer never matched";
+  const std::optional<tf2_msgs::msg::TFMessage> tf = reader.take<tf2_msgs::msg::TFMessage>(kWait);
+  ASSERT_TRUE(tf.has_value()) << "no tf_static received within the wait";
+  ASSERT_EQ(tf->transforms().size(), 1u);
+  const geometry_msgs::msg::TransformStamped& t = tf->transforms().front();
+  EXPECT_EQ(t.header().frame_id(), "map");
+  EXPECT_EQ(t.child_frame_id(), "world");
+  EXPECT_EQ(t.transform().translation().x(), 0.0);
+  EXPECT_EQ(t.transform().translation().y(), 0.0);
+  EXPECT_EQ(t.transform().translation().z(), 0.0);
+  EXPECT_EQ(t.transform().rotation().w(), 1.0);
+  EXPECT_EQ(t.transform().rotation().x(), 0.0);
+  EXPECT_EQ(mirror.failedWrites(), 0u);
 }
 
 TEST(Ros2Mirror, InvalidTrajectoryIsSkippedNotThrown) {

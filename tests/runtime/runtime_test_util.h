@@ -45,6 +45,16 @@ inline std::string readFile(const std::string& path) {
   return s.str();
 }
 
+/// True once the file at `path` contains `text`, polling for at most timeout_s.
+inline bool waitForLog(const std::string& path, const std::string& text, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (readFile(path).find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
 /// Waits for a child to exit within timeout_s; terminates it otherwise. Returns its status.
 inline int waitFor(process::ChildProcess& p, double timeout_s) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);

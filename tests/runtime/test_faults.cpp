@@ -23,6 +23,7 @@ using swarm::monitor::RunReport;
 using swarm::process::ChildProcess;
 using swarm::test::readFile;
 using swarm::test::waitFor;
+using swarm::test::waitForLog;
 
 std::string freshDir(const std::string& name) {
   return swarm::test::freshDir("swarm_faults", name);
@@ -36,15 +37,6 @@ constexpr int kVictim = 1;
 
 /// The bound on noticing a killed vehicle: the 1 s liveliness lease plus delivery.
 constexpr double kDetectBoundS = 1.5;
-
-bool waitForLog(const std::string& path, const std::string& text, double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (readFile(path).find(text) != std::string::npos) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return false;
-}
 
 /// Seconds since local midnight now, the time base of the log lines ("HH:MM:SS.mmm").
 double secondsOfDayNow() {

@@ -133,9 +133,9 @@ void expectSafeWithSmoothSplices(const swarm::monitor::RunReport& r, const Fligh
   }
 }
 
-TEST(ObstacleAvoidance, NewStaticObstacleOnlyVehicleOneReplansDigestsStayEqual) {
-  const std::string dir = freshDir("new_obstacle5");
-  ASSERT_EQ(launch("new_obstacle5.yaml", dir, 55, 300), 0) << readFile(dir + "/launch.err");
+/// The thesis's second experiment (Ch. 4): a new static obstacle on vehicle 1's path; only vehicle
+/// 1 replans, every vehicle applies it and the digests agree. `dir` holds a finished run.
+void expectOnlyVehicleOneReplans(const std::string& dir) {
   const swarm::monitor::RunReport r = swarm::monitor::loadRunReport(dir + "/report.json");
   const Flights f = readFlights(dir);
   expectSafeWithSmoothSplices(r, f, 5, 1.0);
@@ -157,6 +157,40 @@ TEST(ObstacleAvoidance, NewStaticObstacleOnlyVehicleOneReplansDigestsStayEqual) 
         kSamePathM)
         << "vehicle " << id;
   }
+  EXPECT_NE(readFile(dir + "/vehicle_1.log").find("roadmap detour"), std::string::npos);
+}
+
+TEST(ObstacleAvoidance, NewStaticObstacleOnlyVehicleOneReplansDigestsStayEqual) {
+  const std::string dir = freshDir("new_obstacle5");
+  ASSERT_EQ(launch("new_obstacle5.yaml", dir, 55, 300), 0) << readFile(dir + "/launch.err");
+  expectOnlyVehicleOneReplans(dir);
+}
+
+/// The same experiment with the thesis's own spline (§3.2) and rescaling (Ch. 4 knot shift).
+TEST(ObstacleAvoidance, NewStaticObstacleOnlyVehicleOneReplansWithTheThesisSpline) {
+  const std::string dir = freshDir("new_obstacle5_thesis");
+  std::string yaml = readFile(kScenarios + "new_obstacle5.yaml");
+  const std::string planner = "planner: prm\n";
+  ASSERT_NE(yaml.find(planner), std::string::npos);
+  yaml.insert(yaml.find(planner) + planner.size(),
+              "trajectory: {spline: thesis, rescaling: thesis}\n");
+  const std::string scenario = dir + "/new_obstacle5_thesis.yaml";
+  std::ofstream(scenario) << yaml;
+  ASSERT_EQ(launch(scenario, dir, 71, 400), 0) << readFile(dir + "/launch.err");
+  expectOnlyVehicleOneReplans(dir);
+  EXPECT_NE(readFile(dir + "/vehicle_1.log").find("knot shift"), std::string::npos);
+}
+
+TEST(ObstacleAvoidance, NewStaticObstacleIsAvoidedByTheDynamicJpsReplanner) {
+  const std::string dir = freshDir("new_obstacle5_dynamic_jps");
+  ASSERT_EQ(launch("new_obstacle5_dynamic_jps.yaml", dir, 74, 300), 0)
+      << readFile(dir + "/launch.err");
+  const swarm::monitor::RunReport r = swarm::monitor::loadRunReport(dir + "/report.json");
+  const Flights f = readFlights(dir);
+  expectSafeWithSmoothSplices(r, f, 5, 1.0);
+  EXPECT_TRUE(r.roadmap_digests_equal);
+  EXPECT_GT(pathDeviation(curveOf(f.committed.at(1).front()), curveOf(f.committed.at(1).back())),
+            0.3);
   EXPECT_NE(readFile(dir + "/vehicle_1.log").find("roadmap detour"), std::string::npos);
 }
 

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "runtime_test_util.h"
+#include "swarm/config/scenario.h"
 #include "swarm/process/child_process.h"
 
 namespace {
@@ -86,6 +87,28 @@ TEST(SwarmRuntime, Swarm16AllArriveSafely) {
   const swarm::monitor::RunReport r = readReport(dir);
   expectSafeCompletion(r, 16);
   EXPECT_GE(rescaledVehicles(dir, 16), 1);
+}
+
+/// The thesis's first experiment flown as a real local swarm: its §3.2 spline over [0, 10] and its
+/// knot shift end with exactly Table 4-1's knot vectors in the monitor's record, all apart.
+TEST(SwarmRuntime, ThesisTable41FliesWithTheTablesKnots) {
+  const std::string dir = freshDir("thesis_table41");
+  ASSERT_EQ(launch("thesis_table41.yaml", dir, 66, 120), 0) << readFile(dir + "/launch.err");
+  const swarm::monitor::RunReport r = readReport(dir);
+  // Open space: no obstacle clearance to report.
+  EXPECT_EQ(r.arrived, 5);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_EQ(r.separation_violations, 0);
+  EXPECT_GE(r.min_separation_m.value(), r.required_separation_m);
+  EXPECT_TRUE(r.roadmap_digests_equal);
+  const swarm::config::Scenario scenario =
+      swarm::config::loadScenario(kScenarios + "thesis_table41.yaml");
+  ASSERT_EQ(r.per_vehicle.size(), 5u);
+  for (const auto& [id, v] : r.per_vehicle) {
+    ASSERT_TRUE(v.timing) << "vehicle " << id.value();
+    EXPECT_TRUE(scenario.reference.matches(id, v.timing->knots_final))
+        << "vehicle " << id.value() << ": last knot " << v.timing->knots_final.back();
+  }
 }
 
 /// Label "long" (not in the default suite): the 32-vehicle swarm through swarm_launch, so a

@@ -1,6 +1,6 @@
 # DDS Security (issue 6): certificates from scripts/make_certs at test time, the secured swarm
 # via swarm_launch and forged trajectories from swarm_intruder; labels "security" and "runtime".
-# Domains 60-65.
+# Domains 60-65, 76 and 77.
 add_executable(swarm_intruder swarm_intruder.cpp)
 target_link_libraries(swarm_intruder PRIVATE swarm_dds swarm_dds_test_support swarm_idl
                       CLI11::CLI11 nlohmann_json::nlohmann_json)

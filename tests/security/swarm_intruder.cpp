@@ -1,7 +1,10 @@
 /// swarm_intruder: a participant for the DDS Security tests. As a writer it publishes
 /// trajectories on the swarm's trajectory topic claiming an existing vehicle's id, with whatever
 /// identity it is given (none, a foreign CA's, a read-only vehicle's), and reports how many
-/// readers it ever matched. As a listener (--listen) it reports every trajectory it receives.
+/// readers it ever matched. Its publisher may sit in a DDS partition (--partition), and move to
+/// another a while after it matched (--move-to-partition, --move-after-s), as an identity trying to
+/// speak for another vehicle would (docs/security.md). As a listener (--listen) it reports every
+/// trajectory it receives.
 /// Output: one JSON object per line on stdout. Exit codes: 0 ran for --duration-s, 2 bad
 /// arguments, 3 the participant was refused, 4 the trajectory writer (or reader) was refused.
 
@@ -18,6 +21,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -55,10 +59,22 @@ struct Participant {
   }
 };
 
+/// Where the forged trajectories are published: a partition ("" the default one), and the one
+/// the publisher moves to move_after_s after its writer first matched a reader ("" never: a
+/// writer that moves before any reader matched it reaches none, see docs/security.md).
+struct Placement {
+  std::string partition;
+  std::string move_to;
+  double move_after_s = 5.0;
+};
+
 /// Publishes forged trajectories for `duration_s`; returns the exit code.
 int publish(Participant& p, fdds::Topic* topic, const swarm::dds::DdsOptions& options,
-            std::uint32_t vehicle, double duration_s, int period_ms) {
-  fdds::Publisher* publisher = p.participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+            std::uint32_t vehicle, double duration_s, int period_ms, const Placement& placement) {
+  fdds::PublisherQos publisher_qos = p.participant->get_default_publisher_qos();
+  if (!placement.partition.empty())
+    publisher_qos.partition().push_back(placement.partition.c_str());
+  fdds::Publisher* publisher = p.participant->create_publisher(publisher_qos);
   fdds::DataWriter* writer = nullptr;
   if (publisher != nullptr) {
     fdds::DataWriterQos qos = publisher->get_default_datawriter_qos();
@@ -71,7 +87,18 @@ int publish(Participant& p, fdds::Topic* topic, const swarm::dds::DdsOptions& op
   int written = 0;
   const auto start = std::chrono::steady_clock::now();
   const auto deadline = start + std::chrono::duration<double>(duration_s);
+  std::optional<std::chrono::steady_clock::time_point> move_at;
+  bool moved = placement.move_to.empty();
   while (std::chrono::steady_clock::now() < deadline) {
+    if (!moved && move_at && std::chrono::steady_clock::now() >= *move_at) {
+      fdds::PublisherQos qos = publisher->get_qos();
+      qos.partition().clear();
+      qos.partition().push_back(placement.move_to.c_str());
+      const bool ok =
+          publisher->set_qos(qos) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+      emit({{"event", "moved"}, {"partition", placement.move_to}, {"ok", ok}});
+      moved = true;
+    }
     swarm::msg::Trajectory t = swarm::dds::testing::syntheticTrajectory(
         vehicle, kForgedRevisionBase + static_cast<std::uint32_t>(written));
     t.start_wall_s = wallSeconds() + 1.0;
@@ -81,6 +108,11 @@ int publish(Participant& p, fdds::Topic* topic, const swarm::dds::DdsOptions& op
     fdds::PublicationMatchedStatus status;
     writer->get_publication_matched_status(status);
     if (status.current_count > max_matched) {
+      if (max_matched == 0) {
+        move_at = std::chrono::steady_clock::now() +
+                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                      std::chrono::duration<double>(placement.move_after_s));
+      }
       max_matched = status.current_count;
       // Seconds from the writer's creation: discovery plus, when secured, the handshake.
       const double since_s =
@@ -95,8 +127,10 @@ int publish(Participant& p, fdds::Topic* topic, const swarm::dds::DdsOptions& op
 
 /// Reports every trajectory received for `duration_s`; returns the exit code.
 int listen(Participant& p, fdds::Topic* topic, const swarm::dds::DdsOptions& options,
-           double duration_s) {
-  fdds::Subscriber* subscriber = p.participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+           double duration_s, const std::string& partition) {
+  fdds::SubscriberQos subscriber_qos = p.participant->get_default_subscriber_qos();
+  if (!partition.empty()) subscriber_qos.partition().push_back(partition.c_str());
+  fdds::Subscriber* subscriber = p.participant->create_subscriber(subscriber_qos);
   fdds::DataReader* reader = nullptr;
   if (subscriber != nullptr) {
     fdds::DataReaderQos qos = subscriber->get_default_datareader_qos();
@@ -133,6 +167,7 @@ int main(int argc, char** argv) {
   double duration_s = 20.0;
   int period_ms = 100;
   bool listen_mode = false;
+  Placement placement;
   app.add_option("--domain", options.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--transport", options.transport, "default or udp")
       ->check(CLI::IsMember({"default", "udp"}));
@@ -143,6 +178,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.1, 3600.0));
   app.add_option("--period-ms", period_ms, "pause between forged trajectories")
       ->check(CLI::Range(1, 10000));
+  app.add_option("--partition", placement.partition,
+                 "DDS partition (pattern) of the publisher, or of the listener's subscriber "
+                 "(default: the default partition)");
+  app.add_option("--move-to-partition", placement.move_to,
+                 "move the publisher to this partition after --move-after-s (set_qos)");
+  app.add_option("--move-after-s", placement.move_after_s,
+                 "seconds from the writer's first match to the move")
+      ->check(CLI::Range(0.0, 3600.0));
   app.add_flag("--listen", listen_mode, "receive trajectories instead of forging them");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -161,8 +204,8 @@ int main(int argc, char** argv) {
     }
     emit({{"event", "topic"}, {"created", topic != nullptr}});
     if (topic == nullptr) return 4;
-    return listen_mode ? listen(p, topic, options, duration_s)
-                       : publish(p, topic, options, vehicle, duration_s, period_ms);
+    return listen_mode ? listen(p, topic, options, duration_s, placement.partition)
+                       : publish(p, topic, options, vehicle, duration_s, period_ms, placement);
   } catch (const std::invalid_argument& e) {
     std::cerr << "swarm_intruder: " << e.what() << std::endl;
     return 2;

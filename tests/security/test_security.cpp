@@ -1,13 +1,15 @@
 /// DDS Security (issue 6) with real processes over real Fast DDS: certificates made by
 /// scripts/make_certs at test time, the swarm started by swarm_launch, intruders by
-/// swarm_intruder. Domains 60-64 belong to these tests.
+/// swarm_intruder. Domains 60-65, 76 and 77 belong to these tests.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -17,6 +19,7 @@
 #include "../runtime/runtime_test_util.h"
 #include "support/synthetic.h"
 #include "swarm/dds/fast_dds_transport.h"
+#include "swarm/dds/security.h"
 #include "swarm/process/child_process.h"
 
 namespace {
@@ -24,6 +27,7 @@ namespace {
 using swarm::process::ChildProcess;
 using swarm::test::readFile;
 using swarm::test::waitFor;
+using swarm::test::waitForLog;
 
 const std::string kBin = SWARM_BIN_DIR;
 const std::string kSource = SWARM_SOURCE_DIR;
@@ -108,6 +112,22 @@ class Security : public ::testing::Test {
   static std::string foreign() { return root_ + "/certs_foreign"; }
   static std::string readonly() { return root_ + "/certs_readonly"; }
 
+  /// swarm_intruder arguments for vehicle 3's identity of the swarm's CA: trajectories claiming
+  /// vehicle `claim` from partition `partition` for `seconds`, moving into vehicle 2's
+  /// partition after `move_after_s` seconds unless it is empty.
+  static std::vector<std::string> asVehicle3(const std::string& partition, const std::string& claim,
+                                             const std::string& seconds,
+                                             const std::string& move_after_s = "") {
+    std::vector<std::string> args = {"--security-dir",  swarm() + "/vehicle_3",
+                                     "--partition",     partition,
+                                     "--claim-vehicle", claim,
+                                     "--duration-s",    seconds};
+    if (!move_after_s.empty()) {
+      args.insert(args.end(), {"--move-to-partition", "vehicle_2", "--move-after-s", move_after_s});
+    }
+    return args;
+  }
+
   static std::string freshDir(const std::string& name) {
     const std::string dir = root_ + "/" + name;
     std::filesystem::remove_all(dir);
@@ -136,13 +156,14 @@ void expectAllArrivedSafely(const swarm::monitor::RunReport& r) {
 }
 
 /// The secured swarm completes while an unsecured eavesdropper on its domain, subscribed to
-/// the trajectory topic for the whole flight, receives nothing.
+/// the trajectory topic in every partition for the whole flight, receives nothing.
 TEST_F(Security, SecuredCorridor5SwarmCompletes) {
   const std::string dir = freshDir("corridor5_secured");
   const int domain = 60;
   auto p = launch(dir, domain);
-  auto eavesdropper = intruder(dir, "eavesdropper", domain,
-                               {"--listen", "--duration-s", std::to_string(kIntruderSeconds)});
+  auto eavesdropper =
+      intruder(dir, "eavesdropper", domain,
+               {"--listen", "--partition", "*", "--duration-s", std::to_string(kIntruderSeconds)});
   ASSERT_EQ(waitFor(*p, 300), 0) << readFile(dir + "/launch.err");
   EXPECT_EQ(waitFor(*eavesdropper, kIntruderSeconds + 60), 0)
       << readFile(dir + "/eavesdropper.err");
@@ -162,12 +183,12 @@ TEST_F(Security, SecuredCorridor5SwarmCompletes) {
 /// below are the security layer's doing, not the intruder's.
 TEST_F(Security, ValidIdentityMatchesAndDelivers) {
   const std::string dir = freshDir("control");
-  auto listener =
-      intruder(dir, "listener", 61,
-               {"--listen", "--security-dir", swarm() + "/monitor", "--duration-s", "15"});
-  auto writer = intruder(
-      dir, "writer", 61,
-      {"--security-dir", swarm() + "/vehicle_9", "--claim-vehicle", "9", "--duration-s", "12"});
+  auto listener = intruder(dir, "listener", 61,
+                           {"--listen", "--security-dir", swarm() + "/monitor", "--partition", "*",
+                            "--duration-s", "15"});
+  auto writer = intruder(dir, "writer", 61,
+                         {"--security-dir", swarm() + "/vehicle_9", "--partition", "vehicle_9",
+                          "--claim-vehicle", "9", "--duration-s", "12"});
   EXPECT_EQ(waitFor(*writer, 60), 0) << readFile(dir + "/writer.err");
   EXPECT_EQ(waitFor(*listener, 60), 0) << readFile(dir + "/listener.err");
   EXPECT_GE(lastEvent(dir + "/writer.out", "done").value("max_matched", 0), 1);
@@ -183,8 +204,10 @@ TEST_F(Security, IntrudersCannotInjectTrajectories) {
   auto swarm_run = launch(dir, domain);
   const std::string seconds = std::to_string(kIntruderSeconds);
   auto unsecured = intruder(dir, "unsecured", domain, {"--duration-s", seconds});
+  // In the partition its own (foreign) permissions grant, so it does create its writer.
   auto foreign_ca = intruder(dir, "foreign", domain,
-                             {"--security-dir", foreign() + "/vehicle_3", "--duration-s", seconds});
+                             {"--security-dir", foreign() + "/vehicle_3", "--partition",
+                              "vehicle_3", "--duration-s", seconds});
   const std::vector<std::pair<std::string, ChildProcess*>> intruders = {
       {"unsecured", unsecured.get()}, {"foreign", foreign_ca.get()}};
   for (const auto& [name, process] : intruders) {
@@ -257,13 +280,15 @@ TEST_F(Security, ReadOnlyVehicleCannotPublishTrajectories) {
       << readFile(dir + "/vehicle_3.err");
 
   auto refused = intruder(dir, "readonly_writer", domain,
-                          {"--security-dir", readonly() + "/vehicle_3", "--duration-s", "1"});
+                          {"--security-dir", readonly() + "/vehicle_3", "--partition", "vehicle_3",
+                           "--duration-s", "1"});
   EXPECT_EQ(waitFor(*refused, 30), 4) << readFile(dir + "/readonly_writer.err");
   EXPECT_EQ(lastEvent(dir + "/readonly_writer.out", "participant")["created"], true);
   EXPECT_EQ(lastEvent(dir + "/readonly_writer.out", "writer")["created"], false);
 
   auto allowed = intruder(dir, "allowed_writer", domain,
-                          {"--security-dir", readonly() + "/vehicle_1", "--duration-s", "1"});
+                          {"--security-dir", readonly() + "/vehicle_1", "--partition", "vehicle_1",
+                           "--duration-s", "1"});
   EXPECT_EQ(waitFor(*allowed, 30), 0) << readFile(dir + "/allowed_writer.err");
   EXPECT_EQ(lastEvent(dir + "/allowed_writer.out", "writer")["created"], true);
 }
@@ -289,6 +314,171 @@ TEST_F(Security, IncompleteSecurityDirIsBadInput) {
       << readFile(dir + "/launch.err");
   EXPECT_NE(readFile(dir + "/launch.err").find("has no monitor/ directory"), std::string::npos)
       << readFile(dir + "/launch.err");
+}
+
+/// The partition a secured transport publishes in comes from its certificate's CN: a file that
+/// is not a certificate is bad input naming the file, and only a writer in exactly the
+/// vehicle's own partition may speak for it.
+TEST_F(Security, PartitionComesFromTheCertificate) {
+  EXPECT_EQ(swarm::dds::identityName(swarm() + "/vehicle_3"), "vehicle_3");
+  EXPECT_EQ(swarm::dds::identityName(swarm() + "/monitor"), "monitor");
+  const std::string broken = freshDir("bad_certificate") + "/vehicle_2";
+  std::filesystem::copy(swarm() + "/vehicle_2", broken);
+  std::ofstream(broken + "/cert.pem", std::ios::trunc) << "not a certificate\n";
+  try {
+    swarm::dds::identityName(broken);
+    FAIL() << "a broken certificate must be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cert.pem is not a PEM certificate"), std::string::npos)
+        << e.what();
+  }
+  using swarm::dds::identityMayClaim;
+  const swarm::VehicleId two(2);
+  EXPECT_TRUE(identityMayClaim({"vehicle_2"}, two));
+  EXPECT_FALSE(identityMayClaim({"vehicle_3"}, two));
+  EXPECT_FALSE(identityMayClaim({}, two)) << "the default partition speaks for nobody";
+  EXPECT_FALSE(identityMayClaim({"vehicle_*"}, two)) << "a pattern is not the partition";
+  EXPECT_FALSE(identityMayClaim({"vehicle_2", "vehicle_3"}, two));
+}
+
+/// Every "key N" counter of a vehicle's closing line ("vehicle 2 arrived: ..., duplicate_writer
+/// 0, partition_mismatch 12"), by key; empty if the line is missing.
+std::map<std::string, long> closingCounters(const std::string& out) {
+  std::map<std::string, long> counters;
+  const std::string text = "\n" + out;  // the closing line may be the first one
+  const std::size_t at = text.rfind("\nvehicle ");
+  if (at == std::string::npos) return counters;
+  std::istringstream line(text.substr(at + 1, text.find('\n', at + 1) - at - 1));
+  for (std::string item; std::getline(line, item, ',');) {
+    std::istringstream words(item);
+    std::string key;
+    long value = -1;
+    if (words >> key >> value) counters[key] = value;
+  }
+  return counters;
+}
+
+/// Vehicle 3's identity may publish only in partition vehicle_3: a writer in vehicle 2's
+/// partition, in the default partition or in the pattern vehicle_* is refused by access control
+/// when it is created. From its own partition it reaches a secured vehicle's transport, which
+/// accepts its samples as vehicle 3's and refuses those claiming vehicle 2, also after the
+/// writer moved into vehicle 2's partition (Fast DDS does not unmatch a writer whose changed
+/// partition fails the remote check).
+TEST_F(Security, IdentityPublishesOnlyAsItsOwnVehicle) {
+  const std::string dir = freshDir("own_partition");
+  const int domain = 76;
+  for (const std::string partition : {"vehicle_2", "", "vehicle_*"}) {
+    const std::string name = "refused" + std::to_string(partition.size());
+    auto refused = intruder(dir, name, domain, asVehicle3(partition, "2", "1"));
+    EXPECT_EQ(waitFor(*refused, 30), 4) << partition << ": " << readFile(dir + "/" + name + ".err");
+    EXPECT_EQ(lastEvent(dir + "/" + name + ".out", "participant")["created"], true) << partition;
+    EXPECT_EQ(lastEvent(dir + "/" + name + ".out", "writer")["created"], false) << partition;
+  }
+
+  swarm::dds::DdsOptions o;
+  o.domain_id = domain;
+  o.security_dir = swarm() + "/vehicle_1";
+  auto reader = swarm::dds::makeFastDdsTransport(o);
+  const std::string seconds = "8";
+  auto itself = intruder(dir, "itself", domain, asVehicle3("vehicle_3", "3", seconds));
+  auto spoof = intruder(dir, "spoof", domain, asVehicle3("vehicle_3", "2", seconds));
+  auto mover = intruder(dir, "mover", domain, asVehicle3("vehicle_3", "2", seconds, "3"));
+  std::map<std::uint32_t, int> delivered;
+  int mismatches = 0;
+  int moved_mismatches = 0;
+  const std::vector<std::pair<std::string, ChildProcess*>> writers = {
+      {"itself", itself.get()}, {"spoof", spoof.get()}, {"mover", mover.get()}};
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  for (const auto& [name, p] : writers) {
+    while (!p->poll() && std::chrono::steady_clock::now() < deadline) {
+      const swarm::agent::Inbox in = reader->poll();
+      for (const auto& t : in.trajectories) ++delivered[t.vehicle.value()];
+      for (const auto& m : in.partition_mismatches) {
+        EXPECT_EQ(m.vehicle.value(), 2u);
+        EXPECT_EQ(m.kind, "trajectory");
+        ++mismatches;
+        moved_mismatches += m.sender_partition == "vehicle_3, moved to vehicle_2 after discovery";
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  for (const auto& [name, p] : writers) {
+    EXPECT_EQ(waitFor(*p, 10), 0) << name << ": " << readFile(dir + "/" + name + ".err");
+    EXPECT_GE(lastEvent(dir + "/" + name + ".out", "done").value("max_matched", 0), 1)
+        << name << " must really have reached the reader";
+  }
+  EXPECT_EQ(lastEvent(dir + "/mover.out", "moved")["ok"], true);
+  EXPECT_GT(delivered[3], 0) << "vehicle 3's identity speaks as vehicle 3";
+  EXPECT_EQ(delivered.count(2), 0u) << "vehicle 3's identity never speaks as vehicle 2";
+  EXPECT_GT(mismatches, 0);
+  EXPECT_GT(moved_mismatches, 0) << "the mover's samples after its move are refused too";
+}
+
+/// During a secured corridor5 run, vehicle 3's valid identity tries to publish as vehicle 2 in
+/// three ways: from vehicle 2's partition (refused at creation), from its own partition, and
+/// from its own partition moving into vehicle 2's. The swarm completes; no vehicle and not the
+/// monitor accept anything from it: every vehicle counts partition mismatches, nothing else is
+/// dropped, and vehicle 2's recorded trajectories are only its own.
+TEST_F(Security, VehicleIdentityCannotSpeakForAnotherDuringSecuredCorridor5) {
+  const std::string dir = freshDir("corridor5_identity");
+  const int domain = 77;
+  auto swarm_run = launch(dir, domain);
+  // The attempts start once the monitor hears every vehicle (the vehicles are negotiating or
+  // just launched): the swarm's own handshakes are done, so the intruders' (Fast DDS 2.9 now
+  // and then never completes a handshake when many run at once, "Measured cost" in
+  // docs/security.md) cannot cost the swarm or the monitor a peer.
+  ASSERT_TRUE(waitForLog(dir + "/launch.out", "| v5 ", 60)) << readFile(dir + "/launch.out");
+  const std::string seconds = std::to_string(kIntruderSeconds);
+  auto refused = intruder(dir, "refused", domain, asVehicle3("vehicle_2", "2", seconds));
+  auto spoof = intruder(dir, "spoof", domain, asVehicle3("vehicle_3", "2", seconds));
+  auto mover = intruder(dir, "mover", domain, asVehicle3("vehicle_3", "2", seconds, "3"));
+  EXPECT_EQ(waitFor(*refused, 60), 4) << readFile(dir + "/refused.err");
+  EXPECT_EQ(lastEvent(dir + "/refused.out", "writer")["created"], false);
+  // Readers (five vehicles and the monitor) the better-connected spoofing writer matched at
+  // once: a reader whose handshake with both intruders never completed cannot have heard them
+  // (Fast DDS 2.9 now and then never completes any handshake of a participant; the moved case
+  // alone is also IdentityPublishesOnlyAsItsOwnVehicle's).
+  int reached = 0;
+  for (const auto& [name, process] : {std::pair{"spoof", spoof.get()}, {"mover", mover.get()}}) {
+    EXPECT_EQ(waitFor(*process, kIntruderSeconds + 60), 0)
+        << readFile(dir + "/" + std::string(name) + ".err");
+    const nlohmann::json done = lastEvent(dir + "/" + std::string(name) + ".out", "done");
+    ASSERT_FALSE(done.is_null()) << name << " did not finish";
+    EXPECT_GT(done["written"].get<int>(), 0) << name;
+    reached = std::max(reached, done["max_matched"].get<int>());
+  }
+  EXPECT_GE(reached, 1) << "the spoofs must really have reached readers";
+  if (lastEvent(dir + "/mover.out", "done").value("max_matched", 0) > 0) {
+    EXPECT_EQ(lastEvent(dir + "/mover.out", "moved")["ok"], true);
+  }
+  ASSERT_EQ(waitFor(*swarm_run, 300), 0) << readFile(dir + "/launch.err");
+
+  const swarm::monitor::RunReport r = swarm::monitor::loadRunReport(dir + "/report.json");
+  expectAllArrivedSafely(r);
+  EXPECT_GT(r.partition_mismatch_messages, 0u);
+  EXPECT_EQ(r.duplicate_writer_messages, 0u);
+  EXPECT_EQ(r.unknown_vehicle_messages, 0u);
+  int vehicle2_trajectories = 0;
+  for (const auto& j : jsonLines(dir + "/recording.jsonl")) {
+    if (j.value("type", "") != "trajectory") continue;
+    EXPECT_LT(j.value("revision", 0u), 1000000u)
+        << "a forged trajectory was recorded: " << j.dump();
+    vehicle2_trajectories += j.value("vehicle", 0u) == 2u;
+  }
+  EXPECT_GT(vehicle2_trajectories, 0) << "vehicle 2's own trajectories are recorded";
+  int counting = 0;
+  for (int id = 1; id <= 5; ++id) {
+    const std::string out = readFile(dir + "/vehicle_" + std::to_string(id) + ".out");
+    const std::map<std::string, long> c = closingCounters(out);
+    ASSERT_EQ(c.count("partition_mismatch"), 1u) << "vehicle " << id << ": " << out;
+    counting += c.at("partition_mismatch") > 0;
+    for (const char* zero : {"duplicate_writer", "unknown_vehicle", "rejected"}) {
+      EXPECT_EQ(c.count(zero) ? c.at(zero) : -1, 0) << zero << ", vehicle " << id << ": " << out;
+    }
+  }
+  // Every vehicle the spoofs reached counted them (all five when they matched six readers).
+  EXPECT_GE(counting, reached - 1) << "readers reached: " << reached;
+  EXPECT_GT(counting, 0);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -14,16 +15,22 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 #include "swarm.h"
+#include "swarm/agent/sender_binding.h"
 #include "swarm/dds/convert.h"
 #include "swarm/dds/qos.h"
+#include "swarm/dds/security.h"
+#include "swarm/msg/validate.h"
 #include "swarmPubSubTypes.h"
 
 namespace swarm::dds {
@@ -33,6 +40,7 @@ namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::rtps::GUID_t;
 using eprosima::fastrtps::rtps::GuidPrefix_t;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
+using eprosima::fastrtps::rtps::WriterDiscoveryInfo;
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 
 using detail::check;
@@ -61,25 +69,64 @@ class CountingType : public Generated {
   std::atomic<std::uint64_t>* failures_;
 };
 
-/// Thread-safe store between DDS listener threads (push) and the vehicle loop (poll).
+/// Text form of a GUID or GUID prefix, as Fast DDS prints it.
+template <typename Id>
+std::string nameOf(const Id& id) {
+  std::ostringstream out;
+  out << id;
+  return out.str();
+}
+
+/// UNIX time now, seconds (the validators' plausibility window for start times).
+double wallNow_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+/// Thread-safe store between DDS listener threads (push) and the vehicle loop (poll). Applies
+/// the sender binding (agent/sender_binding.h: one participant per vehicle id) to every sample;
+/// only a valid sample binds a free id, so garbage cannot take a vehicle's id before it speaks.
+/// Under DDS Security it first checks that each trajectory and state comes from a writer whose
+/// partition is the claimed vehicle's own (identityMayClaim); a sample that fails never binds.
 class Mailbox {
  public:
-  /// Records a decoded trajectory and which writer (vehicle) sent it.
+  /// `partitioned`: security is on, so every trajectory and state needs its writer's partition.
+  explicit Mailbox(bool partitioned) : partitioned_(partitioned) {}
+
+  /// Records a decoded trajectory from `writer`, or reports it refused when another
+  /// participant is bound to its vehicle.
   void pushTrajectory(msg::Trajectory t, const GUID_t& writer) {
     std::lock_guard<std::mutex> lock(mutex_);
-    WriterRecord& record = writers_[writer];
-    record.vehicles.insert(t.vehicle);
-    record.lost = false;
-    latest_writer_[t.vehicle] = writer;
-    inbox_.trajectories.push_back(std::move(t));
+    if (!mayClaim(t.vehicle, "trajectory", writer)) return;
+    const std::string participant = nameOf(writer.guidPrefix);
+    if (!binding_.boundTo(t.vehicle) && !msg::validateTrajectory(t, wallNow_s()).empty()) {
+      // An invalid sample binds nothing: the receiver rejects and counts it.
+      deliver(std::move(t), writer, nameOf(writer));
+      return;
+    }
+    if (!binding_.claim(t.vehicle, participant)) {
+      binding_.keepRefused(t, participant, nameOf(writer));
+      refuse(t.vehicle, "trajectory", writer);
+      return;
+    }
+    deliver(std::move(t), writer, nameOf(writer));
   }
-  /// Records a decoded state.
-  void pushState(msg::VehicleState s) {
+  /// Records a decoded state, or reports it refused as pushTrajectory does.
+  void pushState(msg::VehicleState s, const GUID_t& writer) {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (!mayClaim(s.vehicle, "state", writer)) return;
+    const bool binds = binding_.boundTo(s.vehicle) || msg::validateState(s).empty();
+    if (binds && !binding_.claim(s.vehicle, nameOf(writer.guidPrefix))) {
+      refuse(s.vehicle, "state", writer);
+      return;
+    }
+    if (binds && (s.phase == msg::Phase::kArrived || s.phase == msg::Phase::kFailed)) {
+      binding_.markFinished(s.vehicle);
+    }
     inbox_.states.push_back(std::move(s));
+    inbox_.state_writers.push_back(nameOf(writer));
   }
   /// Records a decoded obstacle.
-  void pushObstacle(msg::Obstacle o) {
+  void pushObstacle(msg::Obstacle o, const GUID_t&) {
     std::lock_guard<std::mutex> lock(mutex_);
     inbox_.obstacles.push_back(std::move(o));
   }
@@ -88,16 +135,17 @@ class Mailbox {
     std::lock_guard<std::mutex> lock(mutex_);
     ++inbox_.undecodable;
   }
-  /// A trajectory writer's liveliness expired: report its vehicle once per loss.
+  /// A trajectory writer's liveliness expired: its participant's vehicles are lost, or heard
+  /// from their restarted process at once if it already published.
   void writerLost(const GUID_t& writer) {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = writers_.find(writer);
-    if (it != writers_.end() && !it->second.lost) {
-      it->second.lost = true;
-      // A restarted vehicle publishes from a new writer: the old one's loss is not its loss.
-      for (VehicleId v : it->second.vehicles) {
-        if (latest_writer_[v] == writer) inbox_.lost_vehicles.push_back(v);
-      }
+    if (it == writers_.end() || it->second.lost) return;
+    it->second.lost = true;
+    const std::set<VehicleId> released = release(writer, false);
+    // Ids it published only invalid samples for were never bound: lost all the same.
+    for (VehicleId v : it->second.vehicles) {
+      if (!released.count(v) && !binding_.boundTo(v)) inbox_.lost_vehicles.push_back(v);
     }
   }
   /// A trajectory writer is alive again (or for the first time).
@@ -106,14 +154,40 @@ class Mailbox {
     auto it = writers_.find(writer);
     if (it != writers_.end() && it->second.lost) {
       it->second.lost = false;
-      inbox_.recovered_vehicles.insert(inbox_.recovered_vehicles.end(), it->second.vehicles.begin(),
-                                       it->second.vehicles.end());
+      const std::string participant = nameOf(writer.guidPrefix);
+      for (VehicleId v : it->second.vehicles) {
+        const std::optional<std::string> bound = binding_.boundTo(v);
+        if (!bound || *bound == participant) inbox_.recovered_vehicles.push_back(v);
+      }
     }
   }
   /// A writer unmatched (deleted or its participant dropped): forget it.
   void writerGone(const GUID_t& writer) {
     std::lock_guard<std::mutex> lock(mutex_);
-    writers_.erase(writer);
+    auto it = writers_.find(writer);
+    if (it == writers_.end()) return;
+    const bool lost = it->second.lost;
+    writers_.erase(it);
+    if (!lost) release(writer, true);
+  }
+  /// A remote trajectory or state writer was discovered, changed its QoS or was removed, with
+  /// `partitions`. Fast DDS reports a discovery before it matches the writer, so the partitions
+  /// are known before its first sample. Access control checks the partitions a writer is
+  /// discovered with; a later change may not be checked again (a writer that is already matched
+  /// stays matched), so a writer whose partitions change is refused from then on.
+  void writerDiscovered(const GUID_t& writer, WriterDiscoveryInfo::DISCOVERY_STATUS status,
+                        std::vector<std::string> partitions) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (status == WriterDiscoveryInfo::REMOVED_WRITER) {
+      partitions_.erase(writer);
+      return;
+    }
+    auto [it, inserted] = partitions_.try_emplace(writer, WriterPartitions{partitions, {}});
+    if (status == WriterDiscoveryInfo::DISCOVERED_WRITER) {
+      it->second = WriterPartitions{std::move(partitions), {}};
+    } else if (inserted || it->second.names != partitions) {
+      it->second.moved_to = std::move(partitions);
+    }
   }
   /// Moves out everything received so far; adds the wire-level deserialization failures.
   agent::Inbox drain(std::uint64_t wire_failures) {
@@ -125,15 +199,105 @@ class Mailbox {
   }
 
  private:
-  /// The vehicles a writer published (one per vehicle process; tools may publish several).
+  /// The vehicles a trajectory writer published (one per vehicle process; tools may publish
+  /// several).
   struct WriterRecord {
     std::set<VehicleId> vehicles;
     bool lost = false;
   };
+
+  /// The partitions a writer was discovered in, and whether they changed since.
+  struct WriterPartitions {
+    std::vector<std::string> names;
+    /// The partitions it changed to since discovery, if it did (empty: the default one).
+    std::optional<std::vector<std::string>> moved_to;
+  };
+
+  /// "a,b", or "(default partition)".
+  static std::string listOf(const std::vector<std::string>& names) {
+    std::string out;
+    for (const std::string& n : names) out += (out.empty() ? "" : ",") + n;
+    return out.empty() ? "(default partition)" : out;
+  }
+
+  /// True when security is off, or `writer`'s partition binds it to `vehicle`; otherwise
+  /// reports the sample as a partition mismatch.
+  bool mayClaim(VehicleId vehicle, const char* kind, const GUID_t& writer) {
+    if (!partitioned_) return true;
+    const auto it = partitions_.find(writer);
+    if (it != partitions_.end() && !it->second.moved_to &&
+        identityMayClaim(it->second.names, vehicle)) {
+      return true;
+    }
+    std::string names = "(never discovered)";
+    if (it != partitions_.end()) {
+      names = listOf(it->second.names);
+      if (it->second.moved_to) {
+        names += ", moved to " + listOf(*it->second.moved_to) + " after discovery";
+      }
+    }
+    inbox_.partition_mismatches.push_back({vehicle, kind, nameOf(writer), names});
+    return false;
+  }
+
+  void deliver(msg::Trajectory t, const GUID_t& writer, std::string writer_name) {
+    WriterRecord& record = writers_[writer];
+    record.vehicles.insert(t.vehicle);
+    record.lost = false;
+    inbox_.trajectories.push_back(std::move(t));
+    inbox_.trajectory_writers.push_back(std::move(writer_name));
+  }
+
+  void refuse(VehicleId vehicle, const char* kind, const GUID_t& writer) {
+    inbox_.duplicate_writers.push_back(
+        {vehicle, kind, nameOf(writer), binding_.boundTo(vehicle).value_or("")});
+  }
+
+  /// Frees the ids bound to writer's participant (see SenderBinding::release); a successor's
+  /// trajectory is delivered, a vehicle without one is reported lost unless it left in order.
+  /// Returns the vehicles released.
+  std::set<VehicleId> release(const GUID_t& writer, bool orderly) {
+    std::set<VehicleId> released;
+    for (agent::SenderBinding::Release& r : binding_.release(nameOf(writer.guidPrefix), orderly)) {
+      released.insert(r.vehicle);
+      if (r.successor) {
+        GUID_t successor;
+        std::istringstream(r.successor_writer) >> successor;
+        deliver(std::move(*r.successor), successor, std::move(r.successor_writer));
+      } else if (!orderly) {
+        inbox_.lost_vehicles.push_back(r.vehicle);
+      }
+    }
+    return released;
+  }
+
   std::mutex mutex_;
   agent::Inbox inbox_;
   std::map<GUID_t, WriterRecord> writers_;
-  std::map<VehicleId, GUID_t> latest_writer_;  ///< the writer of each vehicle's latest sample
+  agent::SenderBinding binding_;
+  const bool partitioned_;
+  std::map<GUID_t, WriterPartitions> partitions_;
+};
+
+/// Participant listener of a secured transport: hands each remote trajectory and state writer's
+/// partitions to the mailbox. Never throws: Fast DDS calls it on its own threads.
+class DiscoveryListener : public fdds::DomainParticipantListener {
+ public:
+  explicit DiscoveryListener(Mailbox* mailbox) : mailbox_(mailbox) {}
+
+  void on_publisher_discovery(fdds::DomainParticipant*, WriterDiscoveryInfo&& info) override {
+    try {
+      const std::string topic = info.info.topicName().to_string();
+      if (topic != kTrajectoryTopic && topic != kStateTopic) return;
+      mailbox_->writerDiscovered(info.info.guid(), info.status,
+                                 info.info.m_qos.m_partition.getNames());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "swarm_dds: discovery listener error: %s\n", e.what());
+    }
+  }
+
+ private:
+  Mailbox* mailbox_;
 };
 
 /// Takes every available sample of IDL type Wire, decodes it and hands it to the mailbox.
@@ -176,9 +340,9 @@ class SampleListener : public fdds::DataReaderListener {
     if constexpr (std::is_same_v<Wire, swarm_idl::Trajectory>) {
       mailbox_->pushTrajectory(std::move(*decoded.value), writer);
     } else if constexpr (std::is_same_v<Wire, swarm_idl::VehicleState>) {
-      mailbox_->pushState(std::move(*decoded.value));
+      mailbox_->pushState(std::move(*decoded.value), writer);
     } else {
-      mailbox_->pushObstacle(std::move(*decoded.value));
+      mailbox_->pushObstacle(std::move(*decoded.value), writer);
     }
   }
 
@@ -214,6 +378,8 @@ class FastDdsTransport final : public agent::Transport {
  public:
   explicit FastDdsTransport(const DdsOptions& options)
       : options_(options),
+        mailbox_(!options.security_dir.empty()),
+        discovery_listener_(&mailbox_),
         trajectory_listener_(&mailbox_, &own_prefix_),
         state_listener_(&mailbox_, &own_prefix_),
         obstacle_listener_(&mailbox_, &own_prefix_) {
@@ -232,16 +398,19 @@ class FastDdsTransport final : public agent::Transport {
 
   void publishTrajectory(const msg::Trajectory& t) override {
     swarm_idl::Trajectory w = toWire(t);
+    const std::lock_guard<std::mutex> lock(entities_mutex_);
     check(trajectory_writer_->write(&w, fdds::HANDLE_NIL), "writing a trajectory");
   }
 
   void publishState(const msg::VehicleState& s) override {
     swarm_idl::VehicleState w = toWire(s);
+    const std::lock_guard<std::mutex> lock(entities_mutex_);
     check(state_writer_->write(&w, fdds::HANDLE_NIL), "writing a vehicle state");
   }
 
   void publishObstacle(const msg::Obstacle& o) override {
     swarm_idl::Obstacle w = toWire(o);
+    const std::lock_guard<std::mutex> lock(entities_mutex_);
     check(obstacle_writer_->write(&w, fdds::HANDLE_NIL), "writing an obstacle");
   }
 
@@ -252,6 +421,7 @@ class FastDdsTransport final : public agent::Transport {
   /// Only a secured participant rejoins: Fast DDS 2.9 never retries a failed PKI-DH handshake.
   bool rejoin() override {
     if (options_.security_dir.empty()) return false;
+    const std::lock_guard<std::mutex> lock(entities_mutex_);
     tearDown();
     try {
       setUp();
@@ -267,9 +437,17 @@ class FastDdsTransport final : public agent::Transport {
     options_.validate();
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     const fdds::DomainParticipantQos pqos = participantQosFor(options_);
-    participant_ = require(
-        factory->create_participant(static_cast<fdds::DomainId_t>(options_.domain_id), pqos),
-        "creating the participant on domain " + std::to_string(options_.domain_id));
+    const bool secured = !options_.security_dir.empty();
+    // Secured: writers publish in the partition of this participant's identity, readers
+    // subscribe in every partition and check each sample's writer (docs/security.md).
+    publish_partition_ = secured ? identityName(options_.security_dir) : "";
+    // The status mask leaves every entity callback to the entities' own listeners; the
+    // discovery callbacks are not masked.
+    participant_ =
+        require(factory->create_participant(static_cast<fdds::DomainId_t>(options_.domain_id), pqos,
+                                            secured ? &discovery_listener_ : nullptr,
+                                            fdds::StatusMask::none()),
+                "creating the participant on domain " + std::to_string(options_.domain_id));
     own_prefix_ = participant_->guid().guidPrefix;
 
     fdds::TypeSupport trajectory_type(
@@ -286,10 +464,15 @@ class FastDdsTransport final : public agent::Transport {
     state_topic_ = makeTopic(kStateTopic, state_type.get_type_name());
     obstacle_topic_ = makeTopic(kObstacleTopic, obstacle_type.get_type_name());
 
-    publisher_ = require(participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT),
-                         "creating the publisher");
-    subscriber_ = require(participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT),
-                          "creating the subscriber");
+    fdds::PublisherQos publisher_qos = participant_->get_default_publisher_qos();
+    fdds::SubscriberQos subscriber_qos = participant_->get_default_subscriber_qos();
+    if (secured) {
+      publisher_qos.partition().push_back(publish_partition_.c_str());
+      subscriber_qos.partition().push_back(kAnyPartition);
+    }
+    publisher_ = require(participant_->create_publisher(publisher_qos), "creating the publisher");
+    subscriber_ =
+        require(participant_->create_subscriber(subscriber_qos), "creating the subscriber");
 
     trajectory_writer_ =
         makeWriter(trajectory_topic_, kTrajectoryWriterProfile, applyTrajectoryWriterQos);
@@ -319,8 +502,11 @@ class FastDdsTransport final : public agent::Transport {
       publisher_->get_datawriter_qos_from_profile(profile, qos);
     }
     apply(options_, qos);
+    // Access control refuses a writer in a partition the permissions do not grant.
+    const std::string where =
+        publish_partition_.empty() ? "" : " in partition " + publish_partition_;
     return require(publisher_->create_datawriter(topic, qos, nullptr),
-                   "creating the writer of " + topic->get_name());
+                   "creating the writer of " + topic->get_name() + where);
   }
 
   template <typename Apply>
@@ -375,13 +561,18 @@ class FastDdsTransport final : public agent::Transport {
   }
 
   DdsOptions options_;
+  /// Secured: the common name of this participant's certificate; empty: the default partition.
+  std::string publish_partition_;
   Mailbox mailbox_;
+  DiscoveryListener discovery_listener_;
   std::atomic<std::uint64_t> wire_failures_{0};
   GuidPrefix_t own_prefix_;
   TrajectoryListener trajectory_listener_;
   SampleListener<swarm_idl::VehicleState> state_listener_;
   SampleListener<swarm_idl::Obstacle> obstacle_listener_;
 
+  /// Held while writing and while rejoin replaces the entities (the heartbeat thread writes).
+  std::mutex entities_mutex_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Topic* trajectory_topic_ = nullptr;
   fdds::Topic* state_topic_ = nullptr;

@@ -81,6 +81,18 @@ nav_msgs::msg::Path toRosPath(const msg::Trajectory& t, const spline::BSpline& c
   return path;
 }
 
+/// The mirror's one static transform: root -> world, identity, stamp 0.
+tf2_msgs::msg::TFMessage staticTransform() {
+  geometry_msgs::msg::TransformStamped t;
+  t.header().stamp(toRosTime(0.0));
+  t.header().frame_id(kRos2RootFrameId);
+  t.child_frame_id(kRos2FrameId);
+  t.transform().rotation().w(1.0);
+  tf2_msgs::msg::TFMessage m;
+  m.transforms().push_back(t);
+  return m;
+}
+
 }  // namespace
 
 std::string ros2PathTopic(VehicleId vehicle) {
@@ -149,6 +161,10 @@ class Ros2Mirror::Impl {
     check(pose_type_.register_type(participant_), "registering geometry_msgs/PoseStamped");
     publisher_ = require(participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT),
                          "creating the publisher");
+    tf_type_ = fdds::TypeSupport(new tf2_msgs::msg::TFMessagePubSubType());
+    check(tf_type_.register_type(participant_), "registering tf2_msgs/TFMessage");
+    tf2_msgs::msg::TFMessage tf = staticTransform();
+    write(writerFor(tf_writers_, kRos2TfStaticTopic, tf_type_, true), &tf);
   }
 
   /// The writer of `topic_name`, created on first use: RELIABLE, KEEP_LAST 1, TRANSIENT_LOCAL
@@ -185,7 +201,7 @@ class Ros2Mirror::Impl {
     if (participant_ == nullptr) {
       return;
     }
-    for (auto* endpoints : {&path_writers_, &pose_writers_}) {
+    for (auto* endpoints : {&path_writers_, &pose_writers_, &tf_writers_}) {
       for (auto& [name, e] : *endpoints) {
         if (e.writer != nullptr) {
           report(publisher_->delete_datawriter(e.writer), "a writer");
@@ -210,8 +226,10 @@ class Ros2Mirror::Impl {
   fdds::Publisher* publisher_ = nullptr;
   fdds::TypeSupport path_type_;
   fdds::TypeSupport pose_type_;
+  fdds::TypeSupport tf_type_;
   std::map<std::string, Endpoint> path_writers_;
   std::map<std::string, Endpoint> pose_writers_;
+  std::map<std::string, Endpoint> tf_writers_;  ///< the one tf_static writer
 };
 
 Ros2Mirror::Ros2Mirror(const DdsOptions& options) : impl_(std::make_unique<Impl>(options)) {}

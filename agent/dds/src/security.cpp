@@ -1,8 +1,13 @@
 #include "swarm/dds/security.h"
 
+#include <openssl/pem.h>
+#include <openssl/x509.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -74,6 +79,39 @@ void addSecurityProperties(const std::string& dir,
       list.emplace_back(name, value);
     }
   }
+}
+
+std::string vehiclePartition(VehicleId vehicle) {
+  return "vehicle_" + std::to_string(vehicle.value());
+}
+
+std::string identityName(const std::string& dir) {
+  const std::string path = (fs::path(dir) / SecurityFiles::kCertificate).string();
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "r"),
+                                                             &std::fclose);
+  if (!file) fail(dir, std::string(SecurityFiles::kCertificate) + " is not readable");
+  const std::unique_ptr<X509, void (*)(X509*)> cert(
+      PEM_read_X509(file.get(), nullptr, nullptr, nullptr), &X509_free);
+  if (!cert) fail(dir, std::string(SecurityFiles::kCertificate) + " is not a PEM certificate");
+  char cn[256] = {};
+  const int length =
+      X509_NAME_get_text_by_NID(X509_get_subject_name(cert.get()), NID_commonName, cn, sizeof cn);
+  if (length <= 0 || static_cast<std::size_t>(length) >= sizeof cn) {
+    fail(dir, std::string(SecurityFiles::kCertificate) + " has no subject common name (CN)");
+  }
+  const std::string name(cn, static_cast<std::size_t>(length));
+  const bool plain = std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+  });
+  if (!plain) {
+    fail(dir, std::string(SecurityFiles::kCertificate) + " subject CN '" + name +
+                  "' may only hold A-Z a-z 0-9 _ (it names a DDS partition)");
+  }
+  return name;
+}
+
+bool identityMayClaim(const std::vector<std::string>& writer_partitions, VehicleId vehicle) {
+  return writer_partitions.size() == 1 && writer_partitions.front() == vehiclePartition(vehicle);
 }
 
 }  // namespace swarm::dds

@@ -56,7 +56,7 @@ SearchResult bestFirst(const OccupancyGrid& grid, const Voxel& start, const Voxe
   result.status = PlanStatus::kNoPath;
   checkAddressable(grid);
   if (priority.kind == Priority::Kind::kAdaptive) {
-    priority.horizon = std::max(1e-9, h_scale * octileDistance(start, goal));
+    priority.horizon = std::max(1e-9, h_scale * euclideanDistance(start, goal));
   }
   const auto& dirs = directions();
   const auto& footprint = moveFootprints();

@@ -7,7 +7,6 @@
 #include <string>
 
 #include "option_error.h"
-#include "swarm/core/constants.h"
 
 namespace swarm::grid {
 namespace {
@@ -17,23 +16,21 @@ double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 }  // namespace
 
 void DwaOptions::validate() const {
-  if (!(v_max_mps > 0.0)) detail::badOption("DwaOptions", "v_max_mps", v_max_mps, "> 0");
-  if (!(omega_max_radps > 0.0))
-    detail::badOption("DwaOptions", "omega_max_radps", omega_max_radps, "> 0");
-  if (!(a_max_mps2 > 0.0)) detail::badOption("DwaOptions", "a_max_mps2", a_max_mps2, "> 0");
-  if (!(alpha_max_radps2 > 0.0))
-    detail::badOption("DwaOptions", "alpha_max_radps2", alpha_max_radps2, "> 0");
-  if (!(dt_s > 0.0)) detail::badOption("DwaOptions", "dt_s", dt_s, "> 0");
-  if (!(horizon_s >= dt_s)) detail::badOption("DwaOptions", "horizon_s", horizon_s, ">= dt_s");
-  if (v_samples < 2) detail::badOption("DwaOptions", "v_samples", v_samples, ">= 2");
-  if (omega_samples < 2) detail::badOption("DwaOptions", "omega_samples", omega_samples, ">= 2");
-  if (!(alpha >= 0.0)) detail::badOption("DwaOptions", "alpha", alpha, ">= 0");
-  if (!(beta >= 0.0)) detail::badOption("DwaOptions", "beta", beta, ">= 0");
-  if (!(gamma >= 0.0)) detail::badOption("DwaOptions", "gamma", gamma, ">= 0");
-  if (!(clearance_cap_m > 0.0))
-    detail::badOption("DwaOptions", "clearance_cap_m", clearance_cap_m, "> 0");
-  if (!(min_clearance_m >= 0.0))
-    detail::badOption("DwaOptions", "min_clearance_m", min_clearance_m, ">= 0");
+  const char* n = "DwaOptions";
+  if (!(v_max_mps > 0.0)) detail::badOption(n, "v_max_mps", v_max_mps, "> 0");
+  if (!(v_min_mps < v_max_mps)) detail::badOption(n, "v_min_mps", v_min_mps, "< v_max_mps");
+  if (!(omega_max_radps > 0.0)) detail::badOption(n, "omega_max_radps", omega_max_radps, "> 0");
+  if (!(a_max_mps2 > 0.0)) detail::badOption(n, "a_max_mps2", a_max_mps2, "> 0");
+  if (!(alpha_max_radps2 > 0.0)) detail::badOption(n, "alpha_max_radps2", alpha_max_radps2, "> 0");
+  if (!(dt_s > 0.0)) detail::badOption(n, "dt_s", dt_s, "> 0");
+  if (!(horizon_s >= dt_s)) detail::badOption(n, "horizon_s", horizon_s, ">= dt_s");
+  if (v_samples < 2) detail::badOption(n, "v_samples", v_samples, ">= 2");
+  if (omega_samples < 2) detail::badOption(n, "omega_samples", omega_samples, ">= 2");
+  if (!(alpha >= 0.0)) detail::badOption(n, "alpha", alpha, ">= 0");
+  if (!(beta >= 0.0)) detail::badOption(n, "beta", beta, ">= 0");
+  if (!(gamma >= 0.0)) detail::badOption(n, "gamma", gamma, ">= 0");
+  if (!(r_s_m > 0.0)) detail::badOption(n, "r_s_m", r_s_m, "> 0");
+  if (!(min_clearance_m > 0.0)) detail::badOption(n, "min_clearance_m", min_clearance_m, "> 0");
 }
 
 DwaState dwaPropagate(const DwaState& s, double v, double omega, double dt) {
@@ -78,38 +75,51 @@ Vec3 lookaheadPoint(const std::vector<Vec3>& path_m, const Vec3& p_m, double loo
   return path_m.back();
 }
 
+DwaCost dwaCost(const std::vector<DwaState>& trajectory, double v, const Vec3& goal_m,
+                const DistanceField& field, const RiskMap& risk, const DwaOptions& o) {
+  DwaCost c;
+  if (trajectory.empty()) return c;
+  const Vec3 d = goal_m - trajectory.back().position_m;
+  c.to_goal = std::hypot(d.x(), d.y());
+  for (const DwaState& s : trajectory) {
+    const double r = field.interpolate(s.position_m);
+    c.clearance =
+        std::max(c.clearance, clearanceCost(risk.probabilityAt(s.position_m), r, o.r_s_m));
+  }
+  c.velocity = o.v_max_mps - v;
+  c.g = o.alpha * c.to_goal + o.beta * c.clearance + o.gamma * c.velocity;
+  return c;
+}
+
 DwaCommand dwaStep(const DwaState& state, const Vec3& goal_m, const DistanceField& field,
-                   const DwaOptions& o) {
+                   const RiskMap& risk, const DwaOptions& o) {
   o.validate();
-  const double v_lo = std::max(0.0, state.v_mps - o.a_max_mps2 * o.dt_s);
+  const double v_lo = std::max(o.v_min_mps, state.v_mps - o.a_max_mps2 * o.dt_s);
   const double v_hi = std::min(o.v_max_mps, state.v_mps + o.a_max_mps2 * o.dt_s);
   const double w_lo = std::max(-o.omega_max_radps, state.omega_radps - o.alpha_max_radps2 * o.dt_s);
   const double w_hi = std::min(o.omega_max_radps, state.omega_radps + o.alpha_max_radps2 * o.dt_s);
-  const int steps = static_cast<int>(std::ceil(o.horizon_s / o.dt_s));
+  const int steps = static_cast<int>(std::ceil(o.horizon_s / o.dt_s - 1e-9));
   DwaCommand best;
-  best.score = -std::numeric_limits<double>::infinity();
+  best.score = std::numeric_limits<double>::infinity();
+  std::vector<DwaState> trajectory;
   for (int i = 0; i < o.v_samples; ++i) {
     const double v = v_lo + (v_hi - v_lo) * i / (o.v_samples - 1);
     for (int j = 0; j < o.omega_samples; ++j) {
       const double w = w_lo + (w_hi - w_lo) * j / (o.omega_samples - 1);
-      DwaState s = state;
-      double clearance = field.interpolate(s.position_m);
+      trajectory.assign(1, state);
+      double clearance = field.interpolate(state.position_m);
       for (int k = 0; k < steps; ++k) {
-        s = dwaPropagate(s, v, w, o.dt_s);
-        clearance = std::min(clearance, field.interpolate(s.position_m));
-        if ((s.position_m - goal_m).head<2>().norm() < 0.5 * v * o.dt_s) break;
+        trajectory.push_back(dwaPropagate(trajectory.back(), v, w, o.dt_s));
+        clearance = std::min(clearance, field.interpolate(trajectory.back().position_m));
       }
       if (clearance < o.min_clearance_m) continue;
-      if (v > std::sqrt(2.0 * std::max(0.0, clearance - o.min_clearance_m) * o.a_max_mps2)) {
+      if (std::abs(v) >
+          std::sqrt(2.0 * std::max(0.0, clearance - o.min_clearance_m) * o.a_max_mps2)) {
         continue;
       }
-      const Vec3 to_goal = goal_m - s.position_m;
-      const double heading = std::abs(wrap(std::atan2(to_goal.y(), to_goal.x()) - s.yaw_rad));
-      const double g = o.alpha * (1.0 - heading / kPi) +
-                       o.beta * std::min(clearance, o.clearance_cap_m) / o.clearance_cap_m +
-                       o.gamma * v / o.v_max_mps;
-      if (g > best.score) {
-        best.score = g;
+      const DwaCost c = dwaCost(trajectory, v, goal_m, field, risk, o);
+      if (c.g < best.score) {
+        best.score = c.g;
         best.v_mps = v;
         best.omega_radps = w;
         best.admissible = true;
@@ -117,7 +127,7 @@ DwaCommand dwaStep(const DwaState& state, const Vec3& goal_m, const DistanceFiel
     }
   }
   if (!best.admissible) {
-    best.v_mps = v_lo;
+    best.v_mps = std::clamp(0.0, v_lo, v_hi);
     best.omega_radps = 0.0;
     best.score = 0.0;
   }

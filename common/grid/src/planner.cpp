@@ -45,8 +45,7 @@ GridPlanResult planOnGrid(config::PlannerKind planner, const OccupancyGrid& grid
     return out;
   }
   if (planner == config::PlannerKind::kTdcJps) {
-    const DistanceField field(grid);
-    const TdcJpsResult r = tdcJps(grid, field, start, goal, options.tdc_jps);
+    const TdcJpsResult r = tdcJps(grid, start, goal, options.tdc_jps);
     out.status = r.search.status;
     out.stats.nodes_expanded = r.search.expansions;
     if (out.status == PlanStatus::kOk) out.waypoints = r.smoothed_m;

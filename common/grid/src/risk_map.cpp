@@ -17,9 +17,12 @@ void RiskMapOptions::validate() const {
     detail::badOption("RiskMapOptions", "risk_weight", risk_weight, ">= 0");
   if (!(clearance_weight >= 0.0))
     detail::badOption("RiskMapOptions", "clearance_weight", clearance_weight, ">= 0");
-  if (!(clearance_ref_m > 0.0))
-    detail::badOption("RiskMapOptions", "clearance_ref_m", clearance_ref_m, "> 0");
+  if (!(r_s_m > 0.0)) detail::badOption("RiskMapOptions", "r_s_m", r_s_m, "> 0");
   if (!(goal_gain >= 0.0)) detail::badOption("RiskMapOptions", "goal_gain", goal_gain, ">= 0");
+}
+
+double clearanceCost(double p_c, double r_m, double r_s_m) {
+  return p_c * (r_m < r_s_m ? 100.0 / r_m : 1.0 / r_m);
 }
 
 RiskMap::RiskMap(const OccupancyGrid& grid, const DistanceField& field,
@@ -37,9 +40,9 @@ RiskMap::RiskMap(const OccupancyGrid& grid, const DistanceField& field,
         if (grid.blocked(v)) continue;
         const double d = field.metres(v);
         const double p = std::exp(-d * d / (2.0 * options.sigma_m * options.sigma_m));
-        const double k = std::max(0.0, 1.0 - d / options.clearance_ref_m);
         probability_[i] = p;
-        factor_[i] = 1.0 + options.risk_weight * p + options.clearance_weight * k;
+        factor_[i] = 1.0 + options.risk_weight * p +
+                     options.clearance_weight * clearanceCost(p, d, options.r_s_m);
       }
     }
   }
@@ -47,6 +50,11 @@ RiskMap::RiskMap(const OccupancyGrid& grid, const DistanceField& field,
 
 double RiskMap::probability(const Voxel& v) const {
   return grid_->inside(v) ? probability_[grid_->index(v)] : 1.0;
+}
+
+double RiskMap::probabilityAt(const Vec3& p_m) const {
+  const auto v = grid_->voxelAt(p_m);
+  return v ? probability(*v) : 1.0;
 }
 
 SearchResult riskSearch(const OccupancyGrid& grid, const RiskMap& risk, const Voxel& start,

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <unordered_set>
 #include <utility>
 
 #include "best_first.h"
@@ -231,7 +232,7 @@ SearchResult detail::jpsFiltered(const OccupancyGrid& grid, const Voxel& start, 
   detail::checkAddressable(grid);
   Priority priority = priority_in;
   if (priority.kind == Priority::Kind::kAdaptive) {
-    priority.horizon = std::max(1e-9, octileDistance(start, goal));
+    priority.horizon = std::max(1e-9, euclideanDistance(start, goal));
   }
   const bool reopen = priority.admissible();
   JpsSearch search(grid, goal, options);
@@ -250,7 +251,20 @@ SearchResult detail::jpsFiltered(const OccupancyGrid& grid, const Voxel& start, 
   nodes.at(s).g = 0.0;
   nodes.at(s).arrival = kStartMark;
   open.push({priority(0.0, octileDistance(start, goal)), 0.0, s, 0});
-  while (!open.empty()) {
+  // Nodes whose successors the filter dropped: re-opened, unfiltered, if the open list runs dry.
+  std::vector<std::uint32_t> deferred;
+  std::unordered_set<std::uint32_t> unfiltered;
+  while (!open.empty() || !deferred.empty()) {
+    if (open.empty()) {
+      for (const std::uint32_t idx : deferred) {
+        unfiltered.insert(idx);
+        open.push({priority(nodes.at(idx).g, octileDistance(grid.voxelOf(idx), goal)),
+                   nodes.at(idx).g, idx, 0});
+      }
+      deferred.clear();
+      result.used_deferred = true;
+      continue;
+    }
     const detail::OpenEntry e = open.top();
     open.pop();
     detail::SearchNode& n = nodes.at(e.idx);
@@ -269,10 +283,15 @@ SearchResult detail::jpsFiltered(const OccupancyGrid& grid, const Voxel& start, 
     }
     successors &= legalMoves(mask) & ~n.expanded;
     if (successors == 0) continue;
+    const Voxel v = grid.voxelOf(e.idx);
+    if (filter && unfiltered.count(e.idx) == 0) {
+      const std::uint32_t kept = filter(e.idx, v, successors);
+      if ((successors & ~kept) != 0) deferred.push_back(e.idx);
+      successors &= kept;
+      if (successors == 0) continue;
+    }
     n.expanded |= successors;
     ++result.expansions;
-    const Voxel v = grid.voxelOf(e.idx);
-    if (filter) successors = filter(e.idx, v, successors);
     const double g0 = n.g;
     for (std::size_t d = 0; d < dirs.size(); ++d) {
       if (((successors >> d) & 1u) == 0) continue;

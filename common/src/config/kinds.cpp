@@ -26,10 +26,34 @@ struct Names<PlannerKind> {
 };
 
 template <>
+struct Names<SplineConstruction> {
+  static constexpr std::array<std::pair<SplineConstruction, std::string_view>, 2> kAll{{
+      {SplineConstruction::kInterpolation, "interpolation"},
+      {SplineConstruction::kThesis, "thesis"},
+  }};
+};
+
+template <>
+struct Names<RescalingMode> {
+  static constexpr std::array<std::pair<RescalingMode, std::string_view>, 2> kAll{{
+      {RescalingMode::kFastest, "fastest"},
+      {RescalingMode::kThesis, "thesis"},
+  }};
+};
+
+template <>
 struct Names<SensingMode> {
   static constexpr std::array<std::pair<SensingMode, std::string_view>, 2> kAll{{
       {SensingMode::kBroadcast, "broadcast"},
       {SensingMode::kSensed, "sensed"},
+  }};
+};
+
+template <>
+struct Names<MembershipMode> {
+  static constexpr std::array<std::pair<MembershipMode, std::string_view>, 2> kAll{{
+      {MembershipMode::kClosed, "closed"},
+      {MembershipMode::kOpen, "open"},
   }};
 };
 
@@ -80,16 +104,25 @@ std::string choices() {
 }
 
 template std::optional<PlannerKind> parse<PlannerKind>(std::string_view);
+template std::optional<SplineConstruction> parse<SplineConstruction>(std::string_view);
+template std::optional<RescalingMode> parse<RescalingMode>(std::string_view);
 template std::optional<SensingMode> parse<SensingMode>(std::string_view);
+template std::optional<MembershipMode> parse<MembershipMode>(std::string_view);
 template std::optional<DiscoveryMode> parse<DiscoveryMode>(std::string_view);
 template std::optional<TransportKind> parse<TransportKind>(std::string_view);
 template std::string choices<PlannerKind>();
+template std::string choices<SplineConstruction>();
+template std::string choices<RescalingMode>();
 template std::string choices<SensingMode>();
+template std::string choices<MembershipMode>();
 template std::string choices<DiscoveryMode>();
 template std::string choices<TransportKind>();
 
 std::string_view toString(PlannerKind v) { return nameOf(v); }
+std::string_view toString(SplineConstruction v) { return nameOf(v); }
+std::string_view toString(RescalingMode v) { return nameOf(v); }
 std::string_view toString(SensingMode v) { return nameOf(v); }
+std::string_view toString(MembershipMode v) { return nameOf(v); }
 std::string_view toString(DiscoveryMode v) { return nameOf(v); }
 std::string_view toString(TransportKind v) { return nameOf(v); }
 

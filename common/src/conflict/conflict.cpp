@@ -14,8 +14,8 @@ TimedCurve makeTimedCurve(const spline::BSpline& curve, double start_sim_s) {
 SeparationReport checkSeparation(const TimedCurve& a, const TimedCurve& b, double required_m,
                                  const CheckOptions& options) {
   SeparationReport r;
-  const double t0 = std::min(a.beginTime(), b.beginTime());
-  const double t1 = std::max(a.endTime(), b.endTime());
+  const double t0 = std::max(options.from_sim_s, std::min(a.beginTime(), b.beginTime()));
+  const double t1 = std::max(t0, std::min(options.until_sim_s, std::max(a.endTime(), b.endTime())));
   const double v_sum = std::max(a.speed_bound_mps + b.speed_bound_mps, 1e-9);
   const double min_step = options.tolerance_m / v_sum;
   r.min_separation_m = std::numeric_limits<double>::infinity();

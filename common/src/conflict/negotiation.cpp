@@ -24,8 +24,8 @@ bool nearPath(const Vec3& p, const PathSamples& path, double required_m) {
   return false;
 }
 
-/// Arc length of pa to its first sample within required_m of pb, or +inf.
-double firstApproach(const PathSamples& pa, const PathSamples& pb, double required_m) {
+/// Index of pa's first sample within required_m of pb, or the number of samples.
+std::size_t firstApproach(const PathSamples& pa, const PathSamples& pb, double required_m) {
   const double r2 = required_m * required_m;
   const Vec3 lo = pb.box_min - Vec3::Constant(required_m);
   const Vec3 hi = pb.box_max + Vec3::Constant(required_m);
@@ -33,10 +33,23 @@ double firstApproach(const PathSamples& pa, const PathSamples& pb, double requir
     const Vec3& p = pa.points[i];
     if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) continue;
     for (const Vec3& q : pb.points) {
-      if ((p - q).squaredNorm() < r2) return pa.arc_length_m[i];
+      if ((p - q).squaredNorm() < r2) return i;
     }
   }
-  return std::numeric_limits<double>::infinity();
+  return pa.points.size();
+}
+
+/// Fraction of the parameter domain at sample i of a path (samples are uniform in it).
+double fractionAt(const PathSamples& p, std::size_t i) {
+  return p.points.size() > 1 ? static_cast<double>(i) / static_cast<double>(p.points.size() - 1)
+                             : 0.0;
+}
+
+/// `o` with the binding window of `from`.
+Obstruction withBinding(Obstruction o, const Obstruction& from) {
+  o.binds_from_sim_s = from.binds_from_sim_s;
+  o.binds_until_sim_s = from.binds_until_sim_s;
+  return o;
 }
 
 }  // namespace
@@ -66,9 +79,13 @@ PairPriority pairPriority(VehicleId a, const PathSamples& pa, VehicleId b, const
                           double required_m) {
   PairPriority r;
   if (boxesApart(pa.box_min, pa.box_max, pb.box_min, pb.box_max, required_m)) return r;
-  r.a_arc_m = firstApproach(pa, pb, required_m);
-  if (!std::isfinite(r.a_arc_m)) return r;
-  r.b_arc_m = firstApproach(pb, pa, required_m);
+  const std::size_t ia = firstApproach(pa, pb, required_m);
+  if (ia == pa.points.size()) return r;
+  const std::size_t ib = firstApproach(pb, pa, required_m);
+  r.a_arc_m = pa.arc_length_m[ia];
+  r.b_arc_m = pb.arc_length_m[ib];
+  r.a_fraction = fractionAt(pa, ia);
+  r.b_fraction = fractionAt(pb, ib);
   r.meets = true;
   // A vehicle waiting at a start on the other's path can only get out of the way by going
   // first; one whose goal lies on the other's path parks there, so it goes last.
@@ -83,6 +100,17 @@ PairPriority pairPriority(VehicleId a, const PathSamples& pa, VehicleId b, const
     r.a_first = std::abs(r.a_arc_m - r.b_arc_m) <= kArcTieM ? a < b : r.a_arc_m < r.b_arc_m;
   }
   return r;
+}
+
+std::optional<bool> passesFirstInFlight(VehicleId a, const PathSamples& pa, const TimedCurve& ta,
+                                        VehicleId b, const PathSamples& pb, const TimedCurve& tb,
+                                        double required_m, double tie_s) {
+  const PairPriority p = pairPriority(a, pa, b, pb, required_m);
+  if (!p.meets) return std::nullopt;
+  const double t_a = ta.beginTime() + p.a_fraction * (ta.endTime() - ta.beginTime());
+  const double t_b = tb.beginTime() + p.b_fraction * (tb.endTime() - tb.beginTime());
+  if (std::abs(t_a - t_b) <= tie_s) return p.a_first;
+  return t_a < t_b;
 }
 
 std::vector<VehicleId> rankVehicles(std::vector<RankEntry> entries, double required_m) {
@@ -154,10 +182,19 @@ Obstruction clippedFrom(const Obstruction& o, double t0) {
   const double rel = t0 - o.start_sim_s;
   if (rel <= o.curve.tBegin()) return o;
   if (rel < o.curve.tEnd())
-    return makeObstruction(o.id, o.curve.tailFrom(rel), o.start_sim_s, o.required_m);
+    return withBinding(makeObstruction(o.id, o.curve.tailFrom(rel), o.start_sim_s, o.required_m),
+                       o);
   const Vec3 end = o.curve.eval(o.curve.tEnd());
-  return makeObstruction(o.id, spline::BSpline::constant(end, rel, rel + 1), o.start_sim_s,
-                         o.required_m);
+  return withBinding(makeObstruction(o.id, spline::BSpline::constant(end, rel, rel + 1),
+                                     o.start_sim_s, o.required_m),
+                     o);
+}
+
+SeparationReport checkAgainst(const TimedCurve& mine, const Obstruction& o) {
+  CheckOptions window;
+  window.from_sim_s = o.binds_from_sim_s;
+  window.until_sim_s = o.binds_until_sim_s;
+  return checkSeparation(mine, o.timed(), o.required_m, window);
 }
 
 std::optional<FirstConflict> firstConflict(const TimedCurve& mine,
@@ -165,7 +202,7 @@ std::optional<FirstConflict> firstConflict(const TimedCurve& mine,
   std::optional<FirstConflict> first;
   for (const Obstruction& o : higher) {
     if (hullsApart(*mine.curve, o.curve, o.required_m)) continue;
-    const SeparationReport s = checkSeparation(mine, o.timed(), o.required_m);
+    const SeparationReport s = checkAgainst(mine, o);
     if (s.inConflict() && (!first || *s.t_conflict_s < first->t_sim_s)) {
       first = FirstConflict{o.id, *s.t_conflict_s};
     }
@@ -204,6 +241,25 @@ RescaleResult search(const spline::BSpline& base, double start_sim_s,
 RescaleResult rescaleToPassAfter(const spline::BSpline& base, double start_sim_s,
                                  const std::vector<Obstruction>& higher,
                                  const RescaleOptions& options) {
+  if (options.mode == config::RescalingMode::kThesis) {
+    RescaleResult r;
+    for (r.iterations = 0; r.iterations < options.max_iterations; ++r.iterations) {
+      r.knot_shift_s = r.iterations * options.thesis_step_s;
+      if (r.knot_shift_s > options.max_delay_s) break;
+      const spline::BSpline curve = r.apply(base);
+      if (options.admissible && !options.admissible(curve)) continue;
+      const std::optional<FirstConflict> first =
+          firstConflict(makeTimedCurve(curve, start_sim_s), higher);
+      if (!first) {
+        r.resolved = true;
+        r.blocker.reset();
+        return r;
+      }
+      r.blocker = first->with;
+    }
+    r.knot_shift_s = 0.0;
+    return r;
+  }
   const double v_bar = std::max(base.derivativeCurve().hullNormBound(), 1e-6);
   auto stepFor = [&](double required) { return std::max(options.min_step_s, required / v_bar); };
   // t_knot: knot time of the conflict on the current curve.

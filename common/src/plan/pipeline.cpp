@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "swarm/spline/thesis_spline.h"
+
 namespace swarm::plan {
 
 namespace {
@@ -49,6 +51,10 @@ PlanOptions planOptionsFor(const config::Scenario& s) {
   PlanOptions o;
   o.fit.v_max_mps = s.limits.v_max_mps;
   o.fit.a_max_mps2 = s.limits.a_max_mps2;
+  o.spline = s.trajectory.spline;
+  o.thesis_duration_s = s.trajectory.duration_s;
+  o.grid.dynamic_jps.v_max_mps = s.limits.v_max_mps;  // the hardware limits behind V
+  o.grid.dynamic_jps.a_v_max_mps2 = s.limits.a_max_mps2;
   return o;
 }
 
@@ -80,46 +86,92 @@ std::vector<double> waypointTimes(const spline::BSpline& s) {
   return t;
 }
 
-std::optional<spline::BSpline> fitSafeSpline(std::vector<Vec3>& waypoints, const World& world,
-                                             const PlanOptions& options) {
+std::optional<FittedSpline> fitWaypoints(const std::vector<Vec3>& waypoints,
+                                         const PlanOptions& options) {
+  if (options.spline == config::SplineConstruction::kThesis) {
+    std::optional<spline::BSpline> s = spline::fitThesisSpline(
+        waypoints, options.fit, 0.0,
+        options.thesis_duration_s > 0.0 ? std::optional<double>(options.thesis_duration_s)
+                                        : std::nullopt);
+    if (!s) return std::nullopt;
+    std::vector<double> times = spline::thesisWaypointTimes(*s);
+    return FittedSpline{std::move(*s), std::move(times)};
+  }
+  std::optional<spline::BSpline> s = spline::fitTimedSpline(waypoints, options.fit);
+  if (!s) return std::nullopt;
+  std::vector<double> times = waypointTimes(*s);
+  return FittedSpline{std::move(*s), std::move(times)};
+}
+
+std::optional<FittedSpline> fitSafeSpline(std::vector<Vec3>& waypoints, const World& world,
+                                          const PlanOptions& options, int* densified) {
   for (int round = 0; round <= options.max_densify_rounds; ++round) {
-    std::optional<spline::BSpline> s = spline::fitTimedSpline(waypoints, options.fit);
+    std::optional<FittedSpline> s = fitWaypoints(waypoints, options);
     if (!s) return std::nullopt;
     std::size_t bad = 0;
-    const std::vector<double> times = waypointTimes(*s);
-    if (curveFree(*s, times, world.map(), world.safetyDistance(), options.curve_check_tolerance_m,
-                  &bad)) {
+    if (curveFree(s->curve, s->waypoint_times, world.map(), world.safetyDistance(),
+                  options.curve_check_tolerance_m, &bad)) {
       return s;
     }
     waypoints.insert(waypoints.begin() + static_cast<long>(bad) + 1,
                      (waypoints[bad] + waypoints[bad + 1]) / 2.0);
+    if (densified) ++*densified;
   }
   return std::nullopt;
 }
 
 VehiclePlan planVehicle(const World& world, const Vec3& start, const Vec3& goal,
-                        const PlanOptions& options) {
+                        const PlanOptions& options, const std::vector<Vec3>& via) {
   VehiclePlan plan;
-  if (world.grid()) {
-    const grid::GridPlanResult g =
-        grid::planOnGrid(world.planner(), *world.grid(), start, goal, options.grid);
-    plan.status = g.status;
-    plan.nodes_expanded = g.stats.nodes_expanded;
-    if (g.status != PlanStatus::kOk) return plan;
-    plan.roadmap_waypoints = g.waypoints;
+  const bool thesis = options.spline == config::SplineConstruction::kThesis;
+  if (!via.empty()) {
+    plan.roadmap_waypoints.push_back(start);
+    plan.roadmap_waypoints.insert(plan.roadmap_waypoints.end(), via.begin(), via.end());
+    plan.roadmap_waypoints.push_back(goal);
+    for (std::size_t i = 0; i + 1 < plan.roadmap_waypoints.size(); ++i) {
+      if (!world.map().segmentFree(plan.roadmap_waypoints[i], plan.roadmap_waypoints[i + 1],
+                                   world.safetyDistance())) {
+        plan.status = PlanStatus::kNoPath;
+        return plan;
+      }
+    }
+    plan.status = PlanStatus::kOk;
+    plan.waypoints = thesis ? plan.roadmap_waypoints
+                            : spline::withTimingWaypoints(plan.roadmap_waypoints, options.fit);
   } else {
-    roadmap::QueryResult q = roadmap::queryPath(world.roadmap(), world.nodeIndex(), world.map(),
-                                                world.safetyDistance(), start, goal, options.query);
-    plan.status = q.status;
-    plan.nodes_expanded = q.nodes_expanded;
-    if (q.status != PlanStatus::kOk) return plan;
-    plan.roadmap_waypoints = q.waypoints;
-    plan.node_ids = q.node_ids;
+    if (world.grid()) {
+      const grid::GridPlanResult g =
+          grid::planOnGrid(world.planner(), *world.grid(), start, goal, options.grid);
+      plan.status = g.status;
+      plan.nodes_expanded = g.stats.nodes_expanded;
+      if (g.status != PlanStatus::kOk) return plan;
+      plan.roadmap_waypoints = g.waypoints;
+    } else {
+      roadmap::QueryResult q =
+          roadmap::queryPath(world.roadmap(), world.nodeIndex(), world.map(),
+                             world.safetyDistance(), start, goal, options.query);
+      plan.status = q.status;
+      plan.nodes_expanded = q.nodes_expanded;
+      if (q.status != PlanStatus::kOk) return plan;
+      plan.roadmap_waypoints = q.waypoints;
+      plan.node_ids = q.node_ids;
+    }
+    // The thesis shortens only paths of more than five segments (Alg. 3.1.1's trade-off).
+    const std::vector<Vec3> shortened = roadmap::shortenPath(
+        plan.roadmap_waypoints, world.map(), world.safetyDistance(), options.query.keep_out,
+        roadmap::ShortenOptions{thesis ? roadmap::kThesisMinSegments : 0});
+    // The thesis fits its construction to the shortened waypoints themselves; the interpolation
+    // adds timing points on long segments so its speed profile can follow the limits.
+    plan.waypoints = thesis ? shortened : spline::withTimingWaypoints(shortened, options.fit);
   }
-  plan.waypoints = roadmap::shortenPath(plan.roadmap_waypoints, world.map(), world.safetyDistance(),
-                                        options.query.keep_out);
-  plan.spline = fitSafeSpline(plan.waypoints, world, options);
-  if (!plan.spline) plan.status = PlanStatus::kSplineInfeasible;
+  std::optional<FittedSpline> fitted =
+      fitSafeSpline(plan.waypoints, world, options, &plan.densified);
+  if (!fitted) {
+    plan.status = PlanStatus::kSplineInfeasible;
+    return plan;
+  }
+  plan.spline = std::move(fitted->curve);
+  plan.waypoint_times = std::move(fitted->waypoint_times);
   return plan;
 }
 

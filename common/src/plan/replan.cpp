@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 
+#include "swarm/core/constants.h"
 #include "swarm/core/format.h"
 
 namespace swarm::plan {
@@ -88,8 +89,12 @@ double polylineLength(const std::vector<Vec3>& w) {
 }
 
 /// The unchanged head of the trajectory up to the splice (extended by a hover when the vehicle
-/// already rests at the end of its curve).
+/// already rests at the end of its curve; a hover at the start when it has not left it yet, as
+/// after a launch delay, where the curve begins later).
 spline::BSpline headOf(const spline::BSpline& current, double t_s) {
+  if (t_s <= current.tBegin()) {
+    return spline::BSpline::constant(current.eval(current.tBegin()), t_s - 1.0, t_s);
+  }
   if (t_s < current.tEnd()) return current.headUntil(t_s);
   if (t_s == current.tEnd()) return current;
   return current.joinedWith(
@@ -151,6 +156,8 @@ const char* toString(ReplanKind k) {
       return "roadmap detour";
     case ReplanKind::kStop:
       return "stop on path";
+    case ReplanKind::kMakeWay:
+      return "made way";
   }
   return "?";
 }
@@ -229,7 +236,10 @@ ReplanResult spliceThrough(const ReplanInput& in, std::vector<Vec3> route,
   for (int round = 0; round <= plan.max_densify_rounds; ++round) {
     std::optional<spline::BSpline> tail =
         spline::fitTimedSplineWithDurations(route, min_durations_s, plan.fit, t_s, start, {});
-    if (!tail) return {ReplanStatus::kLimitsUnreachable, {}};
+    // After a densification the map is why: the halved intervals only became too short to time.
+    if (!tail) {
+      return {round == 0 ? ReplanStatus::kLimitsUnreachable : ReplanStatus::kSpliceNotFree, {}};
+    }
     const std::vector<double> times = waypointTimes(*tail);
     std::size_t bad = 0;
     if (validity.curveFree(*tail, times, &bad)) {
@@ -308,8 +318,8 @@ ReplanResult stopOnPath(const ReplanInput& in, const ValidityChecker& validity,
 
 namespace {
 
-/// Kinodynamic detour candidates about the first conflict, best Φ first within the smallest
-/// offset that has any clear candidate.
+/// Kinodynamic detour candidates about the first conflict: the lowest detour cost (see
+/// ReplanOptions::w_length) within the smallest offset that has any clear candidate.
 std::optional<Replan> bestDetour(const ReplanInput& in, const Threats& threats,
                                  const ValidityChecker& validity, const PlanOptions& plan,
                                  const ReplanOptions& options) {
@@ -319,7 +329,7 @@ std::optional<Replan> bestDetour(const ReplanInput& in, const Threats& threats,
   const double t0_abs = in.start_sim_s + t_s;
   std::vector<conflict::Obstruction> clipped;
   for (const conflict::Obstruction& o : threats.moving) clipped.push_back(clippedFrom(o, t0_abs));
-  const spline::BSpline rest = cur.tailFrom(t_s);
+  const spline::BSpline rest = t_s <= cur.tBegin() ? cur : cur.tailFrom(t_s);
   const auto first =
       conflict::firstConflict(conflict::makeTimedCurve(rest, in.start_sim_s), clipped);
   if (!first) return std::nullopt;
@@ -355,7 +365,7 @@ std::optional<Replan> bestDetour(const ReplanInput& in, const Threats& threats,
   for (double off : options.detour_offsets) {
     const double D = off * o->required_m;
     std::optional<Replan> best;
-    double best_phi = std::numeric_limits<double>::infinity();
+    double best_cost = std::numeric_limits<double>::infinity();
     for (const Vec3& n : {n1, Vec3(-n1), n2, Vec3(-n2)}) {
       const double L = std::max(2.0 * D, 2.0);
       std::vector<Vec3> route{s.points.front()};
@@ -385,25 +395,26 @@ std::optional<Replan> bestDetour(const ReplanInput& in, const Threats& threats,
           r = slow.ok() ? std::optional<Replan>(std::move(slow.replan)) : std::nullopt;
         }
         if (!r || !trajectoryClear(r->curve, in.start_sim_s, t_s, threats, validity)) continue;
-        // Φ = α·P + β·Q + γ·V over the tail (dynamic-JPS paper's dynamic evaluation).
+        // Detour cost over the tail: relative length, inverse clearance margin, relative delay.
         const spline::BSpline tail = r->curve.tailFrom(t_s);
         double min_margin = std::numeric_limits<double>::infinity();
         for (const conflict::Obstruction& c : clipped) {
-          const auto rep = conflict::checkSeparation(conflict::makeTimedCurve(tail, in.start_sim_s),
-                                                     c.timed(), c.required_m);
+          const auto rep =
+              conflict::checkAgainst(conflict::makeTimedCurve(tail, in.start_sim_s), c);
           min_margin = std::min(min_margin, rep.min_separation_m - c.required_m);
         }
-        const double P = polylineLength(sampleArc(tail, t_s, 0.25).points) / remaining_m;
-        const double Q = 1.0 / (std::max(min_margin, 0.0) + 0.1);
-        const double V = (r->curve.tEnd() - cur.tEnd()) / remaining_s;
-        const double phi = options.alpha * P + options.beta * Q + options.gamma * V;
-        if (phi < best_phi) {
-          best_phi = phi;
+        const double length = polylineLength(sampleArc(tail, t_s, 0.25).points) / remaining_m;
+        const double clearance = 1.0 / (std::max(min_margin, 0.0) + 0.1);
+        const double delay = (r->curve.tEnd() - cur.tEnd()) / remaining_s;
+        const double cost =
+            options.w_length * length + options.w_clearance * clearance + options.w_delay * delay;
+        if (cost < best_cost) {
+          best_cost = cost;
           best = r;
           best->kind = ReplanKind::kDetour;
           best->factor = f;
           best->note =
-              "offset " + core::fmt(D) + " m, factor " + core::fmt(f) + ", phi " + core::fmt(phi);
+              "offset " + core::fmt(D) + " m, factor " + core::fmt(f) + ", cost " + core::fmt(cost);
         }
         break;
       }
@@ -447,11 +458,15 @@ ReplanResult avoidStatic(const ReplanInput& in, const Threats& threats,
                          const ReplanOptions& options) {
   const double t_s = in.splice_time_s;
   std::vector<Vec3> w{stateAt(*in.current, t_s).p_m};
+  std::vector<double> w_times{t_s};
   for (std::size_t i = 0; i < in.route.size(); ++i) {
-    if (in.route_times[i] > t_s + 1e-6) w.push_back(in.route[i]);
+    if (in.route_times[i] > t_s + 1e-6) {
+      w.push_back(in.route[i]);
+      w_times.push_back(in.route_times[i]);
+    }
   }
   if (w.size() < 2) w.push_back(in.goal_m);
-  // Last waypoint before and first after the blocked part of the route (thesis §3.5).
+  // Last waypoint before and first after the blocked part of the route (thesis §3.4).
   std::size_t first = w.size(), last = 0;
   for (std::size_t i = 0; i + 1 < w.size(); ++i) {
     if (!validity.segmentFree(w[i], w[i + 1])) {
@@ -463,7 +478,8 @@ ReplanResult avoidStatic(const ReplanInput& in, const Threats& threats,
   if (first < w.size()) {
     while (first > 0 && !validity.pointFree(w[first])) --first;
     while (last + 1 < w.size() && !validity.pointFree(w[last])) ++last;
-    if (const auto detour = validity.route(w[first], w[last])) {
+    const Vec3 v_first = stateAt(*in.current, first < w_times.size() ? w_times[first] : t_s).v_mps;
+    if (const auto detour = validity.routeFrom(w[first], v_first, w[last], w)) {
       route.assign(w.begin(), w.begin() + static_cast<long>(first) + 1);
       route.insert(route.end(), detour->begin() + 1, detour->end() - 1);
       route.insert(route.end(), w.begin() + static_cast<long>(last), w.end());
@@ -485,6 +501,37 @@ ReplanResult avoidStatic(const ReplanInput& in, const Threats& threats,
   r.replan.note =
       "detour between route waypoints " + std::to_string(first) + " and " + std::to_string(last);
   return clearedByTiming(std::move(r.replan), in, threats, validity, plan, options);
+}
+
+bool insideAny(const Vec3& p, const std::vector<roadmap::KeepOut>& regions) {
+  return std::any_of(regions.begin(), regions.end(), [&](const roadmap::KeepOut& k) {
+    return (p - k.centre_m).squaredNorm() < k.radius_m * k.radius_m;
+  });
+}
+
+ReplanResult makeWay(const ReplanInput& in, const Threats& threats,
+                     const std::vector<roadmap::KeepOut>& needed, const ValidityChecker& validity,
+                     const PlanOptions& plan, const MakeWayOptions& options) {
+  const Vec3 here = stateAt(*in.current, in.splice_time_s).p_m;
+  for (double r : options.radii_m) {
+    for (int h = 0; h < options.headings; ++h) {
+      const double a = 2.0 * kPi * h / options.headings;
+      const Vec3 p = here + r * Vec3(std::cos(a), std::sin(a), 0.0);
+      if (!validity.inBounds(p) || !validity.pointFree(p) || insideAny(p, needed) ||
+          !validity.segmentFree(here, p)) {
+        continue;
+      }
+      ReplanResult fit = spliceThrough(in, {here, p}, {0.0}, validity, plan);
+      if (!fit.ok() || !std::isinf(firstConflictTime(fit.replan.curve, in.start_sim_s,
+                                                     in.splice_time_s, threats, validity))) {
+        continue;
+      }
+      fit.replan.kind = ReplanKind::kMakeWay;
+      fit.replan.note = "waiting " + core::fmt(r) + " m aside, off the paths others still fly";
+      return fit;
+    }
+  }
+  return {ReplanStatus::kNoClearDetour, {}};
 }
 
 ReplanResult resumeToGoal(const ReplanInput& in, const Threats& threats,

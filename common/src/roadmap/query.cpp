@@ -112,23 +112,14 @@ QueryResult queryPath(const Roadmap& rm, const NodeIndex& index, const env::Clea
 }
 
 std::vector<Vec3> shortenPath(const std::vector<Vec3>& w, const env::ClearanceMap& map,
-                              double d_safe_m, const std::vector<KeepOut>& keep_out) {
-  if (w.size() <= 2) return w;
-  std::vector<Vec3> out{w.front()};
-  std::size_t anchor = 0;
-  std::size_t j = 1;
-  while (j + 1 < w.size()) {
-    if (map.segmentFree(w[anchor], w[j + 1], d_safe_m) &&
-        !entersKeepOut(w[anchor], w[j + 1], keep_out)) {
-      ++j;  // w[j] is skipped: the segment that bypasses it is free
-    } else {
-      out.push_back(w[j]);
-      anchor = j;
-      ++j;
-    }
-  }
-  out.push_back(w.back());
-  return out;
+                              double d_safe_m, const std::vector<KeepOut>& keep_out,
+                              const ShortenOptions& options) {
+  return shortenWaypoints(
+      w,
+      [&](const Vec3& a, const Vec3& b) {
+        return map.segmentFree(a, b, d_safe_m) && !entersKeepOut(a, b, keep_out);
+      },
+      options);
 }
 
 }  // namespace swarm::roadmap

@@ -39,6 +39,7 @@ std::vector<std::uint32_t> NodeIndex::nearest(const Vec3& p, std::size_t k) cons
 
 std::string Roadmap::digest() const {
   Fnv1a64 h;
+  h.add(obstacles_digest);
   h.add(static_cast<std::uint64_t>(nodes.size()));
   for (const Vec3& n : nodes) {
     h.add(n.x());
@@ -90,6 +91,13 @@ std::size_t Roadmap::removeBlocked(const env::ClearanceMap& map, double d_safe_m
 Roadmap buildRoadmap(const Bounds& bounds, const env::ClearanceMap& map, double d_safe_m,
                      const RoadmapOptions& o, int threads) {
   Roadmap rm;
+  Fnv1a64 obstacles;
+  for (const Vec3& p : map.points()) {
+    obstacles.add(p.x());
+    obstacles.add(p.y());
+    obstacles.add(p.z());
+  }
+  rm.obstacles_digest = obstacles.value();
   SeededRng rng(o.seed);
   const long max_attempts = static_cast<long>(o.samples) * o.max_sample_attempts_factor;
   rm.nodes.reserve(o.samples);

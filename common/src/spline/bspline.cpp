@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace swarm::spline {
 
@@ -102,6 +103,100 @@ double BSpline::hullNormBound() const {
   return m;
 }
 
+namespace {
+
+/// Halvings of one Bézier piece before its control-point bound is accepted as it is.
+constexpr int kMaxSubdivisionDepth = 30;
+
+struct BezierPiece {
+  std::vector<Vec3> points;
+  int depth = 0;
+};
+
+double endNorm(const BezierPiece& b) {
+  return std::max(b.points.front().norm(), b.points.back().norm());
+}
+
+double pointsNorm(const BezierPiece& b) {
+  double m = 0.0;
+  for (const Vec3& p : b.points) m = std::max(m, p.norm());
+  return m;
+}
+
+/// de Casteljau at the middle of the piece: the two halves' control points.
+std::pair<BezierPiece, BezierPiece> halved(const BezierPiece& b) {
+  std::vector<Vec3> work = b.points;
+  const std::size_t n = work.size();
+  BezierPiece left{std::vector<Vec3>(n), b.depth + 1};
+  BezierPiece right{std::vector<Vec3>(n), b.depth + 1};
+  left.points[0] = work[0];
+  right.points[n - 1] = work[n - 1];
+  for (std::size_t r = 1; r < n; ++r) {
+    for (std::size_t j = 0; j + r < n; ++j) work[j] = 0.5 * (work[j] + work[j + 1]);
+    left.points[r] = work[0];
+    right.points[n - 1 - r] = work[n - 1 - r];
+  }
+  return {std::move(left), std::move(right)};
+}
+
+}  // namespace
+
+std::vector<BSpline::SpanBound> BSpline::spanNormBounds(double relative_tolerance) const {
+  const int p = degree_;
+  const std::size_t last = knots_.size() - 1;
+  const bool clamped = knots_.front() == tBegin() && knots_.back() == tEnd();
+  if (!clamped || p == 0 || relative_tolerance <= 0.0) {
+    return {SpanBound{tBegin(), tEnd(), hullNormBound()}};
+  }
+  // Bézier form: every interior knot at multiplicity p.
+  BSpline bez = *this;
+  for (std::size_t k = p + 1; k < last - p; ++k) {
+    const double u = knots_[k];
+    if (u == knots_[k - 1]) continue;
+    const long have = std::count(bez.knots_.begin(), bez.knots_.end(), u);
+    if (have < p) bez = bez.withKnotInserted(u, p - static_cast<int>(have));
+  }
+  const std::vector<double>& U = bez.knots_;
+  std::vector<std::pair<SpanBound, BezierPiece>> pieces;
+  double found = 0.0;  // largest ‖C‖ at a piece end: a lower bound on the true maximum
+  for (std::size_t k = p; k + p + 1 < U.size(); ++k) {
+    if (!(U[k + 1] > U[k])) continue;
+    BezierPiece b{std::vector<Vec3>(bez.control_points_.begin() + static_cast<long>(k) - p,
+                                    bez.control_points_.begin() + static_cast<long>(k) + 1),
+                  0};
+    found = std::max(found, endNorm(b));
+    pieces.push_back({SpanBound{U[k], U[k + 1], 0.0}, std::move(b)});
+  }
+  std::vector<SpanBound> out;
+  out.reserve(pieces.size());
+  for (auto& [span, piece] : pieces) {
+    std::vector<BezierPiece> stack{std::move(piece)};
+    while (!stack.empty()) {
+      BezierPiece b = std::move(stack.back());
+      stack.pop_back();
+      const double upper = pointsNorm(b);
+      const double lower = endNorm(b);
+      found = std::max(found, lower);
+      if (upper <= (1.0 + relative_tolerance) * std::max(lower, found) ||
+          b.depth >= kMaxSubdivisionDepth) {
+        span.bound = std::max(span.bound, upper);
+        continue;
+      }
+      auto halves = halved(b);
+      stack.push_back(std::move(halves.first));
+      stack.push_back(std::move(halves.second));
+    }
+    out.push_back(span);
+  }
+  return out;
+}
+
+double BSpline::refinedHullNormBound(double relative_tolerance) const {
+  double m = 0.0;
+  for (const SpanBound& s : spanNormBounds(relative_tolerance)) m = std::max(m, s.bound);
+  return m;
+}
+
 BSpline BSpline::scaledInTime(double pivot, double factor) const {
   if (!(factor > 0.0) || !std::isfinite(factor)) {
     throw std::invalid_argument("BSpline::scaledInTime: factor must be positive and finite");
@@ -114,6 +209,15 @@ BSpline BSpline::scaledInTime(double pivot, double factor) const {
 BSpline BSpline::shiftedInTime(double delta_s) const {
   std::vector<double> k = knots_;
   for (double& u : k) u += delta_s;
+  return BSpline(degree_, control_points_, std::move(k));
+}
+
+BSpline BSpline::withKnotsShiftedAfterStart(double delta_s) const {
+  if (!(delta_s >= 0.0) || !std::isfinite(delta_s)) {
+    throw std::invalid_argument("BSpline::withKnotsShiftedAfterStart: delta must be finite, >= 0");
+  }
+  std::vector<double> k = knots_;
+  for (std::size_t i = static_cast<std::size_t>(degree_) + 1; i < k.size(); ++i) k[i] += delta_s;
   return BSpline(degree_, control_points_, std::move(k));
 }
 

@@ -4,6 +4,7 @@
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace swarm::spline {
@@ -12,8 +13,24 @@ namespace {
 constexpr int kDegree = 3;
 /// Where the pseudo knot sits inside the first and last interval (fraction of the interval).
 constexpr double kPseudoKnotFraction = 1.0 / 3.0;
-/// Local stretching stops once no hull bound exceeds its limit by more than this factor.
-constexpr double kGoodEnoughRatio = 1.05;
+/// Profile corrections stop once no certified bound exceeds its limit by more than this factor
+/// (the final uniform scale removes the rest).
+constexpr double kSettledRatio = 1.002;
+/// A splice's local stretching stops once no hull bound exceeds its limit by this factor.
+constexpr double kStretchSettledRatio = 1.0;
+/// The deceleration share of a_max a splice's asked durations may demand from its start speed.
+constexpr double kSpliceBrakeShare = 0.5;
+/// Initial corner speed: the turn is taken with this share of a_max over the shorter
+/// neighbouring segment (the spline's curvature peaks at the waypoint); corrections refine it.
+constexpr double kCornerAccelShare = 0.25;
+/// Timing waypoints are not placed closer than this share of the segment to another point.
+constexpr double kMinTimingSpacing = 1e-2;
+/// Bytes of the published trajectory: per control point (3 doubles) and per knot.
+constexpr double kBytesPerControlPoint = 24.0;
+constexpr double kBytesPerKnot = 8.0;
+/// Bytes of one 50 Hz position sample, and the sampling rate the messages are compared with.
+constexpr double kBytesPerSample = 24.0;
+constexpr double kSampleRateHz = 50.0;
 
 std::size_t spanOf(const std::vector<double>& U, std::size_t n_ctrl, double t) {
   if (t >= U[n_ctrl]) {
@@ -33,31 +50,6 @@ std::vector<double> knotVector(const std::vector<double>& times) {
   U.push_back(times[n] - kPseudoKnotFraction * (times[n] - times[n - 1]));
   U.insert(U.end(), kDegree + 1, times.back());
   return U;
-}
-
-/// Largest violation ratio of the hull bounds touching each waypoint interval.
-std::vector<double> intervalViolations(const BSpline& s, const std::vector<double>& times,
-                                       const FitOptions& o, double& worst) {
-  const BSpline vel = s.derivativeCurve();
-  const BSpline acc = vel.derivativeCurve();
-  std::vector<double> ratio(times.size() - 1, 0.0);
-  worst = 0.0;
-  auto spread = [&](const BSpline& d, double limit, bool square_root) {
-    const auto& U = d.knots();
-    const int p = d.degree();
-    for (std::size_t j = 0; j < d.controlPoints().size(); ++j) {
-      double r = d.controlPoints()[j].norm() / limit;
-      if (square_root) r = std::sqrt(r);
-      worst = std::max(worst, r);
-      const double lo = U[j], hi = U[j + p + 1];
-      for (std::size_t i = 0; i + 1 < times.size(); ++i) {
-        if (times[i] < hi && times[i + 1] > lo) ratio[i] = std::max(ratio[i], r);
-      }
-    }
-  };
-  spread(vel, o.v_max_mps, false);
-  spread(acc, o.a_max_mps2, true);
-  return ratio;
 }
 
 /// Solves the interpolation system; keeps the sparse LU's symbolic analysis across calls with
@@ -136,7 +128,322 @@ bool increasing(const std::vector<double>& t) {
   return true;
 }
 
+/// A speed profile along the waypoint polyline: per node a speed cap, per segment a cruise cap
+/// and the acceleration used to change speed. The node speeds follow from forward and backward
+/// passes (accelerate as fast as allowed, brake in time for every cap); inside a segment the
+/// speed is trapezoidal or triangular.
+struct PathProfile {
+  std::vector<double> length_m;        ///< per segment
+  std::vector<double> node_cap_mps;    ///< per node; first and last are the fixed end speeds
+  std::vector<double> cruise_cap_mps;  ///< per segment
+  std::vector<double> accel_mps2;      ///< per segment
+};
+
+/// One segment's trapezoid: peak speed and the lengths of its acceleration and braking parts.
+struct SegmentPhases {
+  double peak_mps = 0.0;
+  double accel_m = 0.0;
+  double brake_m = 0.0;
+  double duration_s = 0.0;
+};
+
+SegmentPhases phasesOf(double d, double va, double vb, double cap, double a) {
+  SegmentPhases ph;
+  ph.peak_mps = std::min(cap, std::sqrt(a * d + 0.5 * (va * va + vb * vb)));
+  if (ph.peak_mps < std::max(va, vb) * (1.0 - 1e-12)) {
+    // Speeds the profile cannot join at this acceleration (a fixed moving start): uniform change.
+    ph.peak_mps = std::max(va, vb);
+    ph.duration_s = 2.0 * d / std::max(va + vb, 1e-12);
+    return ph;
+  }
+  ph.accel_m = (ph.peak_mps * ph.peak_mps - va * va) / (2.0 * a);
+  ph.brake_m = (ph.peak_mps * ph.peak_mps - vb * vb) / (2.0 * a);
+  const double cruise_m = std::max(0.0, d - ph.accel_m - ph.brake_m);
+  ph.duration_s = (2.0 * ph.peak_mps - va - vb) / a + cruise_m / ph.peak_mps;
+  return ph;
+}
+
+double turnAngle(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 u = (b - a).normalized();
+  const Vec3 w = (c - b).normalized();
+  return std::acos(std::clamp(u.dot(w), -1.0, 1.0));
+}
+
+PathProfile initialProfile(const std::vector<Vec3>& w, const std::vector<double>& min_durations_s,
+                           const FitOptions& o, double v_start, double v_end) {
+  const std::size_t n = w.size() - 1;
+  PathProfile p;
+  p.length_m.resize(n);
+  p.cruise_cap_mps.assign(n, o.v_max_mps);
+  p.accel_mps2.assign(n, o.a_max_mps2);
+  for (std::size_t i = 0; i < n; ++i) {
+    p.length_m[i] = (w[i + 1] - w[i]).norm();
+    if (min_durations_s[i] > 0.0) {
+      p.cruise_cap_mps[i] = std::min(o.v_max_mps, p.length_m[i] / min_durations_s[i]);
+    }
+  }
+  p.node_cap_mps.assign(n + 1, o.v_max_mps);
+  p.node_cap_mps.front() = v_start;
+  p.node_cap_mps.back() = v_end;
+  for (std::size_t i = 1; i < n; ++i) {
+    const double turn = turnAngle(w[i - 1], w[i], w[i + 1]);
+    const double sine = std::sin(0.5 * turn);
+    if (sine > 1e-6) {
+      const double d = std::min(p.length_m[i - 1], p.length_m[i]);
+      p.node_cap_mps[i] =
+          std::min(o.v_max_mps, std::sqrt(kCornerAccelShare * o.a_max_mps2 * d / sine));
+    }
+  }
+  return p;
+}
+
+/// Node speeds: the start speed is fixed; forward pass (reachable), backward pass (can brake).
+std::vector<double> nodeSpeeds(const PathProfile& p) {
+  const std::size_t n = p.length_m.size();
+  std::vector<double> v(n + 1);
+  v[0] = p.node_cap_mps[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    const double reach = std::sqrt(v[i] * v[i] + 2.0 * p.accel_mps2[i] * p.length_m[i]);
+    const double next_cruise = i + 1 < n ? p.cruise_cap_mps[i + 1] : p.cruise_cap_mps[i];
+    v[i + 1] = std::min({p.node_cap_mps[i + 1], p.cruise_cap_mps[i], next_cruise, reach});
+  }
+  for (std::size_t i = n; i-- > 1;) {
+    const double brake = std::sqrt(v[i + 1] * v[i + 1] + 2.0 * p.accel_mps2[i] * p.length_m[i]);
+    v[i] = std::min(v[i], brake);
+  }
+  return v;
+}
+
+std::vector<SegmentPhases> profilePhases(const PathProfile& p, const std::vector<double>& v) {
+  std::vector<SegmentPhases> out(p.length_m.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out[i] = phasesOf(p.length_m[i], v[i], v[i + 1], p.cruise_cap_mps[i], p.accel_mps2[i]);
+  }
+  return out;
+}
+
+/// Index of the waypoint interval holding t (the last one for t at the end).
+std::size_t intervalOf(const std::vector<double>& times, double t) {
+  const auto it = std::upper_bound(times.begin(), times.end(), t);
+  const long i = static_cast<long>(it - times.begin()) - 1;
+  return static_cast<std::size_t>(std::clamp<long>(i, 0, static_cast<long>(times.size()) - 2));
+}
+
+/// Certified limit ratios of a fitted curve and, where they exceed 1, the profile lowered there.
+/// Returns max(speed ratio, √(acceleration ratio)): the uniform time scale that would fix it.
+double correctProfile(const BSpline& s, const std::vector<double>& times, const FitOptions& o,
+                      const std::vector<double>& v_nodes, const std::vector<SegmentPhases>& phases,
+                      PathProfile& p) {
+  const std::size_t n = p.length_m.size();
+  const BSpline vel = s.derivativeCurve();
+  const BSpline acc = vel.derivativeCurve();
+  double worst = 0.0;
+  auto lowerNode = [&](std::size_t k, double factor) {
+    if (k == 0 || k == n) return;  // the end speeds are given
+    p.node_cap_mps[k] = std::min(p.node_cap_mps[k], v_nodes[k] * factor);
+  };
+  for (const BSpline::SpanBound& b : vel.spanNormBounds(o.bound_relative_tolerance)) {
+    const double r = b.bound / o.v_max_mps;
+    worst = std::max(worst, r);
+    if (r <= kSettledRatio) continue;
+    const std::size_t i = intervalOf(times, 0.5 * (b.t_begin_s + b.t_end_s));
+    p.cruise_cap_mps[i] = std::min(p.cruise_cap_mps[i], phases[i].peak_mps / r);
+    lowerNode(i, 1.0 / r);
+    lowerNode(i + 1, 1.0 / r);
+  }
+  // A cubic's acceleration is piecewise linear: control point j is its value at knot j + 1.
+  const std::vector<double>& U = acc.knots();
+  for (std::size_t j = 0; j < acc.controlPoints().size(); ++j) {
+    const Vec3& a = acc.controlPoints()[j];
+    const double r = a.norm() / o.a_max_mps2;
+    worst = std::max(worst, std::sqrt(r));
+    if (r <= kSettledRatio) continue;
+    const double t = U[j + 1];
+    const Vec3 v = vel.eval(t);
+    const double along = v.norm() > 1e-9 ? std::abs(a.dot(v.normalized())) : a.norm();
+    const bool lateral = along * along < 0.5 * a.squaredNorm();
+    const std::size_t i = intervalOf(times, t);
+    const bool at_node = std::abs(times[i] - t) < 1e-12 && i > 0;
+    if (lateral) {
+      // Normal acceleration grows with the square of the speed; the turn spans the intervals
+      // on both sides, so their far nodes slow down too.
+      const std::size_t k = at_node ? i : i + 1;
+      lowerNode(k, 1.0 / std::sqrt(r));
+      lowerNode(k - 1, 1.0 / std::sqrt(r));
+      if (k + 1 <= n) lowerNode(k + 1, 1.0 / std::sqrt(r));
+    } else {
+      p.accel_mps2[i] /= r;
+      if (at_node) p.accel_mps2[i - 1] /= r;
+    }
+  }
+  return worst;
+}
+
+std::vector<double> timesOf(double t0, const std::vector<double>& h) {
+  std::vector<double> t(h.size() + 1, t0);
+  for (std::size_t i = 0; i < h.size(); ++i) t[i + 1] = t[i] + h[i];
+  return t;
+}
+
+/// Largest violation ratio of the plain hull bounds (control points) touching each waypoint
+/// interval, and in `worst` the largest over the curve (√ for the acceleration: a time scale).
+std::vector<double> hullViolations(const BSpline& s, const std::vector<double>& times,
+                                   const FitOptions& o, double& worst) {
+  const BSpline vel = s.derivativeCurve();
+  const BSpline acc = vel.derivativeCurve();
+  std::vector<double> ratio(times.size() - 1, 0.0);
+  worst = 0.0;
+  auto spread = [&](const BSpline& d, double limit, bool square_root) {
+    const auto& U = d.knots();
+    const int p = d.degree();
+    for (std::size_t j = 0; j < d.controlPoints().size(); ++j) {
+      double r = d.controlPoints()[j].norm() / limit;
+      if (square_root) r = std::sqrt(r);
+      worst = std::max(worst, r);
+      const double lo = U[j], hi = U[j + p + 1];
+      for (std::size_t i = 0; i + 1 < times.size(); ++i) {
+        if (times[i] < hi && times[i + 1] > lo) ratio[i] = std::max(ratio[i], r);
+      }
+    }
+  };
+  spread(vel, o.v_max_mps, false);
+  spread(acc, o.a_max_mps2, true);
+  return ratio;
+}
+
+/// The timing of a splice, whose start velocity is fixed in m/s: from the asked durations,
+/// stretch each interval whose nearby control points exceed the limits, then scale all
+/// durations and solve again until the plain hull bounds meet the limits.
+std::optional<BSpline> stretchedSplice(const std::vector<Vec3>& waypoints, std::vector<double> h,
+                                       const FitOptions& o, double t0, const EndState& start,
+                                       const EndState& end) {
+  // Durations that would slow the vehicle faster than kSpliceBrakeShare·a_max from its start
+  // speed cannot be flown by a C² curve that starts at its present acceleration: shortened.
+  const double v0 = start.velocity_mps.norm();
+  double arc = 0.0;
+  double floor_prev = v0;
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    const double d = (waypoints[i + 1] - waypoints[i]).norm();
+    arc += d;
+    const double floor =
+        std::sqrt(std::max(0.0, v0 * v0 - 2.0 * kSpliceBrakeShare * o.a_max_mps2 * arc));
+    if (floor <= 0.0) break;
+    h[i] = std::min(h[i], 2.0 * d / (floor_prev + floor));
+    floor_prev = floor;
+  }
+  std::vector<double> times = timesOf(t0, h);
+  if (!increasing(times)) return std::nullopt;
+  InterpolationSolver solver;
+  BSpline s = solver.solve(waypoints, times, start, end);
+  double worst = 0.0;
+  for (int it = 0; it < o.max_timing_iterations; ++it) {
+    const std::vector<double> ratio = hullViolations(s, times, o, worst);
+    if (worst <= kStretchSettledRatio) break;
+    for (std::size_t i = 0; i < h.size(); ++i) {
+      if (ratio[i] > 1.0) h[i] *= 1.0 + 0.5 * (ratio[i] - 1.0);
+    }
+    times = timesOf(t0, h);
+    if (!increasing(times)) return std::nullopt;
+    s = solver.solve(waypoints, times, start, end);
+  }
+  hullViolations(s, times, o, worst);
+  for (int it = 0; worst > 1.0; ++it) {
+    if (it == o.max_timing_iterations || !std::isfinite(worst)) return std::nullopt;
+    for (double& hi : h) hi *= std::sqrt(worst) * (1.0 + 1e-6);
+    times = timesOf(t0, h);
+    if (!increasing(times)) return std::nullopt;
+    s = solver.solve(waypoints, times, start, end);
+    const double before = worst;
+    hullViolations(s, times, o, worst);
+    // The start velocity is fixed in m/s: when it points away from the route (a fast vehicle
+    // turning sharply), slowing the rest down lengthens the overshoot and the bounds grow
+    // without end. No slower timing can meet the limits then.
+    if (!(worst < before)) return std::nullopt;
+  }
+  return s;
+}
+
 }  // namespace
+
+double restToRestTimeBound(double length_m, double v, double a) {
+  if (!(v > 0.0) || !(a > 0.0) || length_m < 0.0) {
+    throw std::invalid_argument("restToRestTimeBound: limits must be positive, length >= 0");
+  }
+  if (length_m >= v * v / a) return length_m / v + v / a;
+  return 2.0 * std::sqrt(length_m / a);
+}
+
+LimitBounds limitBounds(const BSpline& curve, double relative_tolerance) {
+  const BSpline vel = curve.derivativeCurve();
+  LimitBounds b;
+  b.speed_mps = vel.refinedHullNormBound(relative_tolerance);
+  b.accel_mps2 = vel.derivativeCurve().refinedHullNormBound(relative_tolerance);
+  return b;
+}
+
+std::vector<Vec3> withTimingWaypoints(const std::vector<Vec3>& w, const FitOptions& o) {
+  if (w.size() < 2) return w;
+  for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+    if (!((w[i + 1] - w[i]).norm() > 1e-9)) return w;
+  }
+  const std::size_t n = w.size() - 1;
+  const PathProfile p = initialProfile(w, std::vector<double>(n, 0.0), o, 0.0, 0.0);
+  const std::vector<double> v = nodeSpeeds(p);
+  const std::vector<SegmentPhases> ph = profilePhases(p, v);
+  double duration_s = 0.0;
+  for (const SegmentPhases& s : ph) duration_s += s.duration_s;
+  // Waypoints m give m + 4 control points and m + 8 knots.
+  const double budget_bytes =
+      kSampleRateHz * duration_s * kBytesPerSample / o.min_message_compression;
+  const double fixed_bytes = 4.0 * kBytesPerControlPoint + 8.0 * kBytesPerKnot;
+  const long max_points = static_cast<long>(
+      std::floor((budget_bytes - fixed_bytes) / (kBytesPerControlPoint + kBytesPerKnot)));
+  long spare = std::max<long>(max_points - static_cast<long>(w.size()), o.free_timing_waypoints);
+  // Candidate arc positions per segment: phase changes, and the middle of long phases.
+  std::vector<std::vector<double>> extra(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = p.length_m[i];
+    std::vector<double> at;
+    auto add = [&](double s) {
+      if (s < kMinTimingSpacing * d || s > (1.0 - kMinTimingSpacing) * d) return;
+      for (double q : at) {
+        if (std::abs(q - s) < kMinTimingSpacing * d) return;
+      }
+      at.push_back(s);
+    };
+    const double accel_end = ph[i].accel_m;
+    const double brake_start = d - ph[i].brake_m;
+    add(accel_end);
+    add(brake_start);
+    add(0.5 * accel_end);
+    add(0.5 * (brake_start + d));
+    if (static_cast<int>(at.size()) > o.max_timing_waypoints_per_segment) {
+      at.resize(static_cast<std::size_t>(std::max(0, o.max_timing_waypoints_per_segment)));
+    }
+    extra[i] = std::move(at);
+  }
+  // Longest segments first (most time to gain), phase changes before the middles of phases,
+  // while the message budget lasts.
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return ph[a].duration_s > ph[b].duration_s;
+  });
+  for (std::size_t i : order) {
+    const long take = std::clamp<long>(spare, 0, static_cast<long>(extra[i].size()));
+    extra[i].resize(static_cast<std::size_t>(take));
+    spare -= take;
+  }
+  std::vector<Vec3> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    out.push_back(w[i]);
+    std::sort(extra[i].begin(), extra[i].end());
+    const Vec3 dir = (w[i + 1] - w[i]) / p.length_m[i];
+    for (double s : extra[i]) out.push_back(w[i] + s * dir);
+  }
+  out.push_back(w.back());
+  return out;
+}
 
 std::optional<BSpline> fitTimedSpline(const std::vector<Vec3>& waypoints, const FitOptions& o,
                                       double t0, const EndState& start, const EndState& end) {
@@ -146,51 +453,50 @@ std::optional<BSpline> fitTimedSpline(const std::vector<Vec3>& waypoints, const 
 }
 
 std::optional<BSpline> fitTimedSplineWithDurations(const std::vector<Vec3>& waypoints,
-                                                   std::vector<double> h, const FitOptions& o,
+                                                   std::vector<double> min_h, const FitOptions& o,
                                                    double t0, const EndState& start,
                                                    const EndState& end) {
-  if (waypoints.size() < 2 || h.size() + 1 != waypoints.size()) return std::nullopt;
-  for (std::size_t i = 0; i < h.size(); ++i) {
+  if (waypoints.size() < 2 || min_h.size() + 1 != waypoints.size()) return std::nullopt;
+  const std::vector<double> requested = min_h;
+  for (std::size_t i = 0; i < min_h.size(); ++i) {
     const double len = (waypoints[i + 1] - waypoints[i]).norm();
-    if (!(len > 1e-9) || !std::isfinite(h[i])) return std::nullopt;
-    h[i] = std::max(h[i], len / o.v_max_mps);
+    if (!(len > 1e-9) || !std::isfinite(min_h[i])) return std::nullopt;
+    min_h[i] = std::max(min_h[i], len / o.v_max_mps);
   }
-  auto timesOf = [&](const std::vector<double>& hs) {
-    std::vector<double> t(hs.size() + 1, t0);
-    for (std::size_t i = 0; i < hs.size(); ++i) t[i + 1] = t[i] + hs[i];
-    return t;
-  };
-  std::vector<double> times = timesOf(h);
-  if (!increasing(times)) return std::nullopt;
-  InterpolationSolver solver;
-  BSpline s = solver.solve(waypoints, times, start, end);
-  double worst = 0.0;
-  for (int it = 0; it < o.max_timing_iterations; ++it) {
-    const std::vector<double> ratio = intervalViolations(s, times, o, worst);
-    if (worst <= kGoodEnoughRatio) break;  // the final uniform scale removes the rest
-    for (std::size_t i = 0; i < h.size(); ++i) {
-      if (ratio[i] > 1.0) h[i] *= 1.0 + 0.5 * (ratio[i] - 1.0);
-    }
-    if (!increasing(timesOf(h))) return std::nullopt;
-    times = timesOf(h);
-    s = solver.solve(waypoints, times, start, end);
-  }
-  intervalViolations(s, times, o, worst);
-  if (!std::isfinite(worst)) return std::nullopt;
   const bool at_rest = start.velocity_mps.isZero(0.0) && start.acceleration_mps2.isZero(0.0);
-  if (at_rest) {
-    if (worst > 1.0) s = s.scaledInTime(t0, worst * (1.0 + 1e-9));
-    return s;
+  if (!at_rest) return stretchedSplice(waypoints, min_h, o, t0, start, end);
+  PathProfile profile =
+      initialProfile(waypoints, min_h, o, start.velocity_mps.norm(), end.velocity_mps.norm());
+  InterpolationSolver solver;
+  std::vector<double> h(min_h.size());
+  std::optional<BSpline> best;
+  double best_duration = std::numeric_limits<double>::infinity();
+  double best_worst = 0.0;
+  double best_floor = 0.0;
+  for (int it = 0; it <= o.max_timing_iterations; ++it) {
+    const std::vector<double> v = nodeSpeeds(profile);
+    const std::vector<SegmentPhases> phases = profilePhases(profile, v);
+    for (std::size_t i = 0; i < h.size(); ++i) h[i] = std::max(phases[i].duration_s, min_h[i]);
+    const std::vector<double> times = timesOf(t0, h);
+    if (!increasing(times)) break;
+    BSpline s = solver.solve(waypoints, times, start, end);
+    const double worst = correctProfile(s, times, o, v, phases, profile);
+    if (!std::isfinite(worst)) break;
+    // Scaled uniformly by worst (faster when below the limits) this timing just meets them.
+    // Never faster than the durations asked for: the scale stays at or above each ratio.
+    double floor = 0.0;
+    for (std::size_t i = 0; i < h.size(); ++i) floor = std::max(floor, requested[i] / h[i]);
+    const double duration = (times.back() - t0) * std::max(worst, floor);
+    if (duration < best_duration) {
+      best_duration = duration;
+      best = std::move(s);
+      best_worst = worst;
+      best_floor = floor;
+    }
+    if (worst <= kSettledRatio) break;
   }
-  for (int it = 0; worst > 1.0; ++it) {
-    if (it == o.max_timing_iterations) return std::nullopt;
-    for (double& hi : h) hi *= std::sqrt(worst) * (1.0 + 1e-6);
-    if (!increasing(timesOf(h))) return std::nullopt;
-    times = timesOf(h);
-    s = solver.solve(waypoints, times, start, end);
-    intervalViolations(s, times, o, worst);
-  }
-  return s;
+  if (!best || !(best_worst > 0.0)) return std::nullopt;
+  return best->scaledInTime(t0, std::max(best_worst * (1.0 + 1e-9), best_floor));
 }
 
 }  // namespace swarm::spline

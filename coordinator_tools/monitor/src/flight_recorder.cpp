@@ -33,7 +33,18 @@ double median(std::vector<double> v) {
   return *mid;
 }
 
-std::string vehicleSender(VehicleId id) { return "vehicle " + std::to_string(id.value()); }
+/// "vehicle <id>", with the writer's GUID when the transport names it.
+std::string vehicleSender(VehicleId id, const std::string& writer) {
+  std::string out = "vehicle " + std::to_string(id.value());
+  if (!writer.empty()) out += " (writer " + writer + ")";
+  return out;
+}
+
+/// The i-th name of a list parallel to the samples, or "" when the transport names none.
+const std::string& nameAt(const std::vector<std::string>& names, std::size_t i) {
+  static const std::string kNone;
+  return i < names.size() ? names[i] : kNone;
+}
 
 const char* statusName(msg::TrajectoryStatus s) {
   switch (s) {
@@ -143,6 +154,7 @@ FlightRecorder::FlightRecorder(const config::Scenario& scenario, plan::World& wo
       options_(options),
       log_(std::move(log)) {
   options_.validate();
+  scenario_shapes_ = world_.map().shapes().size();
   for (const config::VehicleSpec& v : scenario.vehicles) expected_.insert(v.id);
   nlohmann::json header;
   header["type"] = "header";
@@ -213,8 +225,16 @@ void FlightRecorder::drop(const std::string& kind, const std::string& sender,
 
 void FlightRecorder::ingest(const agent::Inbox& in, double now_s) {
   undecodable_ += in.undecodable;
-  for (const msg::Trajectory& t : in.trajectories) onTrajectory(t, now_s);
-  for (const msg::VehicleState& s : in.states) onState(s, now_s);
+  for (std::size_t i = 0; i < in.trajectories.size(); ++i) {
+    onTrajectory(in.trajectories[i], nameAt(in.trajectory_writers, i), now_s);
+  }
+  for (std::size_t i = 0; i < in.states.size(); ++i) {
+    onState(in.states[i], nameAt(in.state_writers, i), now_s);
+  }
+  for (const agent::DuplicateWriterSample& d : in.duplicate_writers) onDuplicateWriter(d, now_s);
+  for (const agent::PartitionMismatchSample& m : in.partition_mismatches) {
+    onPartitionMismatch(m, now_s);
+  }
   for (const msg::Obstacle& o : in.obstacles) onObstacle(o, now_s);
   for (VehicleId v : in.lost_vehicles) {
     auto it = vehicles_.find(v);
@@ -254,16 +274,35 @@ void FlightRecorder::onObstacle(const msg::Obstacle& o, double now_s) {
   }
 }
 
-void FlightRecorder::onTrajectory(const msg::Trajectory& t, double now_s) {
+void FlightRecorder::onDuplicateWriter(const agent::DuplicateWriterSample& d, double now_s) {
+  ++duplicate_writer_messages_;
+  auto& [bound, count] = duplicate_writers_[{d.vehicle, d.sender}];
+  bound = d.bound_sender;
+  ++count;
+  drop(d.kind, vehicleSender(d.vehicle, d.sender), d.vehicle,
+       "two writers claim vehicle " + std::to_string(d.vehicle.value()), now_s);
+}
+
+void FlightRecorder::onPartitionMismatch(const agent::PartitionMismatchSample& m, double now_s) {
+  ++partition_mismatch_messages_;
+  drop(m.kind, vehicleSender(m.vehicle, m.sender), m.vehicle,
+       "writer in partition " + m.sender_partition + " may not speak for vehicle " +
+           std::to_string(m.vehicle.value()),
+       now_s);
+}
+
+void FlightRecorder::onTrajectory(const msg::Trajectory& t, const std::string& writer,
+                                  double now_s) {
   const std::string why = msg::validateTrajectory(t, now_s);
   if (!why.empty()) {
     ++rejected_;
-    drop("trajectory", vehicleSender(t.vehicle), t.vehicle, why, now_s);
+    drop("trajectory", vehicleSender(t.vehicle, writer), t.vehicle, why, now_s);
     return;
   }
   if (!expected_.count(t.vehicle)) {
     ++unknown_vehicle_;
-    drop("trajectory", vehicleSender(t.vehicle), t.vehicle, "not a scenario vehicle", now_s);
+    drop("trajectory", vehicleSender(t.vehicle, writer), t.vehicle, "not a scenario vehicle",
+         now_s);
     return;
   }
   epoch_.observe(t);
@@ -319,16 +358,16 @@ void FlightRecorder::onTrajectory(const msg::Trajectory& t, double now_s) {
        << '\n';
 }
 
-void FlightRecorder::onState(const msg::VehicleState& s, double now_s) {
+void FlightRecorder::onState(const msg::VehicleState& s, const std::string& writer, double now_s) {
   const std::string why = msg::validateState(s);
   if (!why.empty()) {
     ++rejected_;
-    drop("state", vehicleSender(s.vehicle), s.vehicle, why, now_s);
+    drop("state", vehicleSender(s.vehicle, writer), s.vehicle, why, now_s);
     return;
   }
   if (!expected_.count(s.vehicle)) {
     ++unknown_vehicle_;
-    drop("state", vehicleSender(s.vehicle), s.vehicle, "not a scenario vehicle", now_s);
+    drop("state", vehicleSender(s.vehicle, writer), s.vehicle, "not a scenario vehicle", now_s);
     return;
   }
   VehicleRecord& r = vehicles_[s.vehicle];
@@ -440,8 +479,9 @@ FlightRecorder::Clearances FlightRecorder::clearances() const {
   for (const auto& [id, r] : vehicles_) {
     for (const Sample& x : r.samples) {
       double nearest = std::numeric_limits<double>::infinity();
-      for (const env::Shape& s : world_.map().shapes()) {
-        nearest = std::min(nearest, env::signedDistance(s, x.p_m));
+      const std::vector<env::Shape>& shapes = world_.map().shapes();
+      for (std::size_t i = 0; i < scenario_shapes_ && i < shapes.size(); ++i) {
+        nearest = std::min(nearest, env::signedDistance(shapes[i], x.p_m));
       }
       c.static_m = std::min(c.static_m, nearest);
       if (epoch) {
@@ -585,6 +625,11 @@ RunReport FlightRecorder::report(double now_s) const {
   j.rejected_messages = rejected_;
   j.undecodable_messages = undecodable_;
   j.unknown_vehicle_messages = unknown_vehicle_;
+  j.duplicate_writer_messages = duplicate_writer_messages_;
+  j.partition_mismatch_messages = partition_mismatch_messages_;
+  for (const auto& [key, value] : duplicate_writers_) {
+    j.duplicate_writers.push_back({key.first, key.second, value.first, value.second});
+  }
   j.dropped_messages = {dropped_, dropped_by_kind_, dropped_by_reason_, dropped_by_sender_};
   for (const auto& [id, off] : offsets) {
     if (std::abs(off) > options_.clock_offset_tolerance_s) j.clock_offset_suspects.push_back(id);

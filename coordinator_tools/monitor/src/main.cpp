@@ -60,7 +60,8 @@ int main(int argc, char** argv) {
                  "give up after this many wall seconds (default: scenario)");
   app.add_flag("--progress", progress, "print a 'progress {json}' line twice a second");
   app.add_flag("--ros2-mirror", ros2_mirror,
-               "also publish paths and poses on ROS 2 topics rt/swarm/vehicle_<id>/{path,pose}");
+               "also publish paths and poses on ROS 2 topics rt/swarm/vehicle_<id>/{path,pose} "
+               "and the world frame on rt/tf_static");
   app.add_option("--clock-offset-tolerance", referee.clock_offset_tolerance_s,
                  "flag vehicles whose clock is off by more than this many seconds (default " +
                      std::to_string(referee.clock_offset_tolerance_s) + ")");

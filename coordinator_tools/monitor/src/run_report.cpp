@@ -1,6 +1,7 @@
 #include "swarm/monitor/run_report.h"
 
 #include <fstream>
+#include <limits>
 
 namespace swarm::monitor {
 namespace {
@@ -222,6 +223,16 @@ void to_json(nlohmann::json& j, const RunReport& r) {
   j["rejected_messages"] = r.rejected_messages;
   j["undecodable_messages"] = r.undecodable_messages;
   j["unknown_vehicle_messages"] = r.unknown_vehicle_messages;
+  j["duplicate_writer_messages"] = r.duplicate_writer_messages;
+  json duplicates = json::array();
+  for (const DuplicateWriter& d : r.duplicate_writers) {
+    duplicates.push_back({{"vehicle", d.vehicle.value()},
+                          {"sender", d.sender},
+                          {"bound_sender", d.bound_sender},
+                          {"messages", d.messages}});
+  }
+  j["duplicate_writers"] = duplicates;
+  j["partition_mismatch_messages"] = r.partition_mismatch_messages;
   j["dropped_messages"] = {{"total", r.dropped_messages.total},
                            {"by_kind", r.dropped_messages.by_kind},
                            {"by_reason", r.dropped_messages.by_reason},
@@ -277,6 +288,20 @@ void from_json(const nlohmann::json& j, RunReport& out) {
   x.rejected_messages = r.count("rejected_messages");
   x.undecodable_messages = r.count("undecodable_messages");
   x.unknown_vehicle_messages = r.count("unknown_vehicle_messages");
+  x.duplicate_writer_messages = r.count("duplicate_writer_messages");
+  const json& duplicates = r.array("duplicate_writers");
+  for (std::size_t i = 0; i < duplicates.size(); ++i) {
+    const Reader d(duplicates[i], "duplicate_writers[" + std::to_string(i) + "]");
+    const std::int64_t vehicle = d.integer("vehicle");
+    if (vehicle < 0 || vehicle > std::numeric_limits<std::uint32_t>::max()) {
+      throw RunReportError("run report: duplicate_writers[" + std::to_string(i) +
+                           "].vehicle is not a vehicle id");
+    }
+    x.duplicate_writers.push_back({VehicleId(static_cast<std::uint32_t>(vehicle)),
+                                   d.string("sender"), d.string("bound_sender"),
+                                   d.count("messages")});
+  }
+  x.partition_mismatch_messages = r.count("partition_mismatch_messages");
   const Reader dropped = r.object("dropped_messages");
   x.dropped_messages.total = dropped.count("total");
   x.dropped_messages.by_kind = dropped.counts("by_kind");

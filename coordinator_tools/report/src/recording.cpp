@@ -39,6 +39,74 @@ Vec3 vec3(const nlohmann::json& v, const char* name) {
   return Vec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
 }
 
+double nonNegative(const nlohmann::json& j, const char* name) {
+  const double v = number(j, name);
+  if (!(v >= 0.0)) throw LineError{std::string("field '") + name + "' must be >= 0"};
+  return v;
+}
+
+/// A shape as the flight recorder writes it ({"box": ...}, {"sphere": ...}, {"cylinder": ...},
+/// {"point_cloud": ...}).
+env::Shape parseShape(const nlohmann::json& j) {
+  if (!j.is_object()) throw LineError{"an obstacle shape is not an object"};
+  if (j.contains("box")) {
+    const auto& b = j["box"];
+    return env::Box{vec3(field(b, "min"), "box.min"), vec3(field(b, "max"), "box.max")};
+  }
+  if (j.contains("sphere")) {
+    const auto& b = j["sphere"];
+    return env::Sphere{vec3(field(b, "center"), "sphere.center"), nonNegative(b, "radius_m")};
+  }
+  if (j.contains("cylinder")) {
+    const auto& b = j["cylinder"];
+    return env::Cylinder{vec3(field(b, "base"), "cylinder.base"), nonNegative(b, "radius_m"),
+                         nonNegative(b, "height_m")};
+  }
+  if (j.contains("point_cloud")) {
+    const auto& points = field(j["point_cloud"], "points");
+    if (!points.is_array()) throw LineError{"field 'point_cloud.points' is not a list"};
+    env::PointCloud c;
+    c.points_m.reserve(points.size());
+    for (const auto& p : points) c.points_m.push_back(vec3(p, "point_cloud.points"));
+    return c;
+  }
+  throw LineError{"an obstacle shape is none of box, sphere, cylinder, point_cloud"};
+}
+
+config::ScriptedObstacle parseScripted(const nlohmann::json& j) {
+  config::ScriptedObstacle o;
+  const int id = integer(j, "id");
+  if (id < 0) throw LineError{"a scripted obstacle id is negative"};
+  o.id = static_cast<std::uint32_t>(id);
+  o.shape = parseShape(field(j, "shape"));
+  o.dynamic = j.value("kind", "") == "dynamic";
+  o.velocity_mps = vec3(field(j, "velocity_mps"), "velocity_mps");
+  o.appear_at_sim_s = number(j, "appear_at_s");
+  o.vanish_at_sim_s = number(j, "vanish_at_s");
+  return o;
+}
+
+ObstacleObservation parseObservation(const nlohmann::json& j) {
+  ObstacleObservation out;
+  out.recv_time_s = number(j, "recv_time_s");
+  msg::Obstacle& o = out.obstacle;
+  const int id = integer(j, "id");
+  const int shape = integer(j, "shape");
+  if (id < 0) throw LineError{"an obstacle id is negative"};
+  if (shape < 0 || shape > 2) throw LineError{"obstacle shape must be 0, 1 or 2"};
+  o.id = static_cast<std::uint32_t>(id);
+  o.kind =
+      j.value("kind", "") == "dynamic" ? msg::ObstacleKind::kDynamic : msg::ObstacleKind::kStatic;
+  o.shape = static_cast<msg::ObstacleShape>(shape);
+  o.position_m = vec3(field(j, "position"), "position");
+  o.size_m = vec3(field(j, "size"), "size");
+  if (j.contains("velocity")) o.velocity_mps = vec3(j["velocity"], "velocity");
+  o.observed_wall_s = j.value("observed_time_s", out.recv_time_s);
+  o.lifetime_wall_s = j.value("lifetime_s", 0.0);
+  o.withdrawn = j.value("withdrawn", false);
+  return out;
+}
+
 void checkHeader(const nlohmann::json& h) {
   if (!h.is_object() || h.value("type", "") != "header")
     throw LineError{"first line is not a header (type != \"header\")"};
@@ -66,6 +134,7 @@ TrajectoryRevision parseTrajectory(const nlohmann::json& j) {
   t.vehicle = integer(j, "vehicle");
   t.revision = integer(j, "revision");
   t.status = j.value("status", "");
+  t.launch_time_s = j.value("launch_time_s", 0.0);
   t.start_time_s = number(j, "start_time_s");
   t.time_scale = number(j, "time_scale");
   t.degree = integer(j, "degree");
@@ -89,6 +158,7 @@ StateSample parseState(const nlohmann::json& j) {
   s.time_s = number(j, "time_s");
   s.sim_time_s = j.value("sim_time_s", 0.0);
   s.position = vec3(field(j, "position"), "position");
+  if (j.contains("velocity")) s.velocity_wall_mps = vec3(j["velocity"], "velocity");
   s.phase = j.value("phase", "");
   return s;
 }
@@ -99,6 +169,16 @@ std::vector<int> Recording::vehicleIds() const {
   std::set<int> ids;
   for (const auto& v : header["vehicles"]) ids.insert(v["id"].get<int>());
   return {ids.begin(), ids.end()};
+}
+
+std::optional<double> Recording::launchEpoch_s() const {
+  if (report && report->launch_epoch_s) return report->launch_epoch_s;
+  std::optional<double> epoch;
+  for (const TrajectoryRevision& t : trajectories) {
+    if (t.status != "committed" || t.launch_time_s <= 0.0) continue;
+    if (!epoch || t.launch_time_s < *epoch) epoch = t.launch_time_s;
+  }
+  return epoch;
 }
 
 LoadResult loadRecording(const std::string& path) {
@@ -123,6 +203,13 @@ LoadResult loadRecording(const std::string& path) {
       if (line_no == 1) {
         checkHeader(j);
         rec.header = std::move(j);
+        for (const auto& o : rec.header["obstacles"]) rec.static_shapes.push_back(parseShape(o));
+        if (rec.header.contains("scripted_obstacles")) {
+          if (!rec.header["scripted_obstacles"].is_array())
+            throw LineError{"field 'scripted_obstacles' is not a list"};
+          for (const auto& o : rec.header["scripted_obstacles"])
+            rec.scripted.push_back(parseScripted(o));
+        }
         for (const auto& v : rec.header["vehicles"]) known.insert(v["id"].get<int>());
         continue;
       }
@@ -134,6 +221,7 @@ LoadResult loadRecording(const std::string& path) {
         auto s = parseState(j);
         if (known.count(s.vehicle)) rec.states.push_back(std::move(s));
       } else if (type == "obstacle") {
+        rec.observed.push_back(parseObservation(j));
         rec.obstacles.push_back(std::move(j));
       } else if (type == "event") {
         rec.events.push_back(std::move(j));

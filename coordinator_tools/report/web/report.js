@@ -4,7 +4,8 @@
   'use strict';
   const data = JSON.parse(document.getElementById('report-data').textContent);
   const vehicles = data.vehicles;
-  const colors = vehicles.map((v, i) => 'hsl(' + ((i * 137.508) % 360).toFixed(0) + ',70%,45%)');
+  // One colour per vehicle id, chosen by swarm_report (the MCAP export uses the same).
+  const colors = vehicles.map((v) => v.color);
   const t0 = data.time_range[0];
   const t1 = data.time_range[1];
   let now = t1;
@@ -54,6 +55,8 @@
   const cam = { yaw: -1.2, pitch: 0.7, dist: extent * 0.8 };
   let frame = null;
   const markers = [];
+  const scene = { boundsEdges: 0, axes: [], gridLines: 0, cloudPoints: 0, timedDrawn: 0 };
+  const gridStep = niceStep(Math.max(bmax[0] - bmin[0], bmax[1] - bmin[1]) / 4);
 
   function cameraBasis() {
     const cp = Math.cos(cam.pitch);
@@ -103,6 +106,14 @@
     }
     return pts;
   }
+  // A solid shifted by d (box corners, sphere centre, cylinder base).
+  function moved(shape, d) {
+    const add = (p) => p.map((v, k) => v + d[k]);
+    if (shape.box) return { box: { min: add(shape.box.min), max: add(shape.box.max) } };
+    if (shape.sphere) return { sphere: Object.assign({}, shape.sphere, { center: add(shape.sphere.center) }) };
+    if (shape.cylinder) return { cylinder: Object.assign({}, shape.cylinder, { base: add(shape.cylinder.base) }) };
+    return shape;
+  }
   function drawObstacle(g, proj, o) {
     g.beginPath();
     if (o.box) {
@@ -121,6 +132,79 @@
     g.fill();
     g.stroke();
   }
+  // Ground grid on the bounds' floor, cells of gridStep metres.
+  function drawGrid(g, proj) {
+    g.strokeStyle = 'rgba(0,0,0,0.12)';
+    g.lineWidth = 1;
+    g.beginPath();
+    let n = 0;
+    const z = bmin[2];
+    for (let x = Math.ceil(bmin[0] / gridStep) * gridStep; x <= bmax[0] + 1e-9; x += gridStep, ++n)
+      polyline(g, proj, [[x, bmin[1], z], [x, bmax[1], z]], false);
+    for (let y = Math.ceil(bmin[1] / gridStep) * gridStep; y <= bmax[1] + 1e-9; y += gridStep, ++n)
+      polyline(g, proj, [[bmin[0], y, z], [bmax[0], y, z]], false);
+    g.stroke();
+    scene.gridLines = n;
+  }
+  // The x, y, z axes from the bounds' minimum corner along the box, ticks labelled in metres.
+  function drawAxes(g, proj) {
+    const names = ['x', 'y', 'z'];
+    const hues = ['#d32f2f', '#388e3c', '#1976d2'];
+    scene.axes = [];
+    g.font = '11px sans-serif';
+    for (let k = 0; k < 3; ++k) {
+      const end = bmin.slice();
+      end[k] = bmax[k];
+      g.strokeStyle = hues[k];
+      g.fillStyle = hues[k];
+      g.lineWidth = 2;
+      g.beginPath();
+      polyline(g, proj, [bmin, end], false);
+      g.stroke();
+      const step = niceStep(bmax[k] - bmin[k]);
+      const ticks = [];
+      for (let v = Math.ceil(bmin[k] / step) * step; v <= bmax[k] + 1e-9; v += step) {
+        const p = bmin.slice();
+        p[k] = v;
+        const s = proj(p);
+        if (!s) continue;
+        g.fillRect(s[0] - 1.5, s[1] - 1.5, 3, 3);
+        g.fillText(String(+v.toFixed(3)), s[0] + 3, s[1] + 12);
+        ticks.push(v);
+      }
+      const s = proj(end);
+      if (s) g.fillText(names[k] + ' [m]', s[0] + 6, s[1] - 4);
+      scene.axes.push({ name: names[k], ticks: ticks });
+    }
+  }
+  // The 12 edges of the bounds box.
+  function drawBounds(g, proj) {
+    const c = (i) => [(i & 1) ? bmax[0] : bmin[0], (i & 2) ? bmax[1] : bmin[1], (i & 4) ? bmax[2] : bmin[2]];
+    g.lineWidth = 1;
+    g.strokeStyle = '#999';
+    g.beginPath();
+    let n = 0;
+    for (let i = 0; i < 8; ++i) {
+      for (let axis = 1; axis <= 4; axis <<= 1) {
+        if (i & axis) continue;
+        polyline(g, proj, [c(i), c(i | axis)], false);
+        ++n;
+      }
+    }
+    g.stroke();
+    scene.boundsEdges = n;
+  }
+  function drawCloud(g, proj) {
+    scene.cloudPoints = 0;
+    if (!document.getElementById('show-cloud').checked) return;
+    g.fillStyle = 'rgba(110,80,50,0.55)';
+    for (const p of data.point_cloud.points) {
+      const s = proj(p);
+      if (!s) continue;
+      g.fillRect(s[0] - 1, s[1] - 1, 2, 2);
+      ++scene.cloudPoints;
+    }
+  }
   function draw3d() {
     if (!frame) frame = fitCanvas(canvas3d);
     const g = frame.g;
@@ -128,11 +212,10 @@
     const h = frame.h;
     g.clearRect(0, 0, w, h);
     const proj = makeProjector(w, h);
-    g.lineWidth = 1;
-    g.strokeStyle = '#999';
-    g.beginPath();
-    for (const face of boxEdges(bmin, bmax)) polyline(g, proj, face, true);
-    g.stroke();
+    drawGrid(g, proj);
+    drawBounds(g, proj);
+    drawAxes(g, proj);
+    drawCloud(g, proj);
     if (document.getElementById('show-roadmap').checked) {
       const nodes = data.roadmap.nodes;
       g.strokeStyle = 'rgba(40,90,200,0.07)';
@@ -143,7 +226,14 @@
     g.fillStyle = 'rgba(120,120,135,0.12)';
     g.strokeStyle = 'rgba(80,80,95,0.7)';
     for (const o of data.obstacles) drawObstacle(g, proj, o);
-    for (const o of data.dynamic_obstacles) if (o.shape && !o.withdrawn) drawObstacle(g, proj, o.shape);
+    scene.timedDrawn = 0;
+    g.fillStyle = 'rgba(220,90,30,0.18)';
+    g.strokeStyle = 'rgba(200,70,20,0.9)';
+    for (const o of data.timed_obstacles) {
+      if (now < o.from_s || (o.until_s !== null && now >= o.until_s) || !o.shape) continue;
+      drawObstacle(g, proj, moved(o.shape, o.velocity_wall_mps.map((v) => v * (now - o.ref_s))));
+      ++scene.timedDrawn;
+    }
     const planned = document.getElementById('show-planned').checked;
     markers.length = 0;
     vehicles.forEach((v, i) => {
@@ -170,7 +260,7 @@
       const p = positionAt(v.track, now);
       if (!p) return;
       const s = proj(p);
-      markers.push({ id: v.id, x: p[0], y: p[1], z: p[2], sx: s ? s[0] : null, sy: s ? s[1] : null });
+      markers.push({ id: v.id, color: colors[i], x: p[0], y: p[1], z: p[2], sx: s ? s[0] : null, sy: s ? s[1] : null });
       if (!s) return;
       g.fillStyle = colors[i];
       g.strokeStyle = '#000';
@@ -203,6 +293,7 @@
 
   // ---- 2D plots ----
   function niceStep(span) {
+    if (!(span > 0)) return 1;
     const raw = span / 5;
     const p = Math.pow(10, Math.floor(Math.log10(raw)));
     const m = raw / p;
@@ -309,6 +400,28 @@
     });
   }
 
+  // ---- legends: one swatch per vehicle id, next to the 3D view and the plots ----
+  function buildLegends() {
+    for (const id of ['legend-3d', 'legend-xyz']) {
+      const row = document.getElementById(id);
+      vehicles.forEach((v, i) => {
+        const entry = el('span', undefined, 'legend-entry');
+        entry.dataset.vehicle = String(v.id);
+        const dot = el('span', undefined, 'legend');
+        dot.style.background = colors[i];
+        entry.appendChild(dot);
+        entry.appendChild(document.createTextNode('vehicle ' + v.id));
+        row.appendChild(entry);
+      });
+    }
+    document.getElementById('grid-step').textContent = String(+gridStep.toFixed(3));
+    const pc = data.point_cloud;
+    document.getElementById('cloud-info').textContent = pc.points.length
+      ? 'Point-cloud obstacles are drawn as ' + pc.points.length + ' voxel centres (' + fmt(pc.voxel_m, 2) +
+        ' m cells) of their ' + pc.input_points + ' points.'
+      : 'This run has no point-cloud obstacle.';
+  }
+
   // ---- tables ----
   function buildTables() {
     const r = data.report || {};
@@ -359,6 +472,48 @@
       wrap.appendChild(tab);
       knots.appendChild(wrap);
     }
+    // The run's final knots beside a published table (scenario reference_knots), when it has one.
+    const ref = data.reference_knots;
+    if (ref) {
+      document.getElementById('reference-section').hidden = false;
+      document.getElementById('reference-title').textContent = 'Knot vectors: ours vs ' + ref.source;
+      document.getElementById('reference-decimals').textContent = String(ref.decimals);
+      const n = Math.max.apply(null, ref.vehicles.map((r) => Math.max(r.reference.length, r.ours ? r.ours.length : 0)));
+      const tol = 0.5 / Math.pow(10, ref.decimals);  // as config::ReferenceKnots::matches
+      const wrap = el('div', undefined, 'knot-table');
+      const tab = el('table', undefined, 'reference-table');
+      const hr = el('tr');
+      for (const h of ['vehicle', 'knots']) hr.appendChild(el('th', h));
+      for (let k = 0; k < n; ++k) hr.appendChild(el('th', 'u' + k));
+      hr.appendChild(el('th', 'match'));
+      tab.appendChild(hr);
+      for (const r of ref.vehicles) {
+        const rows = [['ours' + (r.revision === null ? '' : ' (rev ' + r.revision + ')'), r.ours || []], [ref.source, r.reference]];
+        rows.forEach(([name, values], i) => {
+          const tr = el('tr');
+          if (i === 0) {
+            const id = el('th', 'vehicle ' + r.id);
+            id.rowSpan = 2;
+            tr.appendChild(id);
+          }
+          tr.appendChild(el('th', name));
+          for (let k = 0; k < n; ++k) {
+            const td = el('td', k < values.length ? String(values[k]) : '');
+            if (i === 0 && (!r.ours || !(Math.abs(r.ours[k] - r.reference[k]) <= tol))) td.className = 'mismatch';
+            tr.appendChild(td);
+          }
+          if (i === 0) {
+            const m = el('td', r.match ? '✓' : '✗', r.match ? 'match' : 'mismatch');
+            m.rowSpan = 2;
+            m.dataset.vehicle = String(r.id);
+            tr.appendChild(m);
+          }
+          tab.appendChild(tr);
+        });
+      }
+      wrap.appendChild(tab);
+      document.getElementById('reference-knots').appendChild(wrap);
+    }
   }
 
   // ---- replay ----
@@ -384,9 +539,11 @@
   });
   document.getElementById('show-roadmap').addEventListener('change', draw3d);
   document.getElementById('show-planned').addEventListener('change', draw3d);
+  document.getElementById('show-cloud').addEventListener('change', draw3d);
   window.addEventListener('resize', () => { frame = null; draw3d(); drawXyz(); drawSeparation(); });
 
   buildTables();
+  buildLegends();
   buildXyz();
   drawXyz();
   setTime(t1);
@@ -396,5 +553,9 @@
     timeRange: [t0, t1],
     setTime: setTime,
     positions: () => markers.map((m) => Object.assign({}, m)),
+    timedObstacles: () => data.timed_obstacles.map((o) => ({ source: o.source, from: o.from_s, until: o.until_s })),
+    /** What the 3D view drew last: bounds edges, axes with their metre ticks, grid lines, cloud
+     *  points, timed (observed and scripted) obstacles. */
+    scene: () => JSON.parse(JSON.stringify(scene)),
   };
 })();

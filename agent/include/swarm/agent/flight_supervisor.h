@@ -1,13 +1,15 @@
 #pragma once
 /// Flight supervision: owns the trajectory being flown (knots from the launch), its route and
 /// waypoint times; checks the rest of it against threats and the static map, and replaces it
-/// by a replan from a splice ahead when it is no longer clear (issue 4, thesis §3.3–3.5).
+/// by a replan from a splice ahead when it is no longer clear (issue 4; the thesis's responses of
+/// §3.3–3.4, made by re-fitting from the splice, see plan/replan.h).
 
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "swarm/agent/log.h"
+#include "swarm/conflict/negotiation.h"
 #include "swarm/core/sim_clock.h"
 #include "swarm/plan/replan.h"
 #include "swarm/plan/validity.h"
@@ -23,6 +25,7 @@ struct FlightOptions {
   /// The curve ends this close to the goal when the vehicle has arrived (not parked short).
   double at_goal_m = 0.05;
   plan::ReplanOptions replan;
+  plan::MakeWayOptions make_way;
   /// Throws std::invalid_argument naming the bad field and value.
   void validate() const;
 };
@@ -37,6 +40,9 @@ struct FlightThreats {
   std::vector<roadmap::KeepOut> standing;
   /// The published trajectories of lost peers: cut off, they most likely fly on by them.
   plan::Threats lost_plans;
+  /// Where other vehicles still have to pass (their paths ahead and their goals): a vehicle that
+  /// must wait does not wait there, it makes way (plan::makeWay).
+  std::vector<roadmap::KeepOut> needed;
 };
 
 /// One vehicle's flight. Not thread-safe: owned by the vehicle loop.
@@ -49,6 +55,8 @@ class FlightSupervisor {
               double launch_wall_s, double now_wall_s);
   bool launched() const { return curve_.has_value(); }
   const spline::BSpline& curve() const { return *curve_; }
+  /// Samples of the committed curve's geometry (conflict::samplePath), kept with the curve.
+  const conflict::PathSamples& path() const { return path_; }
   double launch_wall_s() const { return launch_wall_s_; }
   /// Simulated seconds since the launch at now.
   double flightTime_sim_s(double now_wall_s) const {
@@ -82,6 +90,7 @@ class FlightSupervisor {
   SimClock clock_;
   LogFn log_;
   std::optional<spline::BSpline> curve_;
+  conflict::PathSamples path_;
   std::vector<Vec3> route_;
   std::vector<double> route_times_;
   double launch_wall_s_ = 0.0;

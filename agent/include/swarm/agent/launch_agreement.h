@@ -25,9 +25,14 @@ struct LaunchOptions {
   /// How far a launch moves while a scenario vehicle is still silent or someone ranked above
   /// has not committed (beyond the guard, so peers still negotiating adopt it).
   double wait_step_wall_s = 0.5;
-  /// How late after its launch time a vehicle may still start (its simulated body jumps ahead
-  /// by this much); beyond it the launch moves.
+  /// How long past its launch time a vehicle may wait for those ranked above before its launch
+  /// moves later.
   double late_launch_wall_s = 0.1;
+  /// A vehicle ready this long after its launch time does not launch: its plan, timed from that
+  /// launch, would start mid-way (a stalled loop, a long re-route round); it negotiates for a
+  /// new launch instead (LaunchDecision::kLate). Below it, a start at rest is ½·a·(δ·scale)²
+  /// ahead of where it stands, as any loop period late. At least late_launch_wall_s.
+  double late_start_limit_wall_s = 0.5;
   RejoinOptions rejoin;
   /// Throws std::invalid_argument naming the bad field and value.
   void validate() const;
@@ -43,7 +48,11 @@ enum class LaunchDecision {
   kHoldEnded,      ///< it is heard now: negotiate again for a later launch
   kRelaunch,       ///< a conflict is still open: hold (announce it) and relaunch later
   kWaitForAbove,   ///< someone ranked above has not committed yet
-  kLaunch,         ///< fly the negotiated trajectory now
+  /// Ready only after the launch time had passed (a long negotiation round, a stalled loop):
+  /// the plan was timed from a launch already gone, so flying it would start it mid-way. The
+  /// launch moved a little later; negotiate for it.
+  kLate,
+  kLaunch,  ///< fly the negotiated trajectory now
 };
 
 /// What the decision depends on.

@@ -1,10 +1,13 @@
 #pragma once
 /// The launch negotiation's arithmetic: owns the vehicle's base plan and its knot rescaling
-/// against the vehicles ranked above it (thesis §3.3, priority-ID knot rescaling). Decides
-/// nothing about when to launch (launch_agreement.h) and publishes nothing.
+/// against the vehicles ranked above it (ranked by the thesis's geometric priority rule; knots
+/// shifted or stretched as conflict/negotiation.h does). Decides nothing about when to launch
+/// (launch_agreement.h) and publishes nothing.
 
+#include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <utility>
 #include <vector>
 
@@ -24,14 +27,18 @@ struct NegotiatorOptions {
   /// A re-route keeps this multiple of an obstruction's required distance from what stands
   /// still (room for the spline's deviation from its waypoints).
   double keep_out_margin = 1.25;
+  config::RescalingMode rescaling = config::RescalingMode::kFastest;
+  double rescale_step_s = 0.5;  ///< the thesis rescaling's δ step, simulated seconds
   /// Throws std::invalid_argument naming the bad field and value.
   void validate() const;
 };
 
-/// The base plan: unscaled trajectory (knots from 0), its route and sampled geometry.
+/// The base plan: unscaled trajectory (knots from 0), its route, when the curve passes each
+/// route waypoint, and sampled geometry.
 struct BasePlan {
   spline::BSpline curve;
   std::vector<Vec3> route;
+  std::vector<double> route_times;
   conflict::PathSamples path;
   double length_m() const { return path.arc_length_m.back(); }
 };
@@ -53,10 +60,13 @@ struct NegotiationRound {
 /// thread-safe.
 class Negotiator {
  public:
-  Negotiator(NegotiatorOptions options, VehicleId self);
+  /// `admissible` tells whether a rescaled curve may be flown (the thesis rescaling changes the
+  /// first spans' geometry: limits and static clearance are checked again); empty: always.
+  Negotiator(NegotiatorOptions options, VehicleId self,
+             std::function<bool(const spline::BSpline&)> admissible = {});
 
   /// A new base plan (first plan, or a replan before launch): the timing starts afresh.
-  void setBase(spline::BSpline curve, std::vector<Vec3> route);
+  void setBase(spline::BSpline curve, std::vector<Vec3> route, std::vector<double> route_times);
   bool hasBase() const { return base_.has_value(); }
   const BasePlan& base() const { return *base_; }
 
@@ -76,14 +86,24 @@ class Negotiator {
   std::vector<roadmap::KeepOut> standingRegions(
       const std::vector<conflict::Obstruction>& obstructions, const Vec3& start,
       const Vec3& goal) const;
+  /// The path of the blocker that timing could not pass, as a chain of regions along it, once
+  /// per blocker (empty afterwards, and for a vehicle that stands still: standingRegions covers
+  /// it). For a pair that swaps along one line (each goal the other's start) no timing and no
+  /// region where someone stands still separates them; beside the other's path, they pass.
+  /// Regions within two region radii of `start` or `goal` are left out: the vehicle leaves its
+  /// start and reaches its goal there, where the other is not yet or no longer.
+  std::vector<roadmap::KeepOut> pathRegions(const std::vector<conflict::Obstruction>& obstructions,
+                                            VehicleId blocker, const Vec3& start, const Vec3& goal);
   /// Adds regions to keep out of on every later plan; true when one of them is new (a re-route
   /// is worth trying only then, which bounds the re-routes: the regions come from a finite swarm).
   bool keepOutOf(const std::vector<roadmap::KeepOut>& regions);
   /// Every region kept out of so far.
   const std::vector<roadmap::KeepOut>& keepOuts() const { return keep_out_; }
   /// Tries `curve` as the new base plan: adopted, with its rescaling, only when that resolves
-  /// every obstruction (thesis: where no timing separates two vehicles, the lower one re-routes).
+  /// every obstruction (the project's rule, not the thesis's, which only rescales: where no timing
+  /// separates two vehicles, the lower one re-routes).
   bool adoptIfResolves(spline::BSpline curve, std::vector<Vec3> route,
+                       std::vector<double> route_times,
                        const std::vector<conflict::Obstruction>& obstructions, double launch_sim_s);
   /// Checks the current timing (frozen inside the launch guard) against the obstructions.
   void checkFrozen(const std::vector<conflict::Obstruction>& obstructions, double launch_sim_s);
@@ -102,14 +122,19 @@ class Negotiator {
   bool aboveSettled() const { return above_settled_; }
 
  private:
+  /// The rescaling search's options for this vehicle.
+  conflict::RescaleOptions rescaleOptions() const;
+
   NegotiatorOptions options_;
   VehicleId self_;
+  std::function<bool(const spline::BSpline&)> admissible_;
   std::optional<BasePlan> base_;
   conflict::RescaleResult timing_;
   bool resolved_ = false;
   bool above_settled_ = false;
   std::optional<std::vector<double>> last_inputs_;
   std::vector<roadmap::KeepOut> keep_out_;
+  std::set<VehicleId> paths_kept_out_of_;
   /// Whether each peer's path meets the base path, by peer revision (paths change only with a
   /// new revision; the cache empties with a new base).
   std::map<VehicleId, std::pair<std::uint32_t, bool>> meets_;

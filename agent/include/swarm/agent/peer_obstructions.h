@@ -4,6 +4,7 @@
 /// peer standing at its start, the region a lost peer may be anywhere in, and the starts of
 /// scenario vehicles never heard of.
 
+#include <set>
 #include <vector>
 
 #include "swarm/agent/peer_health.h"
@@ -11,18 +12,29 @@
 #include "swarm/config/scenario.h"
 #include "swarm/conflict/negotiation.h"
 #include "swarm/core/sim_clock.h"
+#include "swarm/roadmap/query.h"
 
 namespace swarm::agent {
 
 /// Options of the lost-peer region.
 struct PeerObstructionOptions {
-  /// How far ahead (simulated seconds) the path of a lost peer counts as blocked beyond now.
-  double lost_lookahead_sim_s = 10.0;
+  /// How much earlier (simulated seconds) than its plan a lost peer is taken to reach each point
+  /// of its path: the clock correction's error and a splice it could not announce.
+  double lost_early_sim_s = 1.0;
   /// Spacing of the lost path's samples, metres (well inside the separation, so no gap lets
   /// anyone through).
   double lost_sample_spacing_m = 0.3;
   /// How long (simulated seconds) after a lost peer's trajectory ended its path stays blocked.
   double lost_grace_sim_s = 10.0;
+  /// How long (wall seconds) a lower-priority flying peer may take to hear a new plan of this
+  /// vehicle and splice its own around it: a new curve of this vehicle must keep clear of the
+  /// peer's published plan over that long, after which the peer gives way (it treats this
+  /// vehicle as binding); its parked end binds for ever. VehicleOptions::fromScenario sets it
+  /// to twice the check period plus the replan delay.
+  double give_way_wall_s = 1.2;
+  /// Two vehicles in flight that reach where their paths meet within this many simulated
+  /// seconds of each other are ordered by the geometric rule instead (passesFirstInFlight).
+  double in_flight_tie_sim_s = 1.0;
   /// Throws std::invalid_argument naming the bad field and value.
   void validate() const;
 };
@@ -36,20 +48,33 @@ class PeerObstructions {
 
   /// The peer's published trajectory on this vehicle's simulated clock.
   conflict::Obstruction trajectoryOf(const Peer& peer) const;
-  /// A lost peer (crashed or cut off): its last position and every point of its path it could
-  /// have reached since it was last heard of, up to now plus the look-ahead, blocked at all
-  /// times — until its trajectory ended a grace period ago (then only its last position).
+  /// A lost peer (crashed or cut off): its last position, blocked at all times, and every point
+  /// of its path beyond where it was last heard of, each blocked from when its plan reaches it
+  /// (less lost_early_sim_s) on: it may have stopped anywhere behind its plan, never ahead of
+  /// it. Until its trajectory ended a grace period ago (then only its last position).
   std::vector<conflict::Obstruction> lostRegion(const Peer& peer, double now_wall_s) const;
   /// The peer's trajectory, and its lost region when it is lost.
   std::vector<conflict::Obstruction> of(const Peer& peer, double now_wall_s) const;
   /// Scenario vehicles never heard of may sit at their scenario start (not started, or not yet
   /// discovered): each start blocked, at the distrust separation.
   std::vector<conflict::Obstruction> unheardStarts(const PeerTable& peers, double now_wall_s) const;
-  /// What a flying vehicle keeps clear of: every peer (`all`, to validate a new curve) or the
-  /// ones it gives way to — lower ids, those that cannot yield; waiting peers stand at their
+  /// The committed peers in flight that pass before this vehicle where their paths meet
+  /// (conflict::passesFirstInFlight): this vehicle gives way to them. `curve` is this vehicle's
+  /// committed curve, launched at launch_wall_s, and `path` its samples.
+  std::set<VehicleId> aheadInFlight(const PeerTable& peers, const spline::BSpline& curve,
+                                    const conflict::PathSamples& path, double launch_wall_s) const;
+  /// What a flying vehicle keeps clear of: every peer (`all`, to validate a new curve; one it
+  /// does not give way to only over give_way_wall_s and from where it parks) or the ones it
+  /// gives way to — those `ahead` and those that cannot yield; waiting peers stand at their
   /// start (and fly what they published if they cannot hear this vehicle); unheard starts.
-  std::vector<conflict::Obstruction> inFlight(const PeerTable& peers, double now_wall_s,
-                                              bool all) const;
+  std::vector<conflict::Obstruction> inFlight(const PeerTable& peers, double now_wall_s, bool all,
+                                              const std::set<VehicleId>& ahead) const;
+  /// Where the peers still have to pass, as regions of their required distance × margin along
+  /// their paths: a negotiating peer's whole published path (it launches on it), a flying one's
+  /// from where it is at now on, each with its goal (the path's end). Lost, holding, arrived and
+  /// failed peers stand where they are (an obstruction already) and need no way.
+  std::vector<roadmap::KeepOut> stillNeeded(const PeerTable& peers, double now_wall_s,
+                                            double margin) const;
   /// The vehicle's simulated clock.
   const SimClock& clock() const { return clock_; }
 

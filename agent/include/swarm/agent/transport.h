@@ -2,16 +2,40 @@
 /// The vehicle's only view of the network: publish domain messages, poll what arrived.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "swarm/msg/messages.h"
 
 namespace swarm::agent {
 
+/// A sample refused because another sender is bound to the vehicle id it claims
+/// (agent/sender_binding.h): never delivered, reported so it is counted and flagged.
+struct DuplicateWriterSample {
+  VehicleId vehicle;
+  std::string kind;          ///< "trajectory" or "state"
+  std::string sender;        ///< GUID of the refused writer
+  std::string bound_sender;  ///< GUID prefix of the participant bound to the id
+};
+
+/// A sample refused under DDS Security because its writer's partition is not the vehicle's
+/// own (docs/security.md): the identity that sent it may not speak for that id.
+struct PartitionMismatchSample {
+  VehicleId vehicle;
+  std::string kind;              ///< "trajectory" or "state"
+  std::string sender;            ///< GUID of the refused writer
+  std::string sender_partition;  ///< the writer's partitions, e.g. "vehicle_3"
+};
+
 /// Everything received since the previous poll, in arrival order per kind.
 struct Inbox {
   std::vector<msg::Trajectory> trajectories;
+  /// GUID of each trajectory's writer, index for index; empty where the transport has no
+  /// writers to name (the in-memory bus).
+  std::vector<std::string> trajectory_writers;
   std::vector<msg::VehicleState> states;
+  /// GUID of each state's writer, as trajectory_writers.
+  std::vector<std::string> state_writers;
   std::vector<msg::Obstacle> obstacles;
   /// Vehicles whose trajectory writer lost liveliness (process died or hung).
   std::vector<VehicleId> lost_vehicles;
@@ -19,12 +43,18 @@ struct Inbox {
   std::vector<VehicleId> recovered_vehicles;
   /// Samples the transport could not convert (malformed on the wire); counted, never delivered.
   std::uint64_t undecodable = 0;
+  /// Samples refused because a second writer claimed a bound vehicle id.
+  std::vector<DuplicateWriterSample> duplicate_writers;
+  /// Samples refused because their writer's partition does not bind it to the claimed id.
+  std::vector<PartitionMismatchSample> partition_mismatches;
 };
 
 /// Publish/subscribe seam between the decision logic and the middleware. Implementations:
-/// FastDdsTransport (agent/dds) and InMemoryBus endpoints (tests). publish* and poll may be
-/// called from the vehicle's loop thread only; implementations buffer receptions internally
-/// (thread-safe mailbox) so middleware callbacks never run decision logic.
+/// FastDdsTransport (agent/dds) and InMemoryBus endpoints (tests). poll and rejoin are called
+/// from the vehicle's loop thread; publish* from it too, and publishState also from the
+/// process's heartbeat thread (state_beacon.h): FastDdsTransport serialises publishing against
+/// rejoin; the in-memory bus is driven from one thread only. Implementations buffer receptions
+/// internally (thread-safe mailbox) so middleware callbacks never run decision logic.
 class Transport {
  public:
   virtual ~Transport() = default;

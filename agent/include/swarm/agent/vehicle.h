@@ -3,6 +3,7 @@
 /// through agent::Transport and is told the time.
 ///
 /// The parts, each owning one thing:
+/// - Membership: who may be a peer (the scenario's swarm); strangers become obstacles;
 /// - PeerTable: the latest valid trajectory and state of every peer;
 /// - PeerHealth: who is lost, deaf to this vehicle or clock-shifted (shared rules with the
 ///   monitor: clock_offset.h, rejoin_policy.h);
@@ -10,7 +11,8 @@
 /// - Negotiator: the base plan and its knot rescaling against the vehicles ranked above;
 /// - LaunchAgreement: when to launch, wait, hold or relaunch;
 /// - ObstacleTracker: dynamic obstacles, static map updates, sensing;
-/// - FlightSupervisor: the flown trajectory, its in-flight checks and replans.
+/// - FlightSupervisor: the flown trajectory, its in-flight checks and replans;
+/// - StateBeacon: the heartbeat, announcing where the body is at the state rate.
 /// The Vehicle moves through kPlanning → kNegotiating → kFlying → kArrived (or kFailed), feeds
 /// each part what arrived and publishes what they decide.
 
@@ -21,11 +23,13 @@
 #include "swarm/agent/flight_supervisor.h"
 #include "swarm/agent/launch_agreement.h"
 #include "swarm/agent/log.h"
+#include "swarm/agent/membership.h"
 #include "swarm/agent/negotiator.h"
 #include "swarm/agent/obstacle_tracker.h"
 #include "swarm/agent/peer_health.h"
 #include "swarm/agent/peer_obstructions.h"
 #include "swarm/agent/peer_table.h"
+#include "swarm/agent/state_beacon.h"
 #include "swarm/agent/transport.h"
 #include "swarm/config/scenario.h"
 #include "swarm/core/sim_clock.h"
@@ -49,10 +53,12 @@ struct VehicleSummary {
   int reroutes = 0;                  ///< new paths before launch around what stands still
   std::size_t static_obstacles = 0;  ///< new static obstacles applied to the roadmap
   ReceptionCounters counters;
+  MembershipCounters membership;  ///< strangers' and second writers' samples screened out
 };
 
 /// Options of every part of a vehicle, from the scenario in one place.
 struct VehicleOptions {
+  MembershipOptions membership;
   PeerHealthOptions health;
   PeerObstructionOptions obstructions;
   NegotiatorOptions negotiation;
@@ -68,7 +74,8 @@ struct VehicleOptions {
   void validate() const;
 };
 
-/// One vehicle's life. Not thread-safe: call step() from one loop.
+/// One vehicle's life. Not thread-safe: call step() from one loop; only heartbeat() may be
+/// called from another thread.
 class Vehicle {
  public:
   /// `world` is this vehicle's own: new static obstacles are applied to it.
@@ -80,6 +87,10 @@ class Vehicle {
   /// One iteration: drain the inbox, re-negotiate if anything changed, advance the flight,
   /// publish what is due. now_s is the wall clock, UNIX seconds.
   void step(double now_s);
+  /// Announces the body's state if one has been due for late_s, whatever step() is doing: the
+  /// process calls it from a heartbeat thread so a long plan never silences the vehicle, while
+  /// a loop that keeps up publishes every state itself. Thread-safe.
+  void heartbeat(double now_s, double late_s) { beacon_.tick(now_s, late_s); }
 
   msg::Phase phase() const { return phase_; }
   bool finished() const { return finished_; }
@@ -105,6 +116,13 @@ class Vehicle {
   bool reroute(const std::vector<conflict::Obstruction>& higher, double launch_sim_s);
   /// Plan options with the regions this vehicle keeps out of.
   plan::PlanOptions planOptions() const;
+  /// The scenario's via points still ahead: all of them, or after resuming from the body, those
+  /// after the route segment nearest to it.
+  std::vector<Vec3> viaAhead() const;
+  /// This vehicle's plan from start() to its goal (through viaAhead()) with these options.
+  plan::VehiclePlan planRoute(const plan::PlanOptions& options) const;
+  /// A rescaled curve may be flown: within the limits and clear of static obstacles.
+  bool admissible(const spline::BSpline& curve) const;
   /// The start the vehicle plans and waits at.
   Vec3 start() const;
   /// Publishes the current trajectory again as a new revision (same curve and status).
@@ -112,8 +130,8 @@ class Vehicle {
   /// Publishes a stationary trajectory at the start with status kHolding.
   void publishHolding();
   void publishTrajectory(const spline::BSpline& curve, msg::TrajectoryStatus status);
-  void publishStateIfDue(double now_wall_s, const Vec3& p, const Vec3& v_mps_wall,
-                         double flight_time_sim_s);
+  /// Tells the beacon the phase, the body's motion and the facts a state carries.
+  void syncBeacon();
   void fail(const std::string& why, double now_wall_s);
 
   const config::Scenario& scenario_;
@@ -126,6 +144,7 @@ class Vehicle {
   double boot_wall_s_;
   std::optional<Vec3> resume_from_;
 
+  Membership membership_;
   PeerTable peers_;
   PeerHealth health_;
   PeerObstructions view_;
@@ -133,6 +152,7 @@ class Vehicle {
   LaunchAgreement launch_;
   ObstacleTracker obstacles_;
   FlightSupervisor flight_;
+  StateBeacon beacon_;
   env::LaunchEpoch epoch_;  ///< the swarm's launch, the time base of scripted obstacles
 
   msg::Phase phase_ = msg::Phase::kPlanning;
@@ -141,8 +161,8 @@ class Vehicle {
   bool negotiation_dirty_ = true;  ///< knowledge changed since the last negotiation
   std::optional<msg::Trajectory> published_;
   std::uint32_t revision_ = 0;
-  double next_state_wall_s_ = 0.0;
-  double finished_at_wall_s_ = 0.0;  ///< when it arrived or failed
+  std::optional<std::uint32_t> beacon_curve_revision_;  ///< revision of the curve it was told
+  double finished_at_wall_s_ = 0.0;                     ///< when it arrived or failed
   Vec3 failed_at_ = Vec3::Zero();
   int rejoins_ = 0;
   int reroutes_ = 0;

@@ -21,10 +21,28 @@ enum class PlannerKind {
   kMcts,          ///< "mcts": Monte Carlo tree search on the risk map
 };
 
+/// How the trajectory's control polygon is built from the waypoints.
+enum class SplineConstruction {
+  kInterpolation,  ///< "interpolation": global interpolation, waypoint-timed knots, rest to rest
+  kThesis,         ///< "thesis": §3.2 pseudo-control points (3n − 2), uniform clamped knots
+};
+
+/// How a lower-ranked vehicle retimes its trajectory to pass after the ones ranked above it.
+enum class RescalingMode {
+  kFastest,  ///< "fastest": a stretch of every knot or a hover at the start, the earlier arrival
+  kThesis,   ///< "thesis": every knot after the leading p + 1 shifted by δ (Ch. 4, Table 4-1)
+};
+
 /// How vehicles learn of scripted obstacles.
 enum class SensingMode {
   kBroadcast,  ///< "broadcast": the injector publishes every obstacle
   kSensed,     ///< "sensed": each vehicle sees obstacles within its range
+};
+
+/// Who may be a peer of the swarm's vehicles.
+enum class MembershipMode {
+  kClosed,  ///< "closed": only the scenario's vehicles; any other id is a stranger
+  kOpen,    ///< "open": also vehicles the scenario does not list (never id 0)
 };
 
 /// How vehicles find each other on the network.
@@ -48,14 +66,22 @@ bool isGridPlanner(PlannerKind p);
 /// The snake_case name of a value, as written in scenario files, flags, logs and reports.
 std::string_view toString(PlannerKind v);
 /// See toString(PlannerKind).
+std::string_view toString(SplineConstruction v);
+/// See toString(PlannerKind).
+std::string_view toString(RescalingMode v);
+/// See toString(PlannerKind).
 std::string_view toString(SensingMode v);
+/// See toString(PlannerKind).
+std::string_view toString(MembershipMode v);
 /// See toString(PlannerKind).
 std::string_view toString(DiscoveryMode v);
 /// See toString(PlannerKind).
 std::string_view toString(TransportKind v);
 
 /// The value named `text` (exact snake_case name), or nullopt; the caller names the field in
-/// its error. Defined for PlannerKind, SensingMode, DiscoveryMode and TransportKind.
+/// its error. Defined for PlannerKind, SplineConstruction, RescalingMode,
+/// SensingMode, MembershipMode, DiscoveryMode and
+/// TransportKind.
 template <typename E>
 std::optional<E> parse(std::string_view text);
 

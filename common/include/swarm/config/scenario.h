@@ -24,6 +24,36 @@ struct VehicleSpec {
   VehicleId id;
   Vec3 start_m = Vec3::Zero();
   Vec3 goal_m = Vec3::Zero();
+  /// Waypoints to fly through between start and goal, in order (an operator's route): when
+  /// given, the vehicle flies start → via → goal instead of querying the roadmap.
+  std::vector<Vec3> via_m;
+};
+
+/// How trajectories are built and retimed.
+struct TrajectoryOptions {
+  SplineConstruction spline = SplineConstruction::kInterpolation;
+  /// Thesis spline only: uniform knots over [0, duration_s] (the thesis's [0, 10]) instead of the
+  /// shortest duration within the limits; 0: the shortest.
+  double duration_s = 0.0;
+  RescalingMode rescaling = RescalingMode::kFastest;
+  /// The thesis rescaling's step δ, simulated seconds (Ch. 4: 0.5).
+  double rescale_step_s = 0.5;
+};
+
+/// Knot vectors published elsewhere for this scenario (a paper's table), shown beside the
+/// swarm's own in the report.
+struct ReferenceKnots {
+  std::string source;  ///< where they are printed, e.g. "thesis Table 4-1"
+  /// Decimals the source prints (it cuts, not rounds, e.g. 0.769 for 10/13).
+  int decimals = 3;
+  std::vector<std::pair<VehicleId, std::vector<double>>> knots;
+  /// `value` as the source prints it: cut (not rounded) to `decimals`.
+  double cut(double value) const;
+  /// The vehicle's reference knots, or nullptr.
+  const std::vector<double>* of(VehicleId id) const;
+  /// `knots` print as the reference of vehicle `id`: same count, each cut to `decimals` equal to
+  /// the printed value. False without a reference for it.
+  bool matches(VehicleId id, const std::vector<double>& knots) const;
 };
 
 /// Occupancy-grid parameters for the grid planners.
@@ -89,10 +119,14 @@ struct Scenario {
   double separation_m = 1.0;                ///< required distance between vehicle centres
   PlannerKind planner = PlannerKind::kPrm;  ///< global planner that feeds the spline
   GridOptions grid;
+  TrajectoryOptions trajectory;
+  ReferenceKnots reference;
   NetworkOptions network;
   RuntimeOptions runtime;
   std::vector<ScriptedObstacle> scripted_obstacles;
   SensingOptions sensing;
+  /// Closed (default): a sample for an id outside `vehicles` never makes a peer (docs/security.md).
+  MembershipMode membership = MembershipMode::kClosed;
 
   /// Throws ScenarioError naming the first bad field and its value. Does not check obstacles
   /// against starts and goals (that needs the clearance map: see validateAgainstObstacles).

@@ -1,6 +1,7 @@
 #pragma once
 /// Separation checks between two timed trajectories.
 
+#include <limits>
 #include <optional>
 
 #include "swarm/spline/bspline.h"
@@ -35,13 +36,17 @@ struct SeparationReport {
 struct CheckOptions {
   double tolerance_m = 1e-3;     ///< a dip below the requirement shallower than this may be missed
   double min_accuracy_m = 0.05;  ///< the reported minimum is within this of the true minimum
+  /// Only absolute times in [from_sim_s, until_sim_s] are checked (default: all of them).
+  double from_sim_s = -std::numeric_limits<double>::infinity();
+  double until_sim_s = std::numeric_limits<double>::infinity();
 };
 
-/// Minimum separation of a and b over [min start, max end] (holding before and after) and the
-/// first time it drops below required_m. Never steps over a conflict: from separation d the
-/// next possible violation is at least (d − required)/(v̄_a + v̄_b) away, and the step never
-/// falls below tolerance/(v̄_a + v̄_b), so a missed dip is shallower than the tolerance. The same
-/// rule with the running minimum keeps the reported minimum within min_accuracy_m.
+/// Minimum separation of a and b over [min start, max end] (holding before and after), within
+/// the options' time window, and the first time it drops below required_m. Never steps over a
+/// conflict: from separation d the next possible violation is at least (d − required)/(v̄_a + v̄_b)
+/// away, and the step never falls below tolerance/(v̄_a + v̄_b), so a missed dip is shallower than
+/// the tolerance. The same rule with the running minimum keeps the reported minimum within
+/// min_accuracy_m.
 SeparationReport checkSeparation(const TimedCurve& a, const TimedCurve& b, double required_m,
                                  const CheckOptions& options = {});
 

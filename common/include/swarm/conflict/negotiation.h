@@ -1,5 +1,6 @@
 #pragma once
-/// Decentralized priority-ID conflict resolution by knot rescaling (thesis §3.3).
+/// Decentralized priority-ID conflict resolution by knot rescaling: the thesis's ranking (closer
+/// to where the paths meet passes first) and its knot shift (Ch. 4), or faster retimings.
 ///
 /// Why the negotiation terminates. Every vehicle ranks the swarm with the same deterministic
 /// function of shared data only: vehicles that can no longer yield first (lost or failed, then
@@ -17,17 +18,21 @@
 /// Re-routing (issue 12). Where no rescaling within max_delay_s passes everyone above, the
 /// vehicle plans a new path around the regions where vehicles stand still for ever near its
 /// path (the end of every trajectory, where its vehicle parks; holding, failed, lost and unheard
-/// vehicles), as a query-time keep-out on the shared roadmap. It re-routes only when that set
-/// of regions has grown, and adopts the new path only when its rescaling resolves. The regions
-/// come from the finitely many trajectories of a finite swarm, and each vehicle's set only
-/// grows, so every vehicle re-routes finitely often; a new path changes the geometry, so ranks
-/// may change once per re-route, and after the last re-route of the swarm the argument above
+/// vehicles) and, once per blocker, around the path of the vehicle it could not pass (two
+/// vehicles swapping along one line), as a query-time keep-out on the shared roadmap. It
+/// re-routes only when that set of regions has grown, and adopts the new path only when its
+/// rescaling resolves. The regions come from the finitely many trajectories of a finite swarm
+/// (a blocker's path is added at most once per blocker id), and each vehicle's set only grows,
+/// so every vehicle re-routes finitely often; a new path changes the geometry, so ranks may
+/// change once per re-route, and after the last re-route of the swarm the argument above
 /// applies unchanged: negotiation still terminates.
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <vector>
 
+#include "swarm/config/kinds.h"
 #include "swarm/conflict/conflict.h"
 #include "swarm/core/types.h"
 
@@ -41,7 +46,9 @@ struct PathSamples {
   Vec3 box_max = Vec3::Zero();
 };
 
-/// Samples the curve's geometry every spacing_m or finer (chord length approximates arc length).
+/// Samples the curve's geometry every spacing_m or finer (chord length approximates arc length),
+/// uniformly in its parameter: sample i of n is at the fraction i/n of the domain, which stays
+/// true of any curve retimed from it by a stretch or shift of its knots.
 PathSamples samplePath(const spline::BSpline& curve, double spacing_m = 0.2);
 
 /// Which of two vehicles passes first where their paths meet.
@@ -50,16 +57,29 @@ struct PairPriority {
   bool a_first = true;   ///< valid when meets
   double a_arc_m = 0.0;  ///< arc length of a to its first sample near b's path
   double b_arc_m = 0.0;
+  double a_fraction = 0.0;  ///< fraction of a's parameter domain at that sample
+  double b_fraction = 0.0;
 };
 
 /// The thesis rule on geometry: the vehicle closer (by arc length along its own path) to the
 /// region where the paths meet passes first; equal lengths (within 1 mm) fall back to the
-/// lower id. Two cases timing alone could never resolve come first: a vehicle whose start lies
+/// lower id. Two cases timing alone could never resolve come first (the project's additions to
+/// the thesis's rule): a vehicle whose start lies
 /// on the other's path goes first (waiting there would block it), and one whose goal lies on
 /// the other's path goes last (it parks there). Symmetric: pairPriority(b, a) is the mirror of
 /// pairPriority(a, b).
 PairPriority pairPriority(VehicleId a, const PathSamples& pa, VehicleId b, const PathSamples& pb,
                           double required_m);
+
+/// In flight, whether committed vehicle a passes before b where their paths meet: the one that
+/// reaches the meeting region earlier on its timed trajectory goes first (the order their
+/// negotiation gave them, so a vehicle ahead never waits for one behind it), and when both
+/// reach it within tie_s of each other, pairPriority's geometric rule decides. pa and pb sample
+/// the curves of ta and tb (or curves they were retimed from). nullopt when the paths never
+/// meet. Symmetric: swapping a and b negates the answer.
+std::optional<bool> passesFirstInFlight(VehicleId a, const PathSamples& pa, const TimedCurve& ta,
+                                        VehicleId b, const PathSamples& pb, const TimedCurve& tb,
+                                        double required_m, double tie_s);
 
 /// How far a vehicle can still change its trajectory; lower tiers rank first.
 enum class RankTier : int {
@@ -83,9 +103,14 @@ std::vector<VehicleId> rankVehicles(std::vector<RankEntry> entries, double requi
 
 /// Options of the rescaling search.
 struct RescaleOptions {
+  config::RescalingMode mode = config::RescalingMode::kFastest;
   double max_delay_s = 120.0;  ///< largest extra duration accepted, simulated seconds
-  double min_step_s = 0.25;    ///< smallest increment of the delay per iteration
+  double min_step_s = 0.25;    ///< smallest increment of the delay per iteration (fastest)
+  double thesis_step_s = 0.5;  ///< the thesis rescaling's step δ (Ch. 4: 0.5)
   int max_iterations = 400;
+  /// Whether a candidate curve may be flown (limits, static clearance); the thesis rescaling
+  /// changes the geometry of the first spans, so its candidates are checked. Empty: all may.
+  std::function<bool(const spline::BSpline&)> admissible;
 };
 
 /// Outcome of rescaling one vehicle against the vehicles ranked above it.
@@ -93,11 +118,24 @@ struct RescaleResult {
   bool resolved = false;
   double factor = 1.0;               ///< knot stretch about the start (1 = unchanged)
   double delay_s = 0.0;              ///< shift of every knot: hover at the start this long
+  double knot_shift_s = 0.0;         ///< the thesis's δ on every knot after the leading p + 1
   std::optional<VehicleId> blocker;  ///< who could not be passed, when unresolved
   int iterations = 0;
-  /// The rescaled curve: same geometry, new knots.
+  /// The rescaled curve: same geometry (the thesis shift: nearly, see
+  /// BSpline::withKnotsShiftedAfterStart), new knots.
   spline::BSpline apply(const spline::BSpline& base) const {
-    return base.scaledInTime(base.tBegin(), factor).shiftedInTime(delay_s);
+    const spline::BSpline shifted =
+        knot_shift_s > 0.0 ? base.withKnotsShiftedAfterStart(knot_shift_s) : base;
+    return shifted.scaledInTime(base.tBegin(), factor).shiftedInTime(delay_s);
+  }
+  /// When the rescaled curve passes the point the base curve passes at t_s (starting at
+  /// t_begin_s).
+  double timeOf(double t_s, double t_begin_s) const {
+    const double shifted = t_s > t_begin_s ? t_s + knot_shift_s : t_s;
+    return t_begin_s + factor * (shifted - t_begin_s) + delay_s;
+  }
+  bool sameTimingAs(const RescaleResult& o) const {
+    return factor == o.factor && delay_s == o.delay_s && knot_shift_s == o.knot_shift_s;
   }
 };
 
@@ -108,6 +146,11 @@ struct Obstruction {
   double start_sim_s = 0.0;  ///< absolute simulated time of curve.tBegin()
   double required_m = 0.0;
   double speed_bound_mps = 0.0;  ///< hull bound of the curve's speed
+  /// Absolute simulated times between which the obstruction binds (default: always). A
+  /// lower-priority vehicle in flight binds only until it can have heard a new plan and given
+  /// way to it, and again once it has parked at its end.
+  double binds_from_sim_s = -std::numeric_limits<double>::infinity();
+  double binds_until_sim_s = std::numeric_limits<double>::infinity();
   /// The curve as a TimedCurve (points into this object).
   TimedCurve timed() const { return TimedCurve{&curve, start_sim_s, speed_bound_mps}; }
 };
@@ -116,6 +159,9 @@ struct Obstruction {
 /// its end point once it has ended). Before its own start an obstruction holds at its first
 /// point, so without this a vehicle checked from now would meet where the other was in the past.
 Obstruction clippedFrom(const Obstruction& o, double t0);
+
+/// The separation check of `mine` against an obstruction, over the time it binds.
+SeparationReport checkAgainst(const TimedCurve& mine, const Obstruction& o);
 
 /// Builds an obstruction and its speed bound.
 Obstruction makeObstruction(VehicleId id, spline::BSpline curve, double start_sim_s,
@@ -132,12 +178,14 @@ std::optional<FirstConflict> firstConflict(const TimedCurve& mine,
                                            const std::vector<Obstruction>& higher);
 
 /// New knots for `base` (launched at start_time, simulated clock) that keep the required
-/// separation from every obstruction over all time, same path (thesis §3.3). Two searches, each
-/// delaying the passage of the first remaining conflict point by max(min_step, required/v̄)
-/// per step: stretching the knots about the start (the thesis' rescaling, slower everywhere)
-/// and shifting them (hovering at the start, then flying at the planned speed). The one that
-/// arrives earlier wins. Conflicts while holding at the start or parked at the goal cannot be
-/// fixed by timing and leave the result unresolved.
+/// separation from every obstruction over all time, on the same path. Mode
+/// fastest: two searches, each delaying the passage of the first remaining conflict point by
+/// max(min_step, required/v̄) per step — stretching the knots about the start (slower
+/// everywhere) and shifting them all (hovering at the start, then flying at the planned speed);
+/// the one that arrives earlier wins. Mode thesis: δ = 0, step, 2·step, … added to every knot
+/// after the leading p + 1 (Ch. 4: Table 4-1's +0.5, +1.0, +1.5) until the check passes, skipping
+/// candidates `admissible` refuses. Conflicts while holding at the start or parked at the goal
+/// cannot be fixed by timing and leave the result unresolved.
 RescaleResult rescaleToPassAfter(const spline::BSpline& base, double start_sim_s,
                                  const std::vector<Obstruction>& higher,
                                  const RescaleOptions& options = {});

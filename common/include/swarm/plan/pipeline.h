@@ -60,8 +60,20 @@ struct PlanOptions {
   grid::GridPlannerOptions grid;  ///< options of the grid planners (papers' defaults)
   spline::FitOptions fit;
   roadmap::QueryOptions query;
-  int max_densify_rounds = 8;  ///< midpoint insertions where the curve cuts a corner too close
+  int max_densify_rounds = 40;  ///< midpoint insertions where the curve cuts a corner too close
   double curve_check_tolerance_m = 1e-3;
+  /// How the control polygon is built: global interpolation, or the thesis's §3.2 pseudo-control
+  /// points (in-flight splices interpolate in both: see replan.h).
+  config::SplineConstruction spline = config::SplineConstruction::kInterpolation;
+  /// Thesis spline only: uniform knots over this many seconds (the thesis's [0, 10]); 0: the
+  /// shortest duration within the limits.
+  double thesis_duration_s = 0.0;
+};
+
+/// A trajectory fitted through waypoints and the times it passes them.
+struct FittedSpline {
+  spline::BSpline curve;
+  std::vector<double> waypoint_times;
 };
 
 /// Result of planning one vehicle.
@@ -71,6 +83,8 @@ struct VehiclePlan {
   std::vector<std::uint32_t> node_ids;    ///< roadmap nodes of that path
   std::vector<Vec3> waypoints;            ///< after shortening and densification
   std::optional<spline::BSpline> spline;  ///< knots in seconds from the trajectory start
+  std::vector<double> waypoint_times;     ///< when the spline passes each of `waypoints`
+  int densified = 0;                      ///< midpoints inserted after failed curve checks
   std::size_t nodes_expanded = 0;
 };
 
@@ -81,19 +95,26 @@ bool curveFree(const spline::BSpline& curve, const std::vector<double>& waypoint
                const env::ClearanceMap& map, double d_safe_m, double tolerance_m,
                std::size_t* failed_interval = nullptr);
 
-/// The waypoint times of a spline built by interpolateWaypoints: its knots without the pseudo
-/// knots and the clamped repetitions.
+/// The waypoint times of a spline built by interpolateWaypoints (the interpolation construction
+/// and every in-flight splice): its knots without the pseudo knots and the clamped repetitions.
 std::vector<double> waypointTimes(const spline::BSpline& s);
+
+/// The timed spline through the waypoints by the options' construction (within the limits).
+std::optional<FittedSpline> fitWaypoints(const std::vector<Vec3>& waypoints,
+                                         const PlanOptions& options);
 
 /// Fits the timed spline through waypoints and, where the curve comes closer than d_safe to an
 /// obstacle, inserts the midpoint of that polyline interval and fits again (the polyline itself
-/// is free, so the curve converges onto it). Returns nullopt when no safe curve was found.
-std::optional<spline::BSpline> fitSafeSpline(std::vector<Vec3>& waypoints, const World& world,
-                                             const PlanOptions& options);
+/// is free, so the curve converges onto it). Returns nullopt when no safe curve was found;
+/// counts the insertions in `densified`.
+std::optional<FittedSpline> fitSafeSpline(std::vector<Vec3>& waypoints, const World& world,
+                                          const PlanOptions& options, int* densified = nullptr);
 
-/// Global plan (the scenario's planner), shorten and fit for one vehicle.
+/// Global plan (the scenario's planner), shorten and fit for one vehicle. With `via` points
+/// the route is start → via → goal as given (an operator's route: no search, no shortening);
+/// a segment of it closer than d_safe to an obstacle gives kNoPath.
 VehiclePlan planVehicle(const World& world, const Vec3& start, const Vec3& goal,
-                        const PlanOptions& options);
+                        const PlanOptions& options, const std::vector<Vec3>& via = {});
 
 /// Plan options derived from the scenario's vehicle limits.
 PlanOptions planOptionsFor(const config::Scenario& scenario);

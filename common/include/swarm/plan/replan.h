@@ -1,5 +1,7 @@
 #pragma once
-/// In-flight changes of a trajectory (thesis §3.4–3.5 and §1.1): the part already flown is kept,
+/// In-flight changes of a trajectory (the thesis's responses, §1.1, §3.3–3.4: time scaling for a
+/// moving obstruction, a roadmap detour for a new static obstacle; here by re-fitting, not by
+/// knot edits, see docs/architecture.md): the part already flown is kept,
 /// and from a splice time onwards a new tail is fitted from the flown position, velocity and
 /// acceleration, so the published curve stays C² through the splice.
 ///
@@ -29,19 +31,24 @@ CurveState stateAt(const spline::BSpline& curve, double t_s);
 
 /// Tunables of the in-flight replanner.
 struct ReplanOptions {
-  /// Time scaling first (thesis): slow-down factors tried in order on the remaining path.
+  /// Time scaling first (the thesis's response, done by retimed): slow-down factors tried in
+  /// order on the remaining path.
   std::vector<double> slow_factors = {1.25, 1.5, 2.0, 3.0, 4.0, 6.0};
   /// Lateral offsets of the kinodynamic detour, as multiples of the obstruction's required
   /// distance.
   std::vector<double> detour_offsets = {1.2, 1.6, 2.2, 3.0};
   /// Spacing of the samples of the remaining curve a same-path retiming interpolates (the
-  /// geometry then differs from the old curve by far less than a centimetre).
+  /// geometry then differs from the old curve by less than 1 cm: 7.05 mm measured on a bending
+  /// path, tests/test_replan.cpp).
   double resample_spacing_m = 0.5;
-  /// Weights of the detour score Φ = α·P + β·Q + γ·V (dynamic-JPS paper's dynamic evaluation):
-  /// P relative path length, Q inverse clearance, V relative arrival delay.
-  double alpha = 1.0;
-  double beta = 0.5;
-  double gamma = 1.0;
+  /// Weights of the detour cost w_length·L + w_clearance·C + w_delay·D (lowest wins): L the tail's
+  /// length over the old remaining length, C = 1 / (smallest margin over the required distance
+  /// + 0.1 m) in 1/m, D the arrival delay over the old remaining duration. The project's own
+  /// cost: only its weighted-sum form is the dynamic-JPS paper's Φ = αP + βQ + γV (whose P is a
+  /// heading change, Q a distance from the old path, V a limit violation).
+  double w_length = 1.0;
+  double w_clearance = 0.5;
+  double w_delay = 1.0;
 };
 
 /// What the new trajectory must keep clear of.
@@ -56,6 +63,7 @@ enum class ReplanKind {
   kDetour,         ///< kinodynamic detour around a moving obstruction
   kRoadmapDetour,  ///< new static obstacle: detour on the updated roadmap (thesis §3.4)
   kStop,           ///< braking to a hover on the path (nothing else was clear)
+  kMakeWay,        ///< off the path to a hover where no other vehicle still has to pass
 };
 const char* toString(ReplanKind k);
 
@@ -139,9 +147,10 @@ ReplanResult avoidMoving(const ReplanInput& in, const Threats& threats,
                          const ValidityChecker& validity, const PlanOptions& plan,
                          const ReplanOptions& options);
 
-/// Thesis §3.4–3.5 for a new static obstacle: finds the last route waypoint before the blocked
+/// Thesis §3.4 for a new static obstacle: finds the last route waypoint before the blocked
 /// part and the first after it, queries a detour between them on the (already updated)
-/// roadmap, splices it into the route and regenerates the whole tail from the splice state;
+/// roadmap, splices it into the route and regenerates the whole tail from the splice state (the
+/// thesis, §3.5.1, regenerates the whole spline, flown part included);
 /// falls back to a query from the splice point to the goal. The result is then kept clear of
 /// the moving obstructions by the same time scaling as avoidMoving. kRouteUnrepairable when the
 /// planner finds no route, kStillObstructed when timing cannot clear it, or the splice's status.
@@ -156,6 +165,27 @@ ReplanResult avoidStatic(const ReplanInput& in, const Threats& threats,
 ReplanResult resumeToGoal(const ReplanInput& in, const Threats& threats,
                           const ValidityChecker& validity, const PlanOptions& plan,
                           const ReplanOptions& options);
+
+/// Options of makeWay: where it looks for a place to wait.
+struct MakeWayOptions {
+  /// Distances tried from the splice point, metres, nearest first.
+  std::vector<double> radii_m = {1.0, 1.5, 2.0, 3.0, 4.0, 6.0};
+  /// Directions tried at each distance: this many about the vertical, level.
+  int headings = 12;
+};
+
+/// Where stopping would leave the vehicle in the way (inside `needed`: the paths other vehicles
+/// still have to fly and their goals), a short flight from the splice to a hover outside every
+/// needed region, clear of the moving obstructions for ever and of the static map; the nearest
+/// such place wins. A vehicle that waits on another's path or goal can deadlock the pair (each
+/// waits for the other to leave, as in an antipodal swap); off them, the other passes and the
+/// waiting one resumes afterwards (resumeToGoal). kNoClearDetour when no candidate is clear.
+ReplanResult makeWay(const ReplanInput& in, const Threats& threats,
+                     const std::vector<roadmap::KeepOut>& needed, const ValidityChecker& validity,
+                     const PlanOptions& plan, const MakeWayOptions& options = {});
+
+/// True when p lies inside one of the regions.
+bool insideAny(const Vec3& p, const std::vector<roadmap::KeepOut>& regions);
 
 /// True when the route polyline after the splice (and the curve) is blocked by the map.
 bool routeBlocked(const ReplanInput& in, const ValidityChecker& validity);

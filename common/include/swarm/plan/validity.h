@@ -32,6 +32,16 @@ class ValidityChecker {
   /// A free, shortened route from `from` to `to` by the scenario's global planner (the detour
   /// query for a blocked route); nullopt when the planner finds none.
   virtual std::optional<std::vector<Vec3>> route(const Vec3& from, const Vec3& to) const = 0;
+  /// route() for a vehicle that will leave `from` with velocity `velocity_mps` while flying
+  /// `previous` (the route it replans): a planner that plans from the motion state (dynamic_jps)
+  /// starts the route with the command its dynamic evaluation picks; by default route().
+  virtual std::optional<std::vector<Vec3>> routeFrom(const Vec3& from, const Vec3& velocity_mps,
+                                                     const Vec3& to,
+                                                     const std::vector<Vec3>& previous) const {
+    (void)velocity_mps;
+    (void)previous;
+    return route(from, to);
+  }
   /// `waypoints` shortened so that every kept segment stays free (first and last kept).
   virtual std::vector<Vec3> shortened(const std::vector<Vec3>& waypoints) const = 0;
 };
@@ -50,9 +60,16 @@ class WorldValidity final : public ValidityChecker {
   bool curveFree(const spline::BSpline& curve, const std::vector<double>& waypoint_times,
                  std::size_t* failed_interval = nullptr) const override;
   std::optional<std::vector<Vec3>> route(const Vec3& from, const Vec3& to) const override;
+  std::optional<std::vector<Vec3>> routeFrom(const Vec3& from, const Vec3& velocity_mps,
+                                             const Vec3& to,
+                                             const std::vector<Vec3>& previous) const override;
   std::vector<Vec3> shortened(const std::vector<Vec3>& waypoints) const override;
 
  private:
+  /// The grid planner's route, entering and leaving the grid through the nearest free voxel
+  /// when `from` or `to` is free but lies in a blocked voxel.
+  std::optional<std::vector<Vec3>> gridRoute(const Vec3& from, const Vec3& to) const;
+
   const World& world_;
   PlanOptions plan_;
 };

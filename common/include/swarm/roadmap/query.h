@@ -5,6 +5,7 @@
 
 #include "swarm/core/plan_status.h"
 #include "swarm/roadmap/roadmap.h"
+#include "swarm/roadmap/shorten.h"
 
 namespace swarm::roadmap {
 
@@ -35,17 +36,17 @@ struct QueryResult {
 };
 
 /// Connects start and goal to every visible node among their nearest candidates and runs
-/// Dijkstra (binary heap, lazy deletion; the thesis' algorithm) for the shortest path, skipping
+/// Dijkstra (the thesis's search, §2.4; binary heap, lazy deletion) for the shortest path, skipping
 /// nodes and edges that enter a keep-out region.
 QueryResult queryPath(const Roadmap& roadmap, const NodeIndex& index, const env::ClearanceMap& map,
                       double d_safe_m, const Vec3& start, const Vec3& goal,
                       const QueryOptions& options = {});
 
-/// Shortening (thesis Algorithm 3.1.1, the connectivity reconstruction of TDC-JPS): walking
-/// along the path, drop a waypoint while the segment from the last kept waypoint to the next
-/// one is collision-free. Linear in the number of segment checks; keeps the first and last
-/// waypoint.
+/// Path shortening (thesis Algorithm 3.1.1, shortenWaypoints) with the clearance map's segment
+/// check at d_safe_m plus the keep-out regions as the segment-free test. Keeps the first and last
+/// waypoint; options.min_segments carries the thesis's "more than five segments" rule.
 std::vector<Vec3> shortenPath(const std::vector<Vec3>& waypoints, const env::ClearanceMap& map,
-                              double d_safe_m, const std::vector<KeepOut>& keep_out = {});
+                              double d_safe_m, const std::vector<KeepOut>& keep_out = {},
+                              const ShortenOptions& options = {});
 
 }  // namespace swarm::roadmap

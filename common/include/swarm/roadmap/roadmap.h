@@ -29,7 +29,12 @@ struct Roadmap {
   std::vector<std::uint32_t> adj;
   std::vector<double> adj_length_m;
 
-  /// FNV-1a 64 over the node coordinates (IEEE bits) and the sorted edge list, as 16 hex digits.
+  /// FNV-1a 64 of the obstacle points the roadmap was built against (IEEE bits, in order), so
+  /// vehicles flying different map files are told apart even where their graphs coincide.
+  std::uint64_t obstacles_digest = 0;
+
+  /// FNV-1a 64 over obstacles_digest, the node coordinates (IEEE bits) and the sorted edge
+  /// list, as 16 hex digits.
   std::string digest() const;
   /// Rebuilds the CSR arrays from `edges`.
   void rebuildAdjacency();

@@ -42,12 +42,34 @@ class BSpline {
   /// max_i ‖P_i‖: by the convex-hull property, a bound on ‖C(t)‖ over the whole domain.
   double hullNormBound() const;
 
+  /// An upper bound on ‖C(t)‖ over one knot span [t_begin_s, t_end_s].
+  struct SpanBound {
+    double t_begin_s = 0.0;
+    double t_end_s = 0.0;
+    double bound = 0.0;
+  };
+  /// Per non-empty knot span, a bound on ‖C(t)‖ that is still guaranteed (convex hull of the
+  /// control points) but tight: every interior knot is raised to multiplicity p (knot insertion,
+  /// which splits the curve into its Bézier pieces) and a piece is halved (de Casteljau) until its
+  /// control-point bound is within relative_tolerance of the largest ‖C‖ found at a piece end, on
+  /// this span or anywhere on the curve. Unclamped curves get the plain hullNormBound().
+  std::vector<SpanBound> spanNormBounds(double relative_tolerance) const;
+  /// max over spanNormBounds: ≥ max_t ‖C(t)‖ and ≤ (1 + relative_tolerance) times it (up to a
+  /// subdivision depth limit, past which it is still a bound).
+  double refinedHullNormBound(double relative_tolerance) const;
+
   /// Same curve geometry, new timing: u' = pivot + factor·(u − pivot) for every knot
-  /// (thesis §3.3). factor ≥ 1 slows the vehicle down; speeds scale by 1/factor and
-  /// accelerations by 1/factor².
+  /// (a uniform retiming, not the thesis's knot edit). factor ≥ 1 slows the vehicle down; speeds
+  /// scale by 1/factor and accelerations by 1/factor².
   BSpline scaledInTime(double pivot, double factor) const;
   /// Same curve, every knot moved by delta_s.
   BSpline shiftedInTime(double delta_s) const;
+  /// The thesis's time scaling (Ch. 4, Table 4-1): every knot after the leading p + 1 moved by
+  /// delta_s ≥ 0. From knot u_{2p+1} on the curve is the same motion delta_s later; before it
+  /// the first p spans are stretched and their basis functions change, so the geometry there
+  /// moves slightly (a caller checks the result, not the original). Knot spacings only grow,
+  /// so the hodograph's control points (and the speed bound) never grow.
+  BSpline withKnotsShiftedAfterStart(double delta_s) const;
   /// The same curve with knot t inserted `times` more times (Boehm's algorithm, Piegl &
   /// Tiller A5.1 applied once per insertion); the geometry and timing do not change.
   BSpline withKnotInserted(double t, int times) const;

@@ -1,5 +1,6 @@
 #pragma once
-/// Time scaling of a trajectory (thesis §3.3): same path, different timing.
+/// Time scaling of a trajectory: same path, different timing (the thesis's idea, §3.3; its own
+/// knot edit is BSpline::withKnotsShiftedAfterStart).
 
 #include "swarm/spline/bspline.h"
 

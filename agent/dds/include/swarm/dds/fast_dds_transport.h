@@ -29,6 +29,11 @@ inline constexpr const char* kObstacleTopic = "swarm/obstacle";
 ///   that writer's samples, so a writer that never delivered a trajectory cannot be reported.
 ///   A writer deleted cleanly (orderly exit) is not reported as lost.
 /// - undecodable counts samples that failed CDR deserialization or structural decoding.
+/// - With options.security_dir (docs/security.md): writers publish in the partition named
+///   after the certificate's CN (vehicle_<id>), readers subscribe in every partition, and a
+///   trajectory or state is delivered only if its writer was discovered in exactly its
+///   vehicle's partition and has not moved since; any other is reported in
+///   partition_mismatches and binds nothing.
 /// - DDS listener threads only push into a mutex-protected mailbox; poll() drains it and may be
 ///   called from any single thread.
 std::unique_ptr<agent::Transport> makeFastDdsTransport(const DdsOptions& options);

@@ -4,6 +4,8 @@
 /// conventions: `rt/` prefix, types registered as ROS 2 names by `fastddsgen -typeros2`:
 ///   rt/swarm/vehicle_<id>/path  nav_msgs/Path         the vehicle's current trajectory
 ///   rt/swarm/vehicle_<id>/pose  geometry_msgs/PoseStamped  its latest flown state
+///   rt/tf_static                tf2_msgs/TFMessage    map -> world (identity), so RViz's default
+///                                                     fixed frame "map" shows the swarm
 /// The generated ROS 2 types stay inside the implementation; the API takes domain types only.
 
 #include <cstdint>
@@ -23,6 +25,11 @@ inline constexpr int kRos2PathMaxPoses = 10000;
 /// Coordinate frame of everything mirrored (the swarm's world frame).
 inline constexpr const char* kRos2FrameId = "world";
 
+/// Parent of kRos2FrameId in the mirror's static transform: RViz's default fixed frame.
+inline constexpr const char* kRos2RootFrameId = "map";
+/// The ROS 2 static transform topic, /tf_static on the wire.
+inline constexpr const char* kRos2TfStaticTopic = "rt/tf_static";
+
 /// ROS 2 topic of a vehicle's path, "rt/swarm/vehicle_<id>/path".
 std::string ros2PathTopic(VehicleId vehicle);
 /// ROS 2 topic of a vehicle's pose, "rt/swarm/vehicle_<id>/pose".
@@ -30,14 +37,17 @@ std::string ros2PoseTopic(VehicleId vehicle);
 
 /// Republishes trajectories and states as ROS 2 messages on its own participant, which joins
 /// the domain exactly as the swarm's transport does (same options, XML profile and
-/// applyParticipantOptions). Writers are created lazily per vehicle. Paths are RELIABLE,
+/// applyParticipantOptions). On creation it publishes tf_static once: kRos2RootFrameId ->
+/// kRos2FrameId, identity, stamp 0 (static transforms hold at all times), RELIABLE,
+/// TRANSIENT_LOCAL, KEEP_LAST 1 as ROS 2's static broadcaster, so late subscribers get it.
+/// Writers are created lazily per vehicle. Paths are RELIABLE,
 /// TRANSIENT_LOCAL, KEEP_LAST 1 (late ROS 2 subscribers asking for transient local get the
 /// current path); poses RELIABLE, VOLATILE, KEEP_LAST 1 (match reliable and best-effort
 /// readers). Not thread-safe: call publish() from one thread.
 class Ros2Mirror {
  public:
-  /// Creates the participant. Throws std::invalid_argument for invalid options and
-  /// std::runtime_error naming the failing Fast DDS step.
+  /// Creates the participant and publishes tf_static. Throws std::invalid_argument for invalid
+  /// options and std::runtime_error naming the failing Fast DDS step.
   explicit Ros2Mirror(const DdsOptions& options);
   ~Ros2Mirror();
   Ros2Mirror(const Ros2Mirror&) = delete;

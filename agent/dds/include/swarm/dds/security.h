@@ -1,11 +1,16 @@
 #pragma once
 /// DDS Security (issue 6): the participant properties that switch on Fast DDS's builtin
 /// PKI-DH authentication, Access-Permissions access control and AES-GCM-GMAC encryption for
-/// one participant's security directory (layout: scripts/make_certs, docs/security.md).
+/// one participant's security directory (layout: scripts/make_certs, docs/security.md), and
+/// the DDS partitions that bind vehicle ids to identities (issue 15): each identity may publish
+/// the swarm topics only in the partition named after its certificate's subject.
 
 #include <fastdds/rtps/attributes/PropertyPolicy.h>
 #include <array>
 #include <string>
+#include <vector>
+
+#include "swarm/core/types.h"
 
 namespace swarm::dds {
 
@@ -38,5 +43,24 @@ void validateSecurityDir(const std::string& dir);
 /// cryptography plugins. Validates `dir` first (throws like validateSecurityDir).
 void addSecurityProperties(const std::string& dir,
                            eprosima::fastrtps::rtps::PropertyPolicy& properties);
+
+/// Every secured reader subscribes in this partition pattern: it matches every writer's
+/// partition, so the reader itself decides (by identityMayClaim) whose samples it accepts.
+inline constexpr const char* kAnyPartition = "*";
+
+/// The partition a vehicle's writers publish in: "vehicle_<id>", the common name of its
+/// certificate, so the permissions grant each vehicle identity exactly its own partition.
+std::string vehiclePartition(VehicleId vehicle);
+
+/// The common name (CN) of the certificate in `dir`: the identity this participant proves, and
+/// the DDS partition its writers publish in. Throws std::invalid_argument naming the file when
+/// it is not a PEM certificate, has no CN, or the CN holds anything but A-Z a-z 0-9 _ (a
+/// partition name must not be a pattern).
+std::string identityName(const std::string& dir);
+
+/// True when samples for `vehicle` may come from a writer discovered in `writer_partitions`:
+/// exactly one partition, the vehicle's own. Access control admits a writer only in the
+/// partitions its identity's permissions grant, so this binds each id to one identity.
+bool identityMayClaim(const std::vector<std::string>& writer_partitions, VehicleId vehicle);
 
 }  // namespace swarm::dds

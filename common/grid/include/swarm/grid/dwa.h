@@ -1,29 +1,34 @@
 #pragma once
-/// Dynamic window approach (Fox, Burgard & Thrun 1997) as the local planner of the MDP
-/// path-planning paper: G(v, ω) = α·goal + β·clearance + γ·velocity, in the horizontal plane.
+/// Dynamic window approach (Fox, Burgard & Thrun 1997) as the MDP path-planning paper uses it
+/// (§V.B, Eq. 6–10): the command (v, ω) of the dynamic window that minimises
+/// G = α·cost_to_goal + β·clearance + γ·vel, in the horizontal plane.
 
 #include <vector>
 
 #include "swarm/core/types.h"
 #include "swarm/grid/distance_field.h"
+#include "swarm/grid/risk_map.h"
 
 namespace swarm::grid {
 
-/// Options of the DWA local planner; the control period dt_s is passed in, not read from a clock.
+/// Options of the DWA local planner; limits are the paper's Table I (its min and max speed
+/// columns are swapped there: max 1.0 m/s, min −0.5 m/s). The control period dt_s is passed in,
+/// not read from a clock.
 struct DwaOptions {
-  double v_max_mps = 2.0;
-  double omega_max_radps = 1.5;
-  double a_max_mps2 = 2.0;        ///< bounds the window in v
-  double alpha_max_radps2 = 3.0;  ///< bounds the window in ω
-  double dt_s = 0.1;              ///< control period
-  double horizon_s = 2.0;         ///< forward simulation of each (v, ω)
+  double v_min_mps = -0.5;        ///< min speed (reverse)
+  double v_max_mps = 1.0;         ///< max speed
+  double omega_max_radps = 0.7;   ///< max yaw rate
+  double a_max_mps2 = 0.5;        ///< max acceleration, bounds the window in v
+  double alpha_max_radps2 = 0.7;  ///< max yaw acceleration, bounds the window in ω (not given)
+  double dt_s = 0.1;              ///< dt
+  double horizon_s = 1.0;         ///< forward simulation of each (v, ω) (not given)
   int v_samples = 7;
   int omega_samples = 15;
-  double alpha = 0.8;            ///< weight of the goal (heading) term
-  double beta = 0.2;             ///< weight of the clearance term
-  double gamma = 0.1;            ///< weight of the velocity term
-  double clearance_cap_m = 2.0;  ///< clearance term saturates here
-  double min_clearance_m = 0.5;  ///< trajectories closer (grid distance) are inadmissible
+  double alpha = 1.0;  ///< α, gain of cost_to_goal (the paper varies it 0..5)
+  double beta = 1.0;   ///< β, gain of the clearance cost
+  double gamma = 1.0;  ///< γ, gain of the velocity cost (1 "for the purpose of comparisons")
+  double r_s_m = 1.0;  ///< r_s of the clearance cost (Eq. 9)
+  double min_clearance_m = 0.5;  ///< trajectories closer (grid distance) collide: inadmissible
   /// Throws std::invalid_argument naming the bad field and value.
   void validate() const;
 };
@@ -40,16 +45,32 @@ struct DwaState {
 struct DwaCommand {
   double v_mps = 0.0;
   double omega_radps = 0.0;
-  double score = 0.0;
+  double score = 0.0;       ///< G of the command (lower is better)
   bool admissible = false;  ///< false: no sampled (v, ω) was admissible; the command brakes
 };
 
-/// One DWA decision: samples the dynamic window around the current (v, ω), simulates each
-/// pair for horizon_s, rejects those that come closer than min_clearance_m or cannot stop
-/// before the nearest obstacle (v ≤ √(2·d·a_max)), and maximises
-/// G = α·(1 − |heading error at the end|/π) + β·min(d, cap)/cap + γ·v/v_max.
+/// The terms of G for one simulated trajectory (Eq. 6–10).
+struct DwaCost {
+  double to_goal = 0.0;  ///< cost_g = √(dx² + dy²) from the trajectory's end to the goal (Eq. 8)
+  double clearance = 0.0;  ///< largest cost_c (Eq. 9) along the trajectory
+  double velocity = 0.0;   ///< cost_v = v_max − v (Eq. 10)
+  double g = 0.0;          ///< G = α·to_goal + β·clearance + γ·velocity
+};
+
+/// G of a trajectory (its states after each dt) under command speed v.
+/// Ambiguity: Eq. 6 is said to be maximised, but its terms are costs (Eq. 8–10) and the paper's
+/// gains behave as costs (a larger α gives a shorter path); G is minimised. Eq. 10 reads
+/// γ·(v_max − v_new) (garbled in the source): the cost of flying slower than the limit.
+DwaCost dwaCost(const std::vector<DwaState>& trajectory, double v_mps, const Vec3& goal_m,
+                const DistanceField& field, const RiskMap& risk, const DwaOptions& options);
+
+/// One DWA decision: samples the dynamic window (v within a_max·dt of the current speed and in
+/// [v_min, v_max], ω within alpha_max·dt and in [−ω_max, ω_max]), simulates each pair for
+/// horizon_s, rejects those that come closer than min_clearance_m or cannot stop before the
+/// nearest obstacle (|v| ≤ √(2·d·a_max), Fox et al.'s admissible velocities) and keeps the
+/// lowest G.
 DwaCommand dwaStep(const DwaState& state, const Vec3& goal_m, const DistanceField& field,
-                   const DwaOptions& options);
+                   const RiskMap& risk, const DwaOptions& options);
 
 /// The point `lookahead_m` further along the polyline than the path point closest to p (the
 /// goal when that runs past the end): the moving sub-goal with which DWA, a local planner,

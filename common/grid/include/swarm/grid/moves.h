@@ -54,4 +54,10 @@ inline double octileDistance(const Voxel& a, const Voxel& b) {
   return octileDistance(a.x - b.x, a.y - b.y, a.z - b.z);
 }
 
+/// Euclidean distance between two voxel centres, voxels.
+inline double euclideanDistance(const Voxel& a, const Voxel& b) {
+  const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
 }  // namespace swarm::grid

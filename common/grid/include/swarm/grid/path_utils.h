@@ -19,8 +19,10 @@ bool segmentFree(const OccupancyGrid& grid, const Vec3& a_m, const Vec3& b_m);
 /// True when every segment of the polyline is free.
 bool pathFree(const OccupancyGrid& grid, const std::vector<Vec3>& path_m);
 
-/// Path reconstruction by connectivity (TDC-JPS paper, path reconstruction step): from each
-/// kept point, jump to the farthest later point still in line of sight. Keeps both ends.
+/// Path reconstruction by connectivity (TDC-JPS paper §3.3): from each kept point, jump to the
+/// farthest later point still in line of sight. Keeps both ends. Not the thesis's path
+/// shortening (Alg. 3.1.1, roadmap::shortenWaypoints), which walks forward and keeps the point
+/// before the first blocked segment: two papers, two algorithms.
 std::vector<Vec3> shortcut(const OccupancyGrid& grid, const std::vector<Vec3>& path_m);
 
 /// World centres of the voxels, the first and last replaced by the exact start and goal.

@@ -13,9 +13,11 @@ namespace swarm::grid {
 /// Priority f(n) of a best-first search from g (cost so far) and h (octile distance to goal).
 /// Linear: f = g_weight·g + h_weight·h (Dijkstra: h_weight = 0; A*: 1, 1).
 /// Adaptive (dynamic-JPS paper, adaptive weights): f = a(n)·g + b(n)·h with
-/// a(n) = a0^(1−h/D), b(n) = b0^(h/D), where D is the start's octile distance to the goal and
-/// h/D is clamped to [0, 1]; far from the goal the search is greedy (b → b0), near it the
-/// accumulated cost dominates (a → a0).
+/// a(n) = a0^(1−h/D), b(n) = b0^(h/D), where D is the Euclidean start–target distance (as the
+/// paper defines it) and h/D is clamped to [0, 1] (the octile h can exceed D); far from the
+/// goal the search is greedy (b → b0), near it the accumulated cost dominates (a → a0). The
+/// paper's prose says a(n) "decreases toward 1" near the target; its formula, used here, gives
+/// a0 at h = 0.
 struct Priority {
   /// Linear weights or the dynamic-JPS adaptive weights.
   enum class Kind { kLinear, kAdaptive };
@@ -24,7 +26,7 @@ struct Priority {
   double h_weight = 1.0;  ///< linear weight of h
   double a0 = 1.5;        ///< adaptive weight base of g
   double b0 = 2.0;        ///< adaptive weight base of h
-  double horizon = 1.0;   ///< D, voxels; set by the search from the start when adaptive
+  double horizon = 1.0;   ///< D, voxels; set by the search (Euclidean start–goal) when adaptive
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
   /// f for this node.
@@ -52,6 +54,9 @@ struct SearchResult {
   std::vector<Voxel> path;
   double cost = 0.0;           ///< path cost in voxel units (moves of 1, √2, √3)
   std::size_t expansions = 0;  ///< nodes taken from the open list and expanded
+  /// JPS with a successor filter (TDC-JPS's cone): the filtered search ran dry and the
+  /// successors the filter had dropped were searched too.
+  bool used_deferred = false;
 };
 
 /// A* / Dijkstra / weighted A* with 26 neighbours and no corner cutting.

@@ -69,7 +69,9 @@ struct Sample {
 /// each with "recv_time_s", and a final "summary" line holding the report.
 ///
 /// The recorder is the referee: it validates every message (msg validators, scenario vehicle
-/// ids) and drops, counts and logs the bad ones with their sender; obstacle clearance is taken
+/// ids) and drops, counts and logs the bad ones with their sender (vehicle id and writer GUID);
+/// samples the transport refused because a second writer claimed a bound id are listed apart,
+/// so the record holds only what each vehicle's bound writer published; obstacle clearance is taken
 /// against the ground truth (scenario obstacles and the scripted ones played by
 /// env/obstacle_script.h from the epoch the committed trajectories give), never against what
 /// the vehicles were told.
@@ -139,8 +141,13 @@ class FlightRecorder {
     double next_s = 0.0;
     std::uint64_t suppressed = 0;
   };
-  void onTrajectory(const msg::Trajectory& t, double now_s);
-  void onState(const msg::VehicleState& s, double now_s);
+  /// `writer`: the sample's writer GUID ("" where the transport names none).
+  void onTrajectory(const msg::Trajectory& t, const std::string& writer, double now_s);
+  void onState(const msg::VehicleState& s, const std::string& writer, double now_s);
+  /// Records a sample refused because a second writer claimed a bound id.
+  void onDuplicateWriter(const agent::DuplicateWriterSample& d, double now_s);
+  /// Records a sample refused because its writer's partition is not the vehicle's own.
+  void onPartitionMismatch(const agent::PartitionMismatchSample& m, double now_s);
   void onObstacle(const msg::Obstacle& o, double now_s);
   /// Counts, logs (rate-limited) and records one dropped message.
   void drop(const std::string& kind, const std::string& sender, std::optional<VehicleId> vehicle,
@@ -152,6 +159,10 @@ class FlightRecorder {
   const config::Scenario& scenario_;
   plan::World& world_;
   std::set<std::uint32_t> applied_static_;
+  /// The scenario's own obstacles: the first this many shapes of the world's map. Obstacles
+  /// applied later exist only from their appearance, so they are measured in time (the script)
+  /// rather than against every sample of the run.
+  std::size_t scenario_shapes_ = 0;
   std::ostream& out_;
   WireSizeFn wire_size_;
   double start_time_s_;
@@ -166,6 +177,11 @@ class FlightRecorder {
   std::uint64_t undecodable_ = 0;
   std::uint64_t rejected_ = 0;
   std::uint64_t unknown_vehicle_ = 0;
+  /// Second writers per (vehicle, writer GUID): bound participant and samples refused.
+  std::map<std::pair<VehicleId, std::string>, std::pair<std::string, std::uint64_t>>
+      duplicate_writers_;
+  std::uint64_t duplicate_writer_messages_ = 0;
+  std::uint64_t partition_mismatch_messages_ = 0;
   std::uint64_t dropped_ = 0;
   std::map<std::string, std::uint64_t> dropped_by_kind_;
   std::map<std::string, std::uint64_t> dropped_by_reason_;

@@ -66,6 +66,15 @@ struct DroppedMessages {
   std::map<std::string, std::uint64_t> by_sender;  ///< "vehicle 3", "obstacle 55" -> count
 };
 
+/// A second writer that claimed a vehicle id bound to another participant
+/// ("duplicate_writers" entry): none of its samples reached the record.
+struct DuplicateWriter {
+  VehicleId vehicle{0};
+  std::string sender;        ///< GUID of the refused writer
+  std::string bound_sender;  ///< GUID prefix of the participant the id is bound to
+  std::uint64_t messages = 0;
+};
+
 /// The report of one run (see docs/recording-format.md for every field). std::nullopt is
 /// written as null: a minimum over nothing, or a time never reached.
 struct RunReport {
@@ -99,6 +108,12 @@ struct RunReport {
   std::uint64_t rejected_messages = 0;
   std::uint64_t undecodable_messages = 0;
   std::uint64_t unknown_vehicle_messages = 0;
+  /// Samples refused because a second writer claimed a bound id, and who sent them.
+  std::uint64_t duplicate_writer_messages = 0;
+  std::vector<DuplicateWriter> duplicate_writers;
+  /// Samples refused under DDS Security because their writer's partition is not the claimed
+  /// vehicle's own (each listed in dropped_messages with its sender's GUID).
+  std::uint64_t partition_mismatch_messages = 0;
   DroppedMessages dropped_messages;
   std::vector<VehicleId> clock_offset_suspects;
   double clock_offset_tolerance_s = 0.0;

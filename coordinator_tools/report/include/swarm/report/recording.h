@@ -7,8 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "swarm/config/scenario.h"
 #include "swarm/core/types.h"
+#include "swarm/env/obstacles.h"
 #include "swarm/monitor/run_report.h"
+#include "swarm/msg/messages.h"
 
 namespace swarm::report {
 
@@ -18,8 +21,9 @@ struct TrajectoryRevision {
   int vehicle = 0;
   int revision = 0;
   std::string status;
-  double start_time_s = 0.0;  ///< wall time of knot 0
-  double time_scale = 1.0;    ///< wall = start_time_s + knot / time_scale
+  double launch_time_s = 0.0;  ///< wall time the vehicle launches on this plan (0: not recorded)
+  double start_time_s = 0.0;   ///< wall time of knot 0
+  double time_scale = 1.0;     ///< wall = start_time_s + knot / time_scale
   int degree = 3;
   std::vector<Vec3> control_points;
   std::vector<double> knots;
@@ -32,7 +36,14 @@ struct StateSample {
   double time_s = 0.0;  ///< sender's wall clock
   double sim_time_s = 0.0;
   Vec3 position = Vec3::Zero();
+  Vec3 velocity_wall_mps = Vec3::Zero();  ///< metres per wall second (zero if not recorded)
   std::string phase;
+};
+
+/// One obstacle observation the monitor received (an `obstacle` line).
+struct ObstacleObservation {
+  double recv_time_s = 0.0;
+  msg::Obstacle obstacle;  ///< observed_wall_s / lifetime_wall_s from observed_time_s / lifetime_s
 };
 
 /// A whole recording: the header, every revision and state in receive order, the summary.
@@ -41,10 +52,17 @@ struct Recording {
   nlohmann::json header;
   std::vector<TrajectoryRevision> trajectories;
   std::vector<StateSample> states;
-  std::vector<nlohmann::json> obstacles;     ///< `obstacle` lines, unchanged
-  std::vector<nlohmann::json> events;        ///< `event` lines, unchanged
-  std::optional<monitor::RunReport> report;  ///< the summary's report; none when cut short
+  std::vector<nlohmann::json> obstacles;           ///< `obstacle` lines, unchanged
+  std::vector<env::Shape> static_shapes;           ///< the header's `obstacles`, parsed
+  std::vector<config::ScriptedObstacle> scripted;  ///< the header's `scripted_obstacles`
+  std::vector<ObstacleObservation> observed;       ///< the `obstacle` lines, parsed
+  std::vector<nlohmann::json> events;              ///< `event` lines, unchanged
+  std::optional<monitor::RunReport> report;        ///< the summary's report; none when cut short
+  /// Scenario vehicle ids in ascending order.
   std::vector<int> vehicleIds() const;
+  /// The swarm's launch epoch (wall s): the summary's launch_epoch_s, else the earliest
+  /// launch_time_s of the committed trajectories; nullopt when neither is known.
+  std::optional<double> launchEpoch_s() const;
 };
 
 /// The outcome of loading: a recording, or an error naming the file and line.

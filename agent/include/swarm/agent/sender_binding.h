@@ -1,0 +1,98 @@
+#pragma once
+/// One sender per vehicle id: each id is bound to the sender (a DDS participant, named by its
+/// GUID prefix) that first published under it, and a second sender claiming the same id while
+/// the first is alive is refused. A vehicle that said it arrived or failed keeps its binding
+/// when it leaves in order, so nobody can speak for it afterwards; a lost one (liveliness
+/// expired: killed, hung, cut off) frees its id for its restarted process. The transport applies it
+/// to every received sample, so the vehicles and the monitor hold only what the bound sender of
+/// each vehicle published. Free of middleware: senders are opaque names. Not thread-safe: the
+/// transport's mailbox guards it.
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarm/core/types.h"
+#include "swarm/msg/messages.h"
+
+namespace swarm::agent {
+
+/// Binds vehicle ids to senders; keeps the latest trajectory each refused sender claimed so a
+/// restarted vehicle's new sender is heard as soon as the old one's liveliness is lost.
+class SenderBinding {
+ public:
+  /// True when `sender` may speak for `vehicle`: it is bound to it, or the id was free and is
+  /// now bound to it.
+  bool claim(VehicleId vehicle, const std::string& sender) {
+    const auto [it, inserted] = bound_.try_emplace(vehicle, sender);
+    if (!inserted && it->second != sender) return false;
+    pending_.erase(vehicle);
+    return true;
+  }
+
+  /// Keeps `t`, refused from `sender` (its writer named `writer`), as the candidate for its id
+  /// when the bound sender goes.
+  void keepRefused(const msg::Trajectory& t, const std::string& sender, const std::string& writer) {
+    pending_.insert_or_assign(t.vehicle, Pending{sender, writer, t});
+  }
+
+  /// The bound sender of `vehicle` said it arrived or failed (see the class comment).
+  void markFinished(VehicleId vehicle) { finished_[vehicle] = true; }
+
+  /// The sender bound to `vehicle`, if any.
+  std::optional<std::string> boundTo(VehicleId vehicle) const {
+    const auto it = bound_.find(vehicle);
+    if (it == bound_.end()) return std::nullopt;
+    return it->second;
+  }
+
+  /// What releasing a sender did to one of its vehicles.
+  struct Release {
+    VehicleId vehicle;
+    /// The latest trajectory a refused sender claimed for it: that sender is bound now and the
+    /// trajectory is to be delivered. Empty: the id is free and the vehicle is lost.
+    std::optional<msg::Trajectory> successor;
+    std::string successor_writer;  ///< the writer of `successor`
+  };
+
+  /// `sender` lost liveliness (`orderly` false) or left in order: its ids are free again, or
+  /// bound at once to the latest refused claimant (a restarted vehicle publishing from a new
+  /// participant). An orderly leave keeps the ids of vehicles that said they finished.
+  std::vector<Release> release(const std::string& sender, bool orderly) {
+    std::vector<Release> out;
+    for (auto it = bound_.begin(); it != bound_.end();) {
+      if (it->second != sender || (orderly && finished_[it->first])) {
+        ++it;
+        continue;
+      }
+      finished_.erase(it->first);
+      Release r{it->first, std::nullopt, {}};
+      const auto p = pending_.find(it->first);
+      if (p != pending_.end() && p->second.sender != sender) {
+        it->second = p->second.sender;
+        r.successor = std::move(p->second.trajectory);
+        r.successor_writer = std::move(p->second.writer);
+        pending_.erase(p);
+        ++it;
+      } else {
+        it = bound_.erase(it);
+      }
+      out.push_back(std::move(r));
+    }
+    return out;
+  }
+
+ private:
+  /// A refused claim kept for when the bound sender goes.
+  struct Pending {
+    std::string sender;
+    std::string writer;
+    msg::Trajectory trajectory;
+  };
+  std::map<VehicleId, std::string> bound_;
+  std::map<VehicleId, Pending> pending_;
+  std::map<VehicleId, bool> finished_;
+};
+
+}  // namespace swarm::agent

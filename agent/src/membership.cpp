@@ -1,0 +1,137 @@
+#include "swarm/agent/membership.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "swarm/core/format.h"
+#include "swarm/msg/validate.h"
+#include "swarm/spline/bspline.h"
+
+namespace swarm::agent {
+namespace {
+
+/// Keeps the elements of `items` (and their parallel `names`, when given) that `keep` accepts.
+template <typename T, typename Keep>
+void keepIf(std::vector<T>& items, std::vector<std::string>& names, Keep keep) {
+  const bool named = names.size() == items.size();
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (!keep(items[i])) continue;
+    if (out != i) {
+      items[out] = std::move(items[i]);
+      if (named) names[out] = std::move(names[i]);
+    }
+    ++out;
+  }
+  items.resize(out);
+  if (named) names.resize(out);
+}
+
+}  // namespace
+
+void MembershipOptions::validate() const {
+  if (!(stranger_lifetime_wall_s > 0.0) || !std::isfinite(stranger_lifetime_wall_s)) {
+    throw std::invalid_argument("membership.stranger_lifetime_wall_s must be positive (" +
+                                core::fmt(stranger_lifetime_wall_s) + ")");
+  }
+  if (!(stranger_radius_m > 0.0) || !std::isfinite(stranger_radius_m)) {
+    throw std::invalid_argument("membership.stranger_radius_m must be positive (" +
+                                core::fmt(stranger_radius_m) + ")");
+  }
+}
+
+Membership::Membership(MembershipOptions options, std::set<VehicleId> roster, LogFn log)
+    : options_(options), roster_(std::move(roster)), log_(std::move(log)) {
+  options_.validate();
+}
+
+bool Membership::admits(VehicleId id) const {
+  if (id.value() == 0) return false;
+  return options_.mode == config::MembershipMode::kOpen || roster_.count(id) > 0;
+}
+
+msg::Obstacle Membership::obstacleFor(VehicleId id, const Vec3& p, const Vec3& v_mps_sim,
+                                      double now_wall_s) const {
+  msg::Obstacle o;
+  o.id = kStrangerObstacleIdBit | (id.value() & (kStrangerObstacleIdBit - 1));
+  o.kind = msg::ObstacleKind::kDynamic;
+  o.shape = msg::ObstacleShape::kSphere;
+  o.position_m = p;
+  o.size_m =
+      Vec3(options_.stranger_radius_m, options_.stranger_radius_m, options_.stranger_radius_m);
+  o.velocity_mps = v_mps_sim;
+  o.observed_wall_s = now_wall_s;
+  o.lifetime_wall_s = options_.stranger_lifetime_wall_s;
+  return o;
+}
+
+std::vector<msg::Obstacle> Membership::screen(Inbox& in, double now_wall_s, const SimClock& clock) {
+  for (const DuplicateWriterSample& d : in.duplicate_writers) {
+    ++counters_.duplicate_writer;
+    if (duplicates_logged_.insert({d.vehicle, d.sender}).second && log_) {
+      log_("warn", "two writers claim vehicle " + std::to_string(d.vehicle.value()) + ": " +
+                       d.kind + " from " + d.sender + " ignored, the id is bound to " +
+                       d.bound_sender);
+    }
+  }
+  for (const PartitionMismatchSample& m : in.partition_mismatches) {
+    ++counters_.partition_mismatch;
+    if (mismatches_logged_.insert({m.vehicle, m.sender}).second && log_) {
+      log_("warn", m.kind + " for vehicle " + std::to_string(m.vehicle.value()) + " from " +
+                       m.sender + " ignored (partition mismatch): its writer's partition is " +
+                       m.sender_partition + ", not vehicle " + std::to_string(m.vehicle.value()) +
+                       "'s own");
+    }
+  }
+  std::map<VehicleId, msg::Obstacle> seen;
+  const auto stranger = [&](VehicleId id, const char* kind) {
+    if (admits(id)) return false;
+    ++counters_.unknown_vehicle;
+    if (strangers_logged_.insert(id).second && log_) {
+      log_("warn", std::string(kind) + " from vehicle " + std::to_string(id.value()) +
+                       ", not a member of this swarm: never a peer, its motion avoided as an "
+                       "obstacle");
+    }
+    return true;
+  };
+  // Only each stranger's latest trajectory matters: a flood costs one validation per poll.
+  std::map<VehicleId, const msg::Trajectory*> latest;
+  for (const msg::Trajectory& t : in.trajectories) {
+    if (!admits(t.vehicle)) latest[t.vehicle] = &t;
+  }
+  keepIf(in.trajectories, in.trajectory_writers, [&](const msg::Trajectory& t) {
+    if (!stranger(t.vehicle, "trajectory")) return true;
+    if (latest.at(t.vehicle) != &t) return false;
+    if (!msg::validateTrajectory(t, now_wall_s).empty() || !(t.time_scale > 0.0)) return false;
+    const spline::BSpline curve(t.degree, t.control_points, t.knots);
+    const double tau = std::clamp(curve.tBegin() + (now_wall_s - t.start_wall_s) * t.time_scale,
+                                  curve.tBegin(), curve.tEnd());
+    const bool moving = tau > curve.tBegin() && tau < curve.tEnd();
+    // Its knots run on its simulated clock; the obstacle's velocity is on this one's.
+    const Vec3 v = moving ? Vec3(curve.derivative(tau, 1) * (t.time_scale / clock.scale()))
+                          : Vec3(Vec3::Zero());
+    seen.insert_or_assign(t.vehicle, obstacleFor(t.vehicle, curve.eval(tau), v, now_wall_s));
+    return false;
+  });
+  keepIf(in.states, in.state_writers, [&](const msg::VehicleState& s) {
+    if (!stranger(s.vehicle, "state")) return true;
+    if (!msg::validateState(s).empty()) return false;
+    seen.insert_or_assign(
+        s.vehicle, obstacleFor(s.vehicle, s.position_m, clock.toWall_s(1.0) * s.velocity_mps_wall,
+                               now_wall_s));
+    return false;
+  });
+  std::vector<std::string> unnamed;
+  for (std::vector<VehicleId>* ids : {&in.lost_vehicles, &in.recovered_vehicles}) {
+    keepIf(*ids, unnamed, [&](VehicleId id) { return admits(id); });
+  }
+  std::vector<msg::Obstacle> out;
+  for (auto& [id, o] : seen) {
+    if (msg::validateObstacle(o).empty()) out.push_back(std::move(o));
+  }
+  return out;
+}
+
+}  // namespace swarm::agent

@@ -1,0 +1,131 @@
+/// PeerObstructions: a lost peer's region binds each point of its path from when its plan reaches
+/// it, so a vehicle flying ahead of it on the same path is not caught, one crossing behind it is.
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "swarm/agent/peer_obstructions.h"
+#include "swarm/plan/replan.h"
+
+namespace swarm::agent {
+namespace {
+
+constexpr double kT0 = 1000.0;
+
+/// Vehicle 2 flies from (0,0,2) to (20,0,2) at 1 m/s from kT0 (a Bézier with equally spaced
+/// control points: uniform speed).
+msg::Trajectory lineOf(double start_wall_s) {
+  msg::Trajectory t;
+  t.vehicle = VehicleId(2);
+  t.revision = 1;
+  t.launch_wall_s = start_wall_s;
+  t.start_wall_s = start_wall_s;
+  t.roadmap_digest = "d";
+  t.status = msg::TrajectoryStatus::kCommitted;
+  t.control_points = {Vec3(0, 0, 2), Vec3(20.0 / 3, 0, 2), Vec3(40.0 / 3, 0, 2), Vec3(20, 0, 2)};
+  t.knots = {0, 0, 0, 0, 20, 20, 20, 20};
+  return t;
+}
+
+/// Vehicle 1's view of vehicle 2 (which flies lineOf) in open space.
+struct TwoVehicles : ::testing::Test {
+  config::Scenario scenario = config::parseScenario(R"(
+name: lost
+bounds: {min: [-5, -10, 0], max: [25, 10, 5]}
+obstacles: []
+vehicle_limits: {size_m: 0.3, v_max_mps: 1.0, a_max_mps2: 1.0, reaction_time_s: 0.1}
+roadmap: {seed: 1, samples: 50, k_neighbours: 6, max_edge_length_m: 4.0}
+separation_m: 1.0
+runtime: {time_scale: 1.0}
+vehicles:
+  - {id: 1, start: [0, 5, 2], goal: [20, 5, 2]}
+  - {id: 2, start: [0, 0, 2], goal: [20, 0, 2]}
+)",
+                                                    "lost");
+  PeerTable table{VehicleId(1), "d"};
+  PeerHealth health{VehicleId(1),
+                    {VehicleId(1), VehicleId(2)},
+                    PeerHealthOptions{},
+                    [](const std::string&, const std::string&) {}};
+  PeerObstructions view{PeerObstructionOptions{}, scenario, health, VehicleId(1)};
+};
+
+struct LostPeer : TwoVehicles {
+  /// Vehicle 2 last heard at x = 5 (kT0 + 5), lost since.
+  void SetUp() override {
+    std::string why;
+    ASSERT_TRUE(table.offer(lineOf(kT0), kT0, why)) << why;
+    msg::VehicleState s;
+    s.vehicle = VehicleId(2);
+    s.sent_wall_s = kT0 + 5.0;
+    s.position_m = Vec3(5, 0, 2);
+    s.phase = msg::Phase::kFlying;
+    ASSERT_TRUE(table.offerState(s, kT0 + 5.0, why)) << why;
+    ASSERT_TRUE(table.markLost(VehicleId(2)));
+  }
+  std::vector<conflict::Obstruction> region(double now_wall_s) const {
+    return view.lostRegion(table.peers().at(VehicleId(2)), now_wall_s);
+  }
+};
+
+/// A straight flight from a to b over [t0, t1] (absolute simulated seconds = wall, scale 1).
+spline::BSpline flight(const Vec3& a, const Vec3& b, double t0, double t1) {
+  return spline::BSpline(3, {a, a + (b - a) / 3.0, a + 2.0 * (b - a) / 3.0, b},
+                         {t0, t0, t0, t0, t1, t1, t1, t1});
+}
+
+bool conflicts(const spline::BSpline& mine, const std::vector<conflict::Obstruction>& region) {
+  return conflict::firstConflict(conflict::makeTimedCurve(mine, 0.0), region).has_value();
+}
+
+TEST_F(LostPeer, VehicleAheadOnTheSamePathIsNotCaughtAsTimeGoesOn) {
+  // Four seconds ahead of the lost peer's plan, on its path and beyond its end: x = t - kT0 + 4.
+  const spline::BSpline ahead = flight(Vec3(10, 0, 2), Vec3(24, 0, 2), kT0 + 6.0, kT0 + 20.0);
+  for (double now = kT0 + 6.5; now < kT0 + 20.0; now += 0.5) {
+    EXPECT_FALSE(conflicts(ahead.tailFrom(now), region(now))) << "at " << now - kT0;
+  }
+}
+
+TEST_F(LostPeer, CrossingBehindItsPlanConflictsCrossingAheadDoesNot) {
+  // Its plan reaches x = 15 at 15 s: it may be stopped there from then on.
+  const spline::BSpline behind = flight(Vec3(15, -5, 2), Vec3(15, 5, 2), kT0 + 15.0, kT0 + 25.0);
+  const spline::BSpline before = flight(Vec3(15, -5, 2), Vec3(15, 5, 2), kT0 + 6.0, kT0 + 11.0);
+  EXPECT_TRUE(conflicts(behind, region(kT0 + 6.0)));
+  EXPECT_FALSE(conflicts(before, region(kT0 + 6.0)));
+}
+
+TEST_F(LostPeer, LastPositionIsBlockedAtAllTimes) {
+  const spline::BSpline across = flight(Vec3(5, -5, 2), Vec3(5, 5, 2), kT0 + 6.0, kT0 + 16.0);
+  EXPECT_TRUE(conflicts(across, region(kT0 + 6.0)));
+}
+
+TEST_F(LostPeer, PathBehindWhereItWasHeardIsFree) {
+  // It was heard at x = 5: it is not at x = 2, where its plan passed earlier.
+  const spline::BSpline across = flight(Vec3(2, -5, 2), Vec3(2, 5, 2), kT0 + 6.0, kT0 + 16.0);
+  EXPECT_FALSE(conflicts(across, region(kT0 + 6.0)));
+}
+
+/// Where a flying peer still has to pass: its path from where it is now on, and its goal; the
+/// part it has flown and a lost peer's path are not needed.
+using StillNeeded = TwoVehicles;
+
+TEST_F(StillNeeded, AFlyingPeersPathAheadAndItsGoal) {
+  std::string why;
+  ASSERT_TRUE(table.offer(lineOf(kT0), kT0, why)) << why;
+  // At kT0 + 10 vehicle 2 is at x = 10: [10, 20] is still needed, [0, 9] no longer.
+  const std::vector<roadmap::KeepOut> needed = view.stillNeeded(table, kT0 + 10.0, 1.25);
+  ASSERT_FALSE(needed.empty());
+  EXPECT_TRUE(plan::insideAny(Vec3(15, 0.5, 2), needed));
+  EXPECT_TRUE(plan::insideAny(Vec3(20, 1.0, 2), needed)) << "its goal";
+  EXPECT_FALSE(plan::insideAny(Vec3(5, 0, 2), needed)) << "already flown";
+  EXPECT_FALSE(plan::insideAny(Vec3(15, 2.0, 2), needed)) << "beyond 1.25 x the separation";
+  // Arrived, or lost: it stands where it is and needs no way.
+  EXPECT_TRUE(view.stillNeeded(table, kT0 + 25.0, 1.25).empty());
+  ASSERT_TRUE(table.markLost(VehicleId(2)));
+  EXPECT_TRUE(view.stillNeeded(table, kT0 + 10.0, 1.25).empty());
+}
+
+}  // namespace
+}  // namespace swarm::agent

@@ -1,0 +1,131 @@
+/// Issue 15: a real local corridor5 swarm (five swarm_agent processes and swarm_monitor over
+/// Fast DDS) while swarm_hostile, a participant that is not a member, sends malformed samples,
+/// a flood, vehicle 99 parking in the exit area, ids 0 and 109, and a spoofed vehicle 3 with
+/// higher revisions. Every vehicle arrives without collision, everything hostile is counted,
+/// and the monitor's record holds only what the real vehicles published.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "runtime_test_util.h"
+#include "swarm/process/child_process.h"
+
+namespace {
+
+using swarm::VehicleId;
+using swarm::process::ChildProcess;
+using swarm::test::readFile;
+using swarm::test::waitFor;
+using swarm::test::waitForLog;
+
+const std::string kBin = SWARM_BIN_DIR;
+const std::string kCorridor = std::string(SWARM_SOURCE_DIR) + "/configs/scenarios/corridor5.yaml";
+constexpr int kDomain = 68;
+constexpr int kSpoofed = 3;
+/// swarm_hostile's marks: spoofed revisions and knots start at these.
+constexpr std::uint64_t kSpoofRevisionBase = 1000000;
+constexpr double kSpoofKnotStart = 500.0;
+
+/// The number after `key` in a vehicle's closing summary line, or -1.
+long summaryCount(const std::string& out, const std::string& key) {
+  std::smatch m;
+  if (!std::regex_search(out, m, std::regex(key + " ([0-9]+)"))) return -1;
+  return std::stol(m[1]);
+}
+
+TEST(HostilePeers, SwarmArrivesAndTheRecordHoldsOnlyTheRealVehicles) {
+  const std::string dir = swarm::test::freshDir("swarm_hostile", "corridor5");
+  const std::string domain = std::to_string(kDomain);
+  ChildProcess monitor({kBin + "/swarm_monitor", "--config", kCorridor, "--out", dir, "--domain",
+                        domain, "--timeout", "110"},
+                       {dir + "/monitor.out", dir + "/monitor.log"});
+  std::map<int, std::unique_ptr<ChildProcess>> agents;
+  const auto log = [&](int id) { return dir + "/vehicle_" + std::to_string(id) + ".log"; };
+  for (int id = 1; id <= 5; ++id) {
+    const std::string base = dir + "/vehicle_" + std::to_string(id);
+    agents[id] = std::make_unique<ChildProcess>(
+        std::vector<std::string>{kBin + "/swarm_agent", "--config", kCorridor, "--id",
+                                 std::to_string(id), "--domain", domain},
+        swarm::process::ChildOptions{base + ".out", base + ".log"});
+  }
+  // Once vehicle 3 has published (and been heard), a second writer claims its id.
+  ASSERT_TRUE(waitForLog(log(kSpoofed), "planned", 60)) << readFile(log(kSpoofed));
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  ChildProcess hostile({kBin + "/swarm_hostile", "--domain", domain, "--duration-s", "15"},
+                       {dir + "/hostile.out", dir + "/hostile.log"});
+
+  for (auto& [id, a] : agents) EXPECT_EQ(waitFor(*a, 110), 0) << "vehicle " << id;
+  EXPECT_EQ(waitFor(monitor, 40), 0) << readFile(dir + "/monitor.log");
+  EXPECT_EQ(waitFor(hostile, 30), 0) << readFile(dir + "/hostile.log");
+  const std::string hostile_out = readFile(dir + "/hostile.out");
+  ASSERT_NE(hostile_out.find("\"event\":\"done\""), std::string::npos) << hostile_out;
+
+  const swarm::monitor::RunReport r = swarm::monitor::loadRunReport(dir + "/report.json");
+  EXPECT_EQ(r.arrived, 5);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_EQ(r.separation_violations, 0);
+  std::set<VehicleId> recorded;
+  for (const auto& [id, v] : r.per_vehicle) recorded.insert(id);
+  EXPECT_EQ(recorded, (std::set<VehicleId>{VehicleId(1), VehicleId(2), VehicleId(3), VehicleId(4),
+                                           VehicleId(5)}));
+  // Counted: malformed (validators and decoding), strangers, the second writer.
+  EXPECT_GT(r.rejected_messages, 0u);
+  EXPECT_GT(r.undecodable_messages, 0u);
+  EXPECT_GT(r.unknown_vehicle_messages, 0u);
+  EXPECT_GT(r.duplicate_writer_messages, 0u);
+  ASSERT_FALSE(r.duplicate_writers.empty());
+  for (const swarm::monitor::DuplicateWriter& d : r.duplicate_writers) {
+    EXPECT_EQ(d.vehicle, VehicleId(kSpoofed));
+    EXPECT_FALSE(d.sender.empty());
+    EXPECT_FALSE(d.bound_sender.empty());
+    EXPECT_NE(d.sender.rfind(d.bound_sender, 0), 0u) << "not the bound participant's writer";
+  }
+  bool named_writer = false;
+  for (const auto& [sender, n] : r.dropped_messages.by_sender) {
+    named_writer |= sender.find("(writer ") != std::string::npos;
+  }
+  EXPECT_TRUE(named_writer) << "dropped samples are listed with their writer GUID";
+
+  // The record: nothing of the spoof, no stranger, no stranger in any heard list.
+  const swarm::monitor::VehicleReport& v3 = r.per_vehicle.at(VehicleId(kSpoofed));
+  ASSERT_TRUE(v3.timing);
+  EXPECT_LT(v3.timing->knots_final.front(), kSpoofKnotStart);
+  std::istringstream recording(readFile(dir + "/recording.jsonl"));
+  int trajectory_lines = 0;
+  for (std::string line; std::getline(recording, line);) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    const std::string type = j.at("type");
+    if (type == "trajectory") {
+      ++trajectory_lines;
+      EXPECT_LT(j.at("revision").get<std::uint64_t>(), kSpoofRevisionBase) << line;
+      EXPECT_LT(j.at("knots").front().get<double>(), kSpoofKnotStart) << line;
+      EXPECT_GE(j.at("vehicle").get<int>(), 1);
+      EXPECT_LE(j.at("vehicle").get<int>(), 5);
+    } else if (type == "state") {
+      EXPECT_LT(j.at("position")[2].get<double>(), 5.4) << "a spoofed state: " << line;
+      for (const auto& h : j.at("heard")) {
+        EXPECT_TRUE(h.get<int>() >= 1 && h.get<int>() <= 5) << "heard a stranger: " << line;
+      }
+    }
+  }
+  EXPECT_EQ(static_cast<std::uint64_t>(trajectory_lines), r.trajectory_messages);
+
+  // Every vehicle counted strangers; all but the spoofed one refused the second writer (vehicle
+  // 3 hears nothing of its own id: its transport never binds it, its peer table rejects it).
+  for (int id = 1; id <= 5; ++id) {
+    const std::string out = readFile(dir + "/vehicle_" + std::to_string(id) + ".out");
+    EXPECT_GT(summaryCount(out, "unknown_vehicle"), 0) << out;
+    EXPECT_NE(readFile(log(id)).find("not a member of this swarm"), std::string::npos);
+    if (id == kSpoofed) continue;
+    EXPECT_GT(summaryCount(out, "duplicate_writer"), 0) << out;
+    EXPECT_NE(readFile(log(id)).find("two writers claim vehicle 3"), std::string::npos);
+  }
+}
+
+}  // namespace
