@@ -46,8 +46,8 @@ dds_profiles_test checks they agree (tests/dds/dds_xml_check.cpp).
               </RemoteServer>
             </discoveryServersList>
             <leaseDuration>
-              <sec>2</sec>
-              <nanosec>500000000</nanosec>
+              <sec>10</sec>
+              <nanosec>0</nanosec>
             </leaseDuration>
             <leaseAnnouncement>
               <sec>0</sec>

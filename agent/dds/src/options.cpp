@@ -37,6 +37,11 @@ void DdsOptions::validate() const {
   if (!std::isfinite(participant_lease_s) || participant_lease_s <= 0.0) {
     fail("participant_lease_s", std::to_string(participant_lease_s), "must be finite and > 0");
   }
+  if (!std::isfinite(participant_announcement_s) || participant_announcement_s <= 0.0 ||
+      participant_announcement_s >= participant_lease_s) {
+    fail("participant_announcement_s", std::to_string(participant_announcement_s),
+         "must be finite, > 0 and shorter than participant_lease_s");
+  }
   if (!std::isfinite(liveliness_lease_s) || liveliness_lease_s <= 0.0) {
     fail("liveliness_lease_s", std::to_string(liveliness_lease_s), "must be finite and > 0");
   }

@@ -114,8 +114,7 @@ void applyParticipantOptions(const DdsOptions& options, fdds::DomainParticipantQ
   qos.name(options.participant_name);
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   discovery.leaseDuration = seconds(options.participant_lease_s);
-  discovery.leaseDuration_announcementperiod =
-      seconds(options.participant_lease_s * kAnnouncementFraction);
+  discovery.leaseDuration_announcementperiod = seconds(options.participant_announcement_s);
 
   if (options.transport == "udp") {
     qos.transport().use_builtin_transports = false;

@@ -33,7 +33,14 @@ struct DdsOptions {
   /// "ip:port" of a `fastdds discovery -i 0` server (server id 0 fixes its GUID prefix).
   std::string discovery_server = "127.0.0.1:11811";
   /// Participant lease: a silent participant is dropped after this long (Fast DDS: 20 s).
-  double participant_lease_s = 2.5;
+  /// Long on purpose: a killed vehicle is found by its writer's liveliness (liveliness_lease_s),
+  /// and dropping a participant is what Fast DDS 2.9 can abort on (an assertion in
+  /// PDP::check_remote_participant_liveliness when the lease timer races the removal); with 33
+  /// processes on 2 cores a stalled receiver dropped live peers at 2.5 s and aborted swarm32.
+  double participant_lease_s = 10.0;
+  /// Participant announcements: often, so a participant that missed another's first
+  /// announcements (loss, a late start) discovers it within a second.
+  double participant_announcement_s = 2.5 / 3.0;
   /// Trajectory writer AUTOMATIC liveliness lease: a killed vehicle is reported lost after it.
   /// Must be shorter than participant_lease_s. Readers request the same lease and Fast DDS
   /// only matches writers offering a lease <= the reader's: keep it equal across the swarm.
