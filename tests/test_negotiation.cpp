@@ -62,7 +62,9 @@ TEST(Rank, IsIndependentOfInputOrderAndPutsTiersFirst) {
     for (std::size_t j = i + 1; j < order.size(); ++j) {
       const auto p =
           conflict::pairPriority(order[i], *paths.at(order[i]), order[j], *paths.at(order[j]), 1.0);
-      if (p.meets) EXPECT_TRUE(p.a_first) << order[i].value() << " before " << order[j].value();
+      if (p.meets) {
+        EXPECT_TRUE(p.a_first) << order[i].value() << " before " << order[j].value();
+      }
     }
   }
   e[1].tier = RankTier::kCannotYield;  // vehicle 3 lost: ranks first

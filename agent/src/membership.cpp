@@ -12,21 +12,28 @@
 namespace swarm::agent {
 namespace {
 
-/// Keeps the elements of `items` (and their parallel `names`, when given) that `keep` accepts.
-template <typename T, typename Keep>
-void keepIf(std::vector<T>& items, std::vector<std::string>& names, Keep keep) {
-  const bool named = names.size() == items.size();
+/// Keeps the elements of `items` that `keep` accepts, and the same elements of each parallel
+/// vector (one that is not index for index with `items` is left as it is).
+template <typename T, typename Keep, typename... Parallel>
+void keepIf(std::vector<T>& items, Keep keep, std::vector<Parallel>&... parallel) {
+  const std::size_t n = items.size();
+  [[maybe_unused]] const auto moveDown = [n](auto& v, std::size_t to, std::size_t from) {
+    if (v.size() == n) v[to] = std::move(v[from]);
+  };
+  [[maybe_unused]] const auto cut = [n](auto& v, std::size_t size) {
+    if (v.size() == n) v.resize(size);
+  };
   std::size_t out = 0;
-  for (std::size_t i = 0; i < items.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     if (!keep(items[i])) continue;
     if (out != i) {
       items[out] = std::move(items[i]);
-      if (named) names[out] = std::move(names[i]);
+      (moveDown(parallel, out, i), ...);
     }
     ++out;
   }
+  (cut(parallel, out), ...);
   items.resize(out);
-  if (named) names.resize(out);
 }
 
 }  // namespace
@@ -101,7 +108,7 @@ std::vector<msg::Obstacle> Membership::screen(Inbox& in, double now_wall_s, cons
   for (const msg::Trajectory& t : in.trajectories) {
     if (!admits(t.vehicle)) latest[t.vehicle] = &t;
   }
-  keepIf(in.trajectories, in.trajectory_writers, [&](const msg::Trajectory& t) {
+  const auto keepTrajectory = [&](const msg::Trajectory& t) {
     if (!stranger(t.vehicle, "trajectory")) return true;
     if (latest.at(t.vehicle) != &t) return false;
     if (!msg::validateTrajectory(t, now_wall_s).empty() || !(t.time_scale > 0.0)) return false;
@@ -114,18 +121,19 @@ std::vector<msg::Obstacle> Membership::screen(Inbox& in, double now_wall_s, cons
                           : Vec3(Vec3::Zero());
     seen.insert_or_assign(t.vehicle, obstacleFor(t.vehicle, curve.eval(tau), v, now_wall_s));
     return false;
-  });
-  keepIf(in.states, in.state_writers, [&](const msg::VehicleState& s) {
+  };
+  keepIf(in.trajectories, keepTrajectory, in.trajectory_writers);
+  const auto keepState = [&](const msg::VehicleState& s) {
     if (!stranger(s.vehicle, "state")) return true;
     if (!msg::validateState(s).empty()) return false;
     seen.insert_or_assign(
         s.vehicle, obstacleFor(s.vehicle, s.position_m, clock.toWall_s(1.0) * s.velocity_mps_wall,
                                now_wall_s));
     return false;
-  });
-  std::vector<std::string> unnamed;
+  };
+  keepIf(in.states, keepState, in.state_writers, in.state_ages_wall_s);
   for (std::vector<VehicleId>* ids : {&in.lost_vehicles, &in.recovered_vehicles}) {
-    keepIf(*ids, unnamed, [&](VehicleId id) { return admits(id); });
+    keepIf(*ids, [&](VehicleId id) { return admits(id); });
   }
   std::vector<msg::Obstacle> out;
   for (auto& [id, o] : seen) {

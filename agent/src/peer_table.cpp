@@ -48,7 +48,7 @@ bool PeerTable::offer(const msg::Trajectory& t, double now_s, std::string& why) 
   return true;
 }
 
-bool PeerTable::offerState(const msg::VehicleState& s, double now_s, std::string& why) {
+bool PeerTable::offerState(const msg::VehicleState& s, double received_wall_s, std::string& why) {
   ++counters_.states;
   why = msg::validateState(s);
   if (!why.empty()) {
@@ -59,8 +59,8 @@ bool PeerTable::offerState(const msg::VehicleState& s, double now_s, std::string
   if (it == peers_.end()) return true;
   Peer& p = it->second;
   p.state = s;
-  p.state_received_at_s = now_s;
-  p.clock.add(s.sent_wall_s, now_s);
+  p.state_received_at_s = received_wall_s;
+  p.clock.add(s.sent_wall_s, received_wall_s);
   return true;
 }
 

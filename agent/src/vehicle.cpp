@@ -206,9 +206,10 @@ void Vehicle::ingest(double now_wall_s) {
                        std::to_string(t.vehicle.value()));
     }
   }
-  for (const msg::VehicleState& s : in.states) {
+  for (std::size_t i = 0; i < in.states.size(); ++i) {
+    const msg::VehicleState& s = in.states[i];
     std::string why;
-    if (!peers_.offerState(s, now_wall_s, why)) {
+    if (!peers_.offerState(s, in.stateReceivedWall_s(i, now_wall_s), why)) {
       log_("warn", "dropped state from vehicle " + std::to_string(s.vehicle.value()) + ": " + why);
     }
   }

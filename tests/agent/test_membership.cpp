@@ -65,8 +65,9 @@ TEST_F(MembershipTest, StrangersAreScreenedOutAndBecomeMovingObstacles) {
   Inbox in;
   in.trajectories = {lineOf(1, kT0), lineOf(99, kT0 - 5.0), lineOf(99, kT0 - 4.0), lineOf(0, kT0)};
   in.trajectory_writers = {"w1", "w99", "w99", "w0"};
-  in.states = {stateOf(2, Vec3(1, 1, 1)), stateOf(109, Vec3(3, 4, 5))};
-  in.state_writers = {"s2", "s109"};
+  in.states = {stateOf(109, Vec3(3, 4, 5)), stateOf(2, Vec3(1, 1, 1))};
+  in.state_writers = {"s109", "s2"};
+  in.state_ages_wall_s = {0.25, 0.5};
   in.lost_vehicles = {VehicleId(99), VehicleId(2)};
   const std::vector<msg::Obstacle> obstacles = closed.screen(in, kT0, clock);
 
@@ -76,6 +77,7 @@ TEST_F(MembershipTest, StrangersAreScreenedOutAndBecomeMovingObstacles) {
   ASSERT_EQ(in.states.size(), 1u);
   EXPECT_EQ(in.states[0].vehicle, VehicleId(2));
   EXPECT_EQ(in.state_writers, std::vector<std::string>{"s2"});
+  EXPECT_EQ(in.state_ages_wall_s, std::vector<double>{0.5}) << "ages stay with their states";
   EXPECT_EQ(in.lost_vehicles, std::vector<VehicleId>{VehicleId(2)});
   EXPECT_EQ(closed.counters().unknown_vehicle, 4u) << "three trajectories, one state";
 

@@ -3,6 +3,7 @@
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -47,7 +48,13 @@ TEST(DdsOptionsValidate, NamesTheBadField) {
   o.domain_id = 300;
   EXPECT_THROW(o.validate(), std::invalid_argument);
   o = DdsOptions{};
-  o.liveliness_lease_s = 3.0;
+  o.liveliness_lease_s = o.participant_lease_s;  // a killed vehicle must be lost before dropped
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o = DdsOptions{};
+  o.participant_announcement_s = o.participant_lease_s;  // announcements inside the lease
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o = DdsOptions{};
+  o.participant_announcement_s = 0.0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
   EXPECT_NO_THROW(DdsOptions{}.validate());
 }
@@ -295,6 +302,41 @@ TEST(DdsTransport, StatesAndObstaclesArriveAndStatesCanBeSkipped) {
   EXPECT_EQ(at_c.obstacles[0].id, 31u);
   EXPECT_EQ(at_c.obstacles[0].shape, msg::ObstacleShape::kBox);
   EXPECT_TRUE(at_c.states.empty());
+}
+
+/// A state's age counts from its arrival at the transport, not from the poll: a loop that
+/// stalls before polling (issue 12: a 53 s re-route under load made peers that had left look
+/// 37 s off the clock) still reads when each state arrived.
+TEST(DdsTransport, StateAgesCountFromArrivalNotFromThePoll) {
+  DdsOptions o;
+  o.domain_id = 128;
+  auto a = makeFastDdsTransport(o);
+  auto b = makeFastDdsTransport(o);
+  msg::VehicleState state;
+  state.vehicle = VehicleId(2);
+  state.phase = msg::Phase::kFlying;
+  agent::Inbox warm;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (warm.states.empty() && std::chrono::steady_clock::now() < deadline) {
+    a->publishState(state);
+    warm = pollUntil(
+        *b, [](const agent::Inbox& i) { return !i.states.empty(); }, 50ms);
+  }
+  ASSERT_FALSE(warm.states.empty()) << "discovery did not complete";
+  agent::Inbox late;
+  for (int attempt = 0; attempt < 5 && late.states.empty(); ++attempt) {
+    a->publishState(state);
+    std::this_thread::sleep_for(1200ms);  // the reader's loop is busy elsewhere
+    late = b->poll();
+  }
+  ASSERT_FALSE(late.states.empty());
+  ASSERT_EQ(late.state_ages_wall_s.size(), late.states.size());
+  const double oldest =
+      *std::max_element(late.state_ages_wall_s.begin(), late.state_ages_wall_s.end());
+  EXPECT_GE(oldest, 1.0) << "the state arrived just after it was sent, 1.2 s before the poll";
+  EXPECT_LT(oldest, 5.0);
+  const double now = 1000.0;
+  EXPECT_DOUBLE_EQ(late.stateReceivedWall_s(0, now), now - late.state_ages_wall_s[0]);
 }
 
 /// One participant per vehicle id (agent/sender_binding.h): a second participant publishing as

@@ -67,6 +67,22 @@ check(storedDataCrc !== 0 && storedDataCrc === crc32(bytes.subarray(0, dataEndOf
   `data section CRC ${storedDataCrc} != computed ${crc32(bytes.subarray(0, dataEndOffset))}`);
 check(reader.statistics !== undefined, 'no statistics');
 
+// What Foxglove's JSON Schema parser needs of every schema: each object node spells out its
+// properties (it walks them) and each property names a type (or oneOf); a bare
+// {"type": "object"} made the channel open as "no messages".
+function parsable(node, path, problems) {
+  if (node.type === 'object') {
+    if (node.properties === undefined) problems.push(`${path}: object without properties`);
+    for (const [k, v] of Object.entries(node.properties || {})) {
+      if (v.type === undefined && v.oneOf === undefined) problems.push(`${path}.${k}: no type`);
+      parsable(v, `${path}.${k}`, problems);
+    }
+  } else if (node.type === 'array' && node.items) {
+    parsable(node.items, `${path}[]`, problems);
+  }
+  return problems;
+}
+
 // Embedded schemas: the official ones, verbatim.
 const ajv = new Ajv();  // strict mode: a schema with unknown keywords fails to compile
 const validators = new Map();
@@ -78,6 +94,8 @@ for (const s of reader.schemasById.values()) {
     check(official !== undefined, `${s.name} is not a @foxglove/schemas type`);
     if (official) check(text === JSON.stringify(official), `${s.name}: embedded schema (${text.length} bytes) is not the package's (${JSON.stringify(official).length} bytes)`);
   }
+  const problems = parsable(JSON.parse(text), s.name, []);
+  check(problems.length === 0, `${s.name}: not parsable as Foxglove parses schemas: ${problems.join('; ')}`);
   validators.set(s.id, ajv.compile(JSON.parse(text)));
 }
 

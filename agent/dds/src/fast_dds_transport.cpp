@@ -124,6 +124,7 @@ class Mailbox {
     }
     inbox_.states.push_back(std::move(s));
     inbox_.state_writers.push_back(nameOf(writer));
+    state_arrivals_.push_back(std::chrono::steady_clock::now());
   }
   /// Records a decoded obstacle.
   void pushObstacle(msg::Obstacle o, const GUID_t&) {
@@ -194,11 +195,20 @@ class Mailbox {
     std::lock_guard<std::mutex> lock(mutex_);
     agent::Inbox out = std::move(inbox_);
     inbox_ = agent::Inbox{};
+    const auto now = std::chrono::steady_clock::now();
+    out.state_ages_wall_s.reserve(state_arrivals_.size());
+    for (const auto& arrived : state_arrivals_) {
+      out.state_ages_wall_s.push_back(std::chrono::duration<double>(now - arrived).count());
+    }
+    state_arrivals_.clear();
     out.undecodable += wire_failures;
     return out;
   }
 
  private:
+  /// Arrival of each state in inbox_.states (a steady clock: ages do not depend on the wall
+  /// clock's setting).
+  std::vector<std::chrono::steady_clock::time_point> state_arrivals_;
   /// The vehicles a trajectory writer published (one per vehicle process; tools may publish
   /// several).
   struct WriterRecord {

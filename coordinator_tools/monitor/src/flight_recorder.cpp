@@ -229,7 +229,7 @@ void FlightRecorder::ingest(const agent::Inbox& in, double now_s) {
     onTrajectory(in.trajectories[i], nameAt(in.trajectory_writers, i), now_s);
   }
   for (std::size_t i = 0; i < in.states.size(); ++i) {
-    onState(in.states[i], nameAt(in.state_writers, i), now_s);
+    onState(in.states[i], nameAt(in.state_writers, i), in.stateReceivedWall_s(i, now_s));
   }
   for (const agent::DuplicateWriterSample& d : in.duplicate_writers) onDuplicateWriter(d, now_s);
   for (const agent::PartitionMismatchSample& m : in.partition_mismatches) {

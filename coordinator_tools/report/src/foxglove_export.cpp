@@ -219,6 +219,17 @@ int phaseCode(const std::string& name) {
   return -1;
 }
 
+/// A foxglove.Time as JSON Schema: an object with its properties spelled out (Foxglove's schema
+/// parser walks `properties` of every object and rejects an object without them).
+json timeSchema() {
+  return json{{"type", "object"},
+              {"title", "time"},
+              {"properties",
+               {{"sec", {{"type", "integer"}, {"minimum", 0}}},
+                {"nsec", {{"type", "integer"}, {"minimum", 0}, {"maximum", 999999999}}}}},
+              {"required", {"sec", "nsec"}}};
+}
+
 /// JSON Schemas of this project's own plot topics (not Foxglove types).
 std::string statsSchema() {
   const json number{{"type", "number"}};
@@ -227,7 +238,7 @@ std::string statsSchema() {
                "A vehicle's flown state for plots: speed, phase and distances at its state time"},
               {"type", "object"},
               {"properties",
-               {{"timestamp", {{"type", "object"}}},
+               {{"timestamp", timeSchema()},
                 {"vehicle", {{"type", "integer"}}},
                 {"phase", {{"type", "string"}}},
                 {"phase_code", {{"type", "integer"}}},
@@ -246,7 +257,7 @@ std::string separationSchema() {
               {"description", "The swarm's minimum pairwise separation of flown positions"},
               {"type", "object"},
               {"properties",
-               {{"timestamp", {{"type", "object"}}},
+               {{"timestamp", timeSchema()},
                 {"min_separation_m", number},
                 {"required_separation_m", number},
                 {"contact_distance_m", number}}},

@@ -57,8 +57,9 @@ class PeerTable {
   /// Validates and stores t if newer than what is known. Returns true when the table changed.
   /// Rejections are counted and their reason is written to `why` (for the log).
   bool offer(const msg::Trajectory& t, double now_s, std::string& why);
-  /// Stores a peer's state (validated); returns false and sets `why` when rejected.
-  bool offerState(const msg::VehicleState& s, double now_s, std::string& why);
+  /// Stores a peer's state (validated), received at received_wall_s (this clock); returns false
+  /// and sets `why` when rejected.
+  bool offerState(const msg::VehicleState& s, double received_wall_s, std::string& why);
   /// Marks a peer lost; returns true when it was known and not yet lost.
   bool markLost(VehicleId id);
 

@@ -29,6 +29,11 @@ struct PartitionMismatchSample {
 
 /// Everything received since the previous poll, in arrival order per kind.
 struct Inbox {
+  /// When state i arrived on a reader's clock that reads now_wall_s at poll.
+  double stateReceivedWall_s(std::size_t i, double now_wall_s) const {
+    return i < state_ages_wall_s.size() ? now_wall_s - state_ages_wall_s[i] : now_wall_s;
+  }
+
   std::vector<msg::Trajectory> trajectories;
   /// GUID of each trajectory's writer, index for index; empty where the transport has no
   /// writers to name (the in-memory bus).
@@ -36,6 +41,12 @@ struct Inbox {
   std::vector<msg::VehicleState> states;
   /// GUID of each state's writer, as trajectory_writers.
   std::vector<std::string> state_writers;
+  /// How long before poll each state reached the transport (its DDS listener), wall seconds,
+  /// index for index; empty where the transport does not stamp (the in-memory bus: poll time
+  /// counts). A reader's loop that stalled (a long re-route under load) then polled reads the
+  /// states' true arrival, not its own lateness: a peer that left during a 53 s stall looked
+  /// 37 s off this clock when the poll time stood for arrival (issue 12, swarm32).
+  std::vector<double> state_ages_wall_s;
   std::vector<msg::Obstacle> obstacles;
   /// Vehicles whose trajectory writer lost liveliness (process died or hung).
   std::vector<VehicleId> lost_vehicles;
