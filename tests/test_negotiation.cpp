@@ -528,6 +528,34 @@ TEST(SwarmNegotiation, ThesisTable41KnotVectorsAreReproduced) {
   EXPECT_TRUE(s.errors.empty()) << s.errors.front();
 }
 
+/// The real-process race that swapped vehicles 4 and 5 of Table 4-1 (report_reference_table):
+/// vehicle 5 hears 4's trajectory only after both have rescaled, so for a while 4 sees 5 deaf
+/// to it (cannot yield: ranked above) and shifts after it. Once 5 lists 4 the ranking is the
+/// geometric one again and both must negotiate anew: the table's knots still come out.
+TEST(SwarmNegotiation, ThesisTable41KnotsSurviveALateOneWayHearing) {
+  Swarm s(config::loadScenario(std::string(SWARM_SOURCE_DIR) +
+                               "/configs/scenarios/thesis_table41.yaml"));
+  bool cut = true;
+  s.bus.setFilter([&cut](const msg::Trajectory& t, VehicleId receiver) {
+    return !(cut && t.vehicle == VehicleId(4) && receiver == VehicleId(5));
+  });
+  for (const auto& v : s.scenario.vehicles) s.add(v, 1000.0);
+  double t = s.run(1000.0, 1000.4, 0.02);
+  const msg::Trajectory& four = *s.vehicles[3]->published();
+  ASSERT_EQ(four.vehicle, VehicleId(4));
+  EXPECT_DOUBLE_EQ(four.knots.back(), 11.5) << "4 passes after 5 while 5 is deaf to it";
+  cut = false;
+  s.bus.replayLatest();
+  s.run(t, 1000.0 + s.scenario.runtime.timeout_wall_s, 0.02);
+  for (const auto& v : s.vehicles) {
+    EXPECT_EQ(v->phase(), msg::Phase::kArrived) << v->failureReason();
+    const msg::Trajectory& tr = *v->published();
+    EXPECT_TRUE(s.scenario.reference.matches(tr.vehicle, tr.knots))
+        << "vehicle " << tr.vehicle.value() << ": last knot " << tr.knots.back();
+  }
+  EXPECT_GE(minPairSeparation(s), s.scenario.separation_m - 1e-3);
+}
+
 /// The comparison cuts as the thesis prints: 10/13 is 0.769, not 0.770, and a knot off by a
 /// step (0.5) or a count off by one never matches.
 TEST(ReferenceKnots, CutToThePrintedDecimals) {

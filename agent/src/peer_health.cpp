@@ -56,6 +56,18 @@ HealthReview PeerHealth::review(const Inbox& in, PeerTable& peers, double now_wa
       r.changed = true;
     }
   }
+  // Deafness ranks a peer (cannotYield): when a peer starts or stops listing this vehicle, the
+  // ranking changed and the negotiation must run again. Without this, a pair that heard each
+  // other only after both had rescaled kept a rank one of them computed while the other was
+  // still deaf (thesis_table41: vehicles 4 and 5 ended with each other's knot shifts).
+  std::set<VehicleId> deaf;
+  for (const auto& [pid, peer] : peers.peers()) {
+    if (deafToMe(peer)) deaf.insert(pid);
+  }
+  if (deaf != deaf_) {
+    deaf_ = std::move(deaf);
+    r.changed = true;
+  }
   // A peer whose states have not listed this vehicle for a while lacks its trajectory (it never
   // arrived, or the peer declared this vehicle lost under loss and waits for a newer one).
   // Shorter gaps are the normal lag between a trajectory and the next state.

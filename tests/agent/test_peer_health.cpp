@@ -60,6 +60,24 @@ struct Fixture : ::testing::Test {
   }
 };
 
+/// A peer that starts listing this vehicle (or stops) ranks differently (cannotYield): the
+/// review says the negotiation changed, once per change.
+TEST_F(Fixture, PeerStartingOrStoppingToListThisVehicleChangesTheRanking) {
+  offer(2, kT0);
+  Inbox deaf;
+  state(deaf, 2, kT0, kT0, {VehicleId(3)});
+  EXPECT_TRUE(health.review(deaf, table, kT0, true).changed) << "became deaf to this vehicle";
+  EXPECT_TRUE(health.cannotYield(table.peers().at(VehicleId(2))));
+  Inbox still;
+  state(still, 2, kT0 + 0.05, kT0 + 0.05, {VehicleId(3)});
+  EXPECT_FALSE(health.review(still, table, kT0 + 0.05, true).changed);
+  Inbox hears;
+  state(hears, 2, kT0 + 0.1, kT0 + 0.1, {VehicleId(1), VehicleId(3)});
+  EXPECT_TRUE(health.review(hears, table, kT0 + 0.1, true).changed) << "now lists this vehicle";
+  EXPECT_FALSE(health.cannotYield(table.peers().at(VehicleId(2))));
+  EXPECT_FALSE(health.review(hears, table, kT0 + 0.15, true).changed);
+}
+
 TEST_F(Fixture, SilentPeerIsLostOnceAndHeardAgain) {
   offer(2, kT0);
   Inbox in;

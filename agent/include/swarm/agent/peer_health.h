@@ -55,7 +55,8 @@ class PeerHealth {
   /// Start of a loop iteration: a gap longer than loop_stall_wall_s since the last one was this
   /// vehicle's own stall, so it does not count as the peers' silence.
   void beginStep(double now_wall_s, PeerTable& peers);
-  /// After `in` was offered to the table: clock changes, lost and heard-again peers, peers deaf
+  /// After `in` was offered to the table: clock changes, lost and heard-again peers, peers that
+  /// became deaf to this vehicle or stopped being so (both change the ranking), peers deaf
   /// to this vehicle for too long. `published` says whether this vehicle has a trajectory out.
   HealthReview review(const Inbox& in, PeerTable& peers, double now_wall_s, bool published);
   /// Logs digest mismatches that lasted beyond the grace period, once each.
@@ -90,6 +91,7 @@ class PeerHealth {
   std::set<VehicleId> heard_again_;      ///< lost peers heard again since their loss
   std::set<VehicleId> mismatch_logged_;  ///< lasting digest mismatches already reported
   std::map<VehicleId, double> deaf_since_wall_s_;
+  std::set<VehicleId> deaf_;  ///< peers deaf to this vehicle at the last review
 };
 
 }  // namespace swarm::agent
