@@ -59,7 +59,9 @@ bool PeerTable::offerState(const msg::VehicleState& s, double received_wall_s, s
   if (it == peers_.end()) return true;
   Peer& p = it->second;
   p.state = s;
-  p.state_received_at_s = received_wall_s;
+  // Never earlier than before: a state that arrived during this vehicle's own stall must not
+  // undo the silence the stall forgave (forgiveSilence moved the mark past the stall).
+  p.state_received_at_s = std::max(p.state_received_at_s, received_wall_s);
   p.clock.add(s.sent_wall_s, received_wall_s);
   return true;
 }

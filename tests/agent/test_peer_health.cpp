@@ -78,6 +78,22 @@ TEST_F(Fixture, PeerStartingOrStoppingToListThisVehicleChangesTheRanking) {
   EXPECT_FALSE(health.review(hears, table, kT0 + 0.15, true).changed);
 }
 
+/// States that arrived during this vehicle's own stall (their arrival is stamped by the
+/// transport, inside the stall) must not undo the silence the stall forgave.
+TEST_F(Fixture, StatesThatArrivedDuringOwnStallDoNotMakeAPeerLost) {
+  offer(2, kT0);
+  Inbox first;
+  state(first, 2, kT0, kT0);
+  health.beginStep(kT0, table);
+  health.review(first, table, kT0, true);
+  health.beginStep(kT0 + 3.0, table);  // this loop stalled for 3 s
+  Inbox during;
+  state(during, 2, kT0 + 0.5, kT0 + 0.5);  // arrived 0.5 s into the stall
+  EXPECT_FALSE(health.review(during, table, kT0 + 3.0, true).changed);
+  EXPECT_FALSE(table.peers().at(VehicleId(2)).lost);
+  EXPECT_EQ(count("lost liveliness"), 0);
+}
+
 TEST_F(Fixture, SilentPeerIsLostOnceAndHeardAgain) {
   offer(2, kT0);
   Inbox in;
