@@ -11,11 +11,6 @@
 
 namespace swarm::agent {
 
-namespace {
-/// Two launch times this close are one launch (adopted proposals are copied exactly).
-constexpr double kSameLaunchWallS = 1e-3;
-}  // namespace
-
 void NegotiatorOptions::validate() const {
   if (!(separation_m > 0.0) || !std::isfinite(separation_m)) {
     throw std::invalid_argument("negotiation.separation_m must be positive (" +
@@ -57,12 +52,14 @@ void Negotiator::setBase(spline::BSpline curve, std::vector<Vec3> route,
   timing_ = {};
   resolved_ = false;
   last_inputs_.reset();
-  relations_.clear();
+  meets_.clear();
 }
 
-std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(
-    const PeerTable& peers, const PeerHealth& health, const PeerObstructions& view,
-    double now_wall_s, double launch_wall_s, NegotiationRound* round) {
+std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(const PeerTable& peers,
+                                                                 const PeerHealth& health,
+                                                                 const PeerObstructions& view,
+                                                                 double now_wall_s,
+                                                                 NegotiationRound* round) {
   std::vector<conflict::RankEntry> entries{{self_, conflict::RankTier::kNegotiating, &base_->path}};
   for (const auto& [pid, peer] : peers.peers()) {
     // Lost and failed vehicles cannot yield any more and flying ones will not: they rank first.
@@ -85,29 +82,15 @@ std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(
     if (v == self_) break;
     ++round->rank;
     const Peer& peer = peers.peers().at(v);
-    const double separation = health.separationFrom(peer, options_.separation_m, 1.0);
-    auto cached = relations_.find(v);
-    if (cached == relations_.end() || cached->second.revision != peer.trajectory.revision) {
-      PathRelation rel;
-      rel.revision = peer.trajectory.revision;
-      rel.meets =
+    auto cached = meets_.find(v);
+    if (cached == meets_.end() || cached->second.first != peer.trajectory.revision) {
+      const bool meets =
           conflict::pairPriority(self_, base_->path, v, peer.path, options_.separation_m).meets;
-      // Margin as for keep-outs: the thesis knot shift moves the first spans by millimetres.
-      const Vec3 start = peer.trajectory.control_points.front();
-      const double keep_m = separation * options_.keep_out_margin;
-      rel.clear_of_start = std::none_of(base_->path.points.begin(), base_->path.points.end(),
-                                        [&](const Vec3& p) { return (p - start).norm() < keep_m; });
-      cached = relations_.insert_or_assign(v, rel).first;
+      cached = meets_.insert_or_assign(v, std::make_pair(peer.trajectory.revision, meets)).first;
     }
-    const bool launches_with_us =
-        peer.trajectory.status == msg::TrajectoryStatus::kNegotiating &&
-        std::abs(peer.trajectory.launch_wall_s + health.clockCorrection_s(peer) - launch_wall_s) <=
-            kSameLaunchWallS &&
-        cached->second.clear_of_start;
-    const bool settled = peer.lost ||
-                         peer.trajectory.status != msg::TrajectoryStatus::kNegotiating ||
-                         launches_with_us;
-    above_settled_ = above_settled_ && (settled || !cached->second.meets);
+    const bool settled = peer.lost || peer.trajectory.status != msg::TrajectoryStatus::kNegotiating;
+    above_settled_ = above_settled_ && (settled || !cached->second.second);
+    const double separation = health.separationFrom(peer, options_.separation_m, 1.0);
     round->inputs.insert(
         round->inputs.end(),
         {static_cast<double>(v.value()), static_cast<double>(peer.trajectory.revision),

@@ -273,8 +273,8 @@ void Vehicle::negotiate(double now_wall_s) {
   if (!negotiation_dirty_ || launch_.holdingForUnheard()) return;
   negotiation_dirty_ = false;
   NegotiationRound round;
-  std::vector<conflict::Obstruction> higher = negotiator_.obstructionsAbove(
-      peers_, health_, view_, now_wall_s, launch_.launch_wall_s(), &round);
+  std::vector<conflict::Obstruction> higher =
+      negotiator_.obstructionsAbove(peers_, health_, view_, now_wall_s, &round);
   // Predicted obstacles move with now: any of them makes the inputs new.
   for (conflict::Obstruction& o :
        obstacles_.obstructions(now_wall_s, clock_, world_.bounds(), world_.safetyDistance())) {

@@ -70,13 +70,11 @@ class Negotiator {
   bool hasBase() const { return base_.has_value(); }
   const BasePlan& base() const { return *base_; }
 
-  /// The obstructions of the vehicles ranked above this one, seen from now on; launch_wall_s is
-  /// this vehicle's agreed launch (aboveSettled lets it launch with those above who launch then).
+  /// The obstructions of the vehicles ranked above this one, seen from now on.
   std::vector<conflict::Obstruction> obstructionsAbove(const PeerTable& peers,
                                                        const PeerHealth& health,
                                                        const PeerObstructions& view,
-                                                       double now_wall_s, double launch_wall_s,
-                                                       NegotiationRound* round);
+                                                       double now_wall_s, NegotiationRound* round);
   /// Finds the knot rescaling that passes every obstruction, launching at launch_sim_s; skipped
   /// when round.inputs equal the last rescale's (a peer ranked below changed, or nothing did).
   NegotiationRound rescale(const std::vector<conflict::Obstruction>& obstructions,
@@ -118,15 +116,9 @@ class Negotiator {
   std::vector<double> rescaledWaypointTimes() const;
   /// The current timing passes everyone ranked above.
   bool resolved() const { return resolved_; }
-  /// Everyone ranked above whose path meets this one has committed, cannot yield, or launches
-  /// at this vehicle's launch time while this path keeps clear of its start. A vehicle waits
-  /// only for those its trajectory can meet (paths apart never conflict, whatever the timing),
-  /// so independent groups launch in parallel. It need not wait for one that launches with it:
-  /// inside the launch guard that one's published trajectory stands, so at the launch time it
-  /// either flies exactly that trajectory, which this one's rescaling passes, or stays at its
-  /// start (a hold, a relaunch, a late start), which this path keeps clear of; it then
-  /// negotiates anew below this committed vehicle. Before this, launches serialised along
-  /// every chain of meeting paths, one guard and wait step (15 s simulated in swarm32) a link.
+  /// Everyone ranked above whose path meets this one has committed or cannot yield: a vehicle
+  /// waits only for those its trajectory can meet (paths apart never conflict, whatever the
+  /// timing), so independent groups launch in parallel.
   bool aboveSettled() const { return above_settled_; }
 
  private:
@@ -143,14 +135,9 @@ class Negotiator {
   std::optional<std::vector<double>> last_inputs_;
   std::vector<roadmap::KeepOut> keep_out_;
   std::set<VehicleId> paths_kept_out_of_;
-  /// What the base path does with a peer's path, by peer revision (paths change only with a
+  /// Whether each peer's path meets the base path, by peer revision (paths change only with a
   /// new revision; the cache empties with a new base).
-  struct PathRelation {
-    std::uint32_t revision = 0;
-    bool meets = false;           ///< the paths come within the separation somewhere
-    bool clear_of_start = false;  ///< the base path keeps clear of the peer's start
-  };
-  std::map<VehicleId, PathRelation> relations_;
+  std::map<VehicleId, std::pair<std::uint32_t, bool>> meets_;
 };
 
 }  // namespace swarm::agent
