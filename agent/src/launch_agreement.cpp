@@ -56,11 +56,11 @@ bool LaunchAgreement::consider(double proposed_wall_s, double deadband_s, double
 
 LaunchDecision LaunchAgreement::decide(double now_wall_s, const LaunchSituation& s) {
   if (now_wall_s < launch_wall_s_) return LaunchDecision::kNotYet;
-  if (!s.roster_complete && !peerWaitOver(now_wall_s)) {
-    // Someone of the scenario is still silent: a plan made without it may be unsafe. The
-    // launch stays a whole window ahead, so once it is heard the swarm has a window to fit it
-    // in (a guard and a step were too short for a 32-vehicle rank chain: most relaunched).
-    launch_wall_s_ = now_wall_s + options_.negotiation_window_wall_s;
+  const double wait_until =
+      ready_wall_s_ + options_.negotiation_window_wall_s + options_.peer_wait_wall_s;
+  if (!s.roster_complete && now_wall_s < wait_until) {
+    // Someone of the scenario is still silent: a plan made without it may be unsafe.
+    launch_wall_s_ = now_wall_s + options_.launch_guard_wall_s + options_.wait_step_wall_s;
     return LaunchDecision::kWaitForSilent;
   }
   if (s.unheard) {

@@ -261,15 +261,6 @@ void Vehicle::applyObstacles(const std::vector<msg::Obstacle>& obstacles, double
 }
 
 void Vehicle::negotiate(double now_wall_s) {
-  // Silent scenario vehicles count only once the wait for them is over: before, the vehicle
-  // cannot launch anyway, and planning around starts of vehicles that are merely not heard
-  // yet made early rounds unresolvable (a 400 s delay search, then a permanent keep-out and a
-  // re-route: 40 s of one swarm32 vehicle's loop).
-  const bool wait_over = launch_.peerWaitOver(now_wall_s);
-  if (wait_over != peer_wait_over_) {
-    peer_wait_over_ = wait_over;
-    negotiation_dirty_ = true;
-  }
   if (!negotiation_dirty_ || launch_.holdingForUnheard()) return;
   negotiation_dirty_ = false;
   NegotiationRound round;
@@ -281,13 +272,9 @@ void Vehicle::negotiate(double now_wall_s) {
     higher.push_back(std::move(o));
     round.inputs.push_back(now_wall_s);
   }
-  const std::vector<VehicleId> never_heard = health_.neverHeard(peers_);
-  for (VehicleId v : never_heard) round.inputs.push_back(-1.0 - v.value());
-  round.inputs.push_back(wait_over ? 1.0 : 0.0);
-  if (wait_over) {
-    for (conflict::Obstruction& o : view_.unheardStarts(peers_, now_wall_s)) {
-      higher.push_back(std::move(o));
-    }
+  for (VehicleId v : health_.neverHeard(peers_)) round.inputs.push_back(-1.0 - v.value());
+  for (conflict::Obstruction& o : view_.unheardStarts(peers_, now_wall_s)) {
+    higher.push_back(std::move(o));
   }
   const double launch_sim_s = clock_.toSim_s(launch_.launch_wall_s());
   round.inputs.push_back(launch_sim_s);
@@ -305,10 +292,7 @@ void Vehicle::negotiate(double now_wall_s) {
                                published_->launch_wall_s != launch_.launch_wall_s();
   round = negotiator_.rescale(higher, launch_sim_s, round);
   if (round.skipped && !published_stale) return;
-  // Re-routing adds keep-outs for good: only on a complete picture of the swarm.
-  const bool roster_settled = never_heard.empty() || wait_over;
-  if (!round.skipped && !negotiator_.resolved() && roster_settled &&
-      reroute(higher, launch_sim_s)) {
+  if (!round.skipped && !negotiator_.resolved() && reroute(higher, launch_sim_s)) {
     round.changed = true;
   }
   const conflict::RescaleResult& r = negotiator_.timing();

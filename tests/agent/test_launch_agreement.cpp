@@ -55,8 +55,7 @@ TEST(LaunchAgreement, WaitsForSilentVehiclesUntilThePeerWaitEnds) {
   LaunchSituation s = ready();
   s.roster_complete = false;
   EXPECT_EQ(a.decide(kBoot + 3.0, s), LaunchDecision::kWaitForSilent);
-  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 3.0 + a.options().negotiation_window_wall_s)
-      << "a whole window to fit the silent one in once it is heard";
+  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 4.5);
   // After window + peer wait it launches without them, at a launch time still ahead.
   EXPECT_EQ(a.decide(kBoot + 8.0, s), LaunchDecision::kLate);
   EXPECT_GT(a.launch_wall_s(), kBoot + 8.0);

@@ -22,8 +22,8 @@ struct LaunchOptions {
   double negotiation_window_wall_s = 3.0;  ///< from readiness to the proposed launch
   double launch_guard_wall_s = 1.0;        ///< a launch this close is no longer moved later
   double peer_wait_wall_s = 5.0;           ///< extra time to wait for silent scenario vehicles
-  /// How far a launch moves while someone ranked above has not committed, or when a vehicle
-  /// was ready late (beyond the guard, so peers still negotiating adopt it).
+  /// How far a launch moves while a scenario vehicle is still silent or someone ranked above
+  /// has not committed (beyond the guard, so peers still negotiating adopt it).
   double wait_step_wall_s = 0.5;
   /// How long past its launch time a vehicle may wait for those ranked above before its launch
   /// moves later.
@@ -41,7 +41,7 @@ struct LaunchOptions {
 /// What the vehicle should do now.
 enum class LaunchDecision {
   kNotYet,         ///< before the launch time
-  kWaitForSilent,  ///< a scenario vehicle is still silent: the launch moved a window ahead
+  kWaitForSilent,  ///< a scenario vehicle is still silent: the launch moved a little later
   kStartHold,      ///< a vehicle others hear is unheard here: start holding (announce it)
   kHold,           ///< still holding for it
   kHoldAndRejoin,  ///< still holding, and a DDS rejoin is due
@@ -85,12 +85,6 @@ class LaunchAgreement {
   /// Inside the guard the published trajectory stands: others may already rely on it.
   bool frozen(double now_wall_s) const {
     return now_wall_s >= launch_wall_s_ - options_.launch_guard_wall_s;
-  }
-  /// The wait for silent scenario vehicles is over (readiness + window + peer wait): from now
-  /// on the vehicle launches without them, keeping clear of their starts.
-  bool peerWaitOver(double now_wall_s) const {
-    return now_wall_s >=
-           ready_wall_s_ + options_.negotiation_window_wall_s + options_.peer_wait_wall_s;
   }
   /// Holding until a vehicle others hear is heard here.
   bool holdingForUnheard() const { return holding_; }

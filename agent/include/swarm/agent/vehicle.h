@@ -159,8 +159,6 @@ class Vehicle {
   bool finished_ = false;
   std::string failure_;
   bool negotiation_dirty_ = true;  ///< knowledge changed since the last negotiation
-  /// The launch agreement's wait for silent vehicles was over at the last negotiation.
-  bool peer_wait_over_ = false;
   std::optional<msg::Trajectory> published_;
   std::uint32_t revision_ = 0;
   std::optional<std::uint32_t> beacon_curve_revision_;  ///< revision of the curve it was told
