@@ -34,9 +34,10 @@ struct DdsOptions {
   std::string discovery_server = "127.0.0.1:11811";
   /// Participant lease: a silent participant is dropped after this long (Fast DDS: 20 s).
   /// Long on purpose: a killed vehicle is found by its writer's liveliness (liveliness_lease_s),
-  /// and dropping a participant is what Fast DDS 2.9 can abort on (an assertion in
-  /// PDP::check_remote_participant_liveliness when the lease timer races the removal); with 33
-  /// processes on 2 cores a stalled receiver dropped live peers at 2.5 s and aborted swarm32.
+  /// so a starved receiver (33 processes on 2 cores) need not drop live peers. Dropping or
+  /// removing a participant is where Fast DDS 2.9 can abort (an assertion in
+  /// PDP::check_remote_participant_liveliness when a lease timer races the removal); the long
+  /// lease removes one cause, not the abort itself (docs/benchmarks.md, swarm32).
   double participant_lease_s = 10.0;
   /// Participant announcements: often, so a participant that missed another's first
   /// announcements (loss, a late start) discovers it within a second.
