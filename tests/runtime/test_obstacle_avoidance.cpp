@@ -174,6 +174,12 @@ TEST(ObstacleAvoidance, NewStaticObstacleOnlyVehicleOneReplansWithTheThesisSplin
   ASSERT_NE(yaml.find(planner), std::string::npos);
   yaml.insert(yaml.find(planner) + planner.size(),
               "trajectory: {spline: thesis, rescaling: thesis}\n");
+  // The thesis rescaling's 0.5 s knot steps can leave vehicle 1 relaunching a few times (3 s
+  // each) before it flies; the experiment is a new obstacle on its path in flight, so the
+  // obstacle appears later here (40 s instead of 20 s of simulated time, still ahead of it).
+  const std::string appear = "appear_at_s: 20.0";
+  ASSERT_NE(yaml.find(appear), std::string::npos);
+  yaml.replace(yaml.find(appear), appear.size(), "appear_at_s: 40.0");
   const std::string scenario = dir + "/new_obstacle5_thesis.yaml";
   std::ofstream(scenario) << yaml;
   ASSERT_EQ(launch(scenario, dir, 71, 400), 0) << readFile(dir + "/launch.err");
