@@ -11,6 +11,7 @@
 #include "swarm/agent/in_memory_bus.h"
 #include "swarm/agent/vehicle.h"
 #include "swarm/conflict/negotiation.h"
+#include "swarm/spline/thesis_spline.h"
 #include "swarm/spline/trajectory_fit.h"
 
 namespace swarm {
@@ -93,6 +94,113 @@ TEST(Rescale, ParkedOnThePathCannotBeFixedByWaiting) {
   EXPECT_FALSE(r.resolved);
   ASSERT_TRUE(r.blocker);
   EXPECT_EQ(*r.blocker, VehicleId(1));
+}
+
+/// A 1 m separation check of `mine` launched at 0 against `o`.
+bool inConflict(const spline::BSpline& mine, const conflict::Obstruction& o) {
+  return conflict::checkSeparation(conflict::makeTimedCurve(mine, 0.0), o.timed(), o.required_m)
+      .inConflict();
+}
+
+/// `base`'s knots after the leading p + 1 plus shift_s, built here rather than by the library.
+spline::BSpline withShiftedKnots(const spline::BSpline& base, double shift_s) {
+  std::vector<double> k = base.knots();
+  for (std::size_t i = static_cast<std::size_t>(base.degree()) + 1; i < k.size(); ++i) {
+    k[i] += shift_s;
+  }
+  return spline::BSpline(base.degree(), base.controlPoints(), std::move(k));
+}
+
+TEST(Rescale, ThesisModeShiftsTheKnotsByTheFewestHalfSecondsThatPass) {
+  // Two six-waypoint thesis curves over [0, 10] that reach the crossing (5, 5) together.
+  const auto high = spline::thesisSpline(
+      {{0, 5, 2}, {2, 5.5, 2}, {4, 5, 2}, {6, 5, 2}, {8, 4.5, 2}, {10, 5, 2}}, 0.0, 10.0);
+  const auto low = spline::thesisSpline(
+      {{5, 0, 2}, {5.5, 2, 2}, {5, 4, 2}, {5, 6, 2}, {4.5, 8, 2}, {5, 10, 2}}, 0.0, 10.0);
+  const conflict::Obstruction o = conflict::makeObstruction(VehicleId(1), high, 0.0, 1.0);
+  ASSERT_TRUE(inConflict(low, o));
+  int k_min = 1;
+  while (inConflict(withShiftedKnots(low, 0.5 * k_min), o)) ++k_min;
+  ASSERT_GE(k_min, 2) << "the example needs more than one step";
+  conflict::RescaleOptions options;
+  options.mode = config::RescalingMode::kThesis;
+  std::vector<spline::BSpline> offered;
+  options.admissible = [&](const spline::BSpline& c) {
+    offered.push_back(c);
+    return true;
+  };
+  const conflict::RescaleResult r = conflict::rescaleToPassAfter(low, 0.0, {o}, options);
+  ASSERT_TRUE(r.resolved);
+  EXPECT_DOUBLE_EQ(r.knot_shift_s, 0.5 * k_min);
+  EXPECT_EQ(r.factor, 1.0);
+  EXPECT_EQ(r.delay_s, 0.0);
+  const spline::BSpline flown = r.apply(low);
+  EXPECT_EQ(flown.controlPoints(), low.controlPoints());
+  ASSERT_EQ(flown.knots().size(), low.knots().size());
+  for (std::size_t i = 0; i < low.knots().size(); ++i) {
+    EXPECT_DOUBLE_EQ(flown.knots()[i], low.knots()[i] + (i <= 3 ? 0.0 : 0.5 * k_min)) << i;
+  }
+  EXPECT_FALSE(inConflict(flown, o));
+  // The limits and clearance check sees every candidate as it would be flown, shifted.
+  ASSERT_EQ(offered.size(), static_cast<std::size_t>(k_min + 1));
+  for (int k = 0; k <= k_min; ++k)
+    EXPECT_EQ(offered[k].knots(), withShiftedKnots(low, 0.5 * k).knots());
+  // A refused candidate is skipped: the next step is taken.
+  options.admissible = [&](const spline::BSpline& c) {
+    return c.knots() != withShiftedKnots(low, 0.5 * k_min).knots();
+  };
+  const conflict::RescaleResult skipped = conflict::rescaleToPassAfter(low, 0.0, {o}, options);
+  ASSERT_TRUE(skipped.resolved);
+  EXPECT_DOUBLE_EQ(skipped.knot_shift_s, 0.5 * (k_min + 1));
+}
+
+/// Straight rest-to-rest flights along x at y = 5 and along y at x = 5, crossing at (5, 5).
+struct Crossing : ::testing::Test {
+  const spline::BSpline east = fit({{0, 5, 2}, {10, 5, 2}});
+  const spline::BSpline east_near = fit({{2, 5, 2}, {10, 5, 2}});  // 2 m closer to the crossing
+  const spline::BSpline north = fit({{5, 0, 2}, {5, 10, 2}});
+  const conflict::PathSamples p_east = conflict::samplePath(east);
+  const conflict::PathSamples p_east_near = conflict::samplePath(east_near);
+  const conflict::PathSamples p_north = conflict::samplePath(north);
+  /// a before b, checked to be the mirror of b before a.
+  std::optional<bool> first(VehicleId a, const conflict::PathSamples& pa, const spline::BSpline& ca,
+                            double a_start_s, VehicleId b, const conflict::PathSamples& pb,
+                            const spline::BSpline& cb, double b_start_s, double tie_s) const {
+    const auto ta = conflict::makeTimedCurve(ca, a_start_s);
+    const auto tb = conflict::makeTimedCurve(cb, b_start_s);
+    const auto ab = conflict::passesFirstInFlight(a, pa, ta, b, pb, tb, 1.0, tie_s);
+    const auto ba = conflict::passesFirstInFlight(b, pb, tb, a, pa, ta, 1.0, tie_s);
+    EXPECT_EQ(ab.has_value(), ba.has_value());
+    if (ab && ba) EXPECT_NE(*ab, *ba) << "mirror";
+    return ab;
+  }
+};
+
+TEST_F(Crossing, InFlightTheEarlierArrivalAtTheMeetingPassesFirst) {
+  // North launched 3 s later: east reaches the crossing first, whatever the ids.
+  EXPECT_EQ(first(VehicleId(2), p_east, east, 0.0, VehicleId(1), p_north, north, 3.0, 0.5), true);
+  EXPECT_EQ(first(VehicleId(1), p_east, east, 3.0, VehicleId(2), p_north, north, 0.0, 0.5), false);
+  // Time beats geometry: east_near is closer along its path but launched 4 s later.
+  EXPECT_EQ(
+      first(VehicleId(1), p_east_near, east_near, 4.0, VehicleId(2), p_north, north, 0.0, 0.5),
+      false);
+}
+
+TEST_F(Crossing, InFlightATieIsDecidedByClosenessThenById) {
+  // Within tie_s the thesis's rule decides: east_near is 2 m closer to the crossing.
+  EXPECT_EQ(
+      first(VehicleId(2), p_east_near, east_near, 0.0, VehicleId(1), p_north, north, 0.0, 100.0),
+      true);
+  // Mirror images arrive together at equal arc lengths: the lower id passes first.
+  EXPECT_EQ(first(VehicleId(1), p_east, east, 0.0, VehicleId(2), p_north, north, 0.0, 0.5), true);
+  EXPECT_EQ(first(VehicleId(2), p_east, east, 0.0, VehicleId(1), p_north, north, 0.0, 0.5), false);
+}
+
+TEST_F(Crossing, InFlightPathsThatNeverMeetHaveNoOrder) {
+  const spline::BSpline far = fit({{0, 50, 2}, {10, 50, 2}});
+  EXPECT_EQ(first(VehicleId(1), conflict::samplePath(far), far, 0.0, VehicleId(2), p_north, north,
+                  0.0, 0.5),
+            std::nullopt);
 }
 
 /// A swarm of Vehicle objects on one bus, stepped with a simulated wall clock.

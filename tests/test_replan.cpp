@@ -137,6 +137,20 @@ struct Replanning : ::testing::Test {
   ReplanOptions options;
 };
 
+TEST_F(Replanning, ThesisModeShortensInFlightOnlyPathsOfMoreThanFiveSegments) {
+  // Alg. 3.1.1's rule, as planVehicle applies it before launch: a free straight line of five
+  // segments is kept as it is in thesis mode, shortened to its ends otherwise; six are shortened.
+  PlanOptions thesis_options = plan_options;
+  thesis_options.spline = config::SplineConstruction::kThesis;
+  const WorldValidity thesis(world, thesis_options);
+  std::vector<Vec3> line;
+  for (int i = 0; i <= 5; ++i) line.push_back(Vec3(2.0 + 1.5 * i, 6, 3));
+  EXPECT_EQ(thesis.shortened(line), line);
+  EXPECT_EQ(validity.shortened(line), (std::vector<Vec3>{line.front(), line.back()}));
+  line.push_back(Vec3(11, 6, 3));
+  EXPECT_EQ(thesis.shortened(line), (std::vector<Vec3>{line.front(), line.back()}));
+}
+
 /// An operator's route: start → via → goal as given, through every via point, in both spline
 /// constructions; a leg through an obstacle is refused.
 TEST_F(Replanning, ViaRouteIsFlownAsGivenAndABlockedLegIsRefused) {

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "swarm/core/random.h"
 #include "swarm/spline/thesis_spline.h"
@@ -175,16 +177,92 @@ TEST(ThesisSpline, KnotShiftIsUndoneForRankingAndNothingElse) {
   EXPECT_EQ(withoutKnotShift(stretched).knots(), stretched.knots()) << "uniform: no shift";
   const BSpline spliced = base.withKnotInserted(3.3, 1);
   EXPECT_EQ(withoutKnotShift(spliced).knots(), spliced.knots()) << "not uniform: left alone";
-  // The shifted curve stays within millimetres of the base curve's path.
-  double moved = 0.0;
-  for (int i = 0; i <= 200; ++i) {
-    const Vec3 p = shifted.eval(shifted.duration() * i / 200.0);
-    double best = 1e9;
-    for (int j = 0; j <= 4000; ++j)
-      best = std::min(best, (base.eval(10.0 * j / 4000.0) - p).norm());
-    moved = std::max(moved, best);
+}
+
+/// Largest distance from a point of `a` to the path of `b`: `a` at n + 1 points uniform in its
+/// parameter, each against the polyline through n + 1 such points of `b` (segment distance, so
+/// the polyline's chord error, below 0.1 mm here, is the only error besides the sampling).
+double farthestFromPath(const BSpline& a, const BSpline& b, int n) {
+  std::vector<Vec3> q(n + 1);
+  for (int j = 0; j <= n; ++j) q[j] = b.eval(b.tBegin() + b.duration() * j / n);
+  double worst = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const Vec3 p = a.eval(a.tBegin() + a.duration() * i / n);
+    double best = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < n; ++j) {
+      const Vec3 s = q[j + 1] - q[j];
+      const double t = std::clamp((p - q[j]).dot(s) / s.squaredNorm(), 0.0, 1.0);
+      best = std::min(best, (q[j] + t * s - p).norm());
+    }
+    worst = std::max(worst, best);
   }
-  EXPECT_LT(moved, 0.05);
+  return worst;
+}
+
+/// How far the knot shift moves the path: the larger one-sided distance, both ways.
+double pathMoved(const BSpline& base, const BSpline& shifted) {
+  constexpr int kSamples = 2000;
+  return std::max(farthestFromPath(shifted, base, kSamples),
+                  farthestFromPath(base, shifted, kSamples));
+}
+
+/// configs/scenarios/thesis_table41.yaml's five six-waypoint routes (start, four via, goal).
+const std::vector<std::vector<Vec3>> kTable41Routes{
+    {{0, -2, 2}, {2, -1.5, 2}, {8, 0, 2}, {16, 0, 2}, {22, -1.5, 2}, {24, -2, 2}},
+    {{0, 8, 2}, {2, 8.5, 2}, {8, 9, 2}, {16, 9, 2}, {22, 8.5, 2}, {24, 8, 2}},
+    {{0, 2, 2}, {2, 1.5, 2}, {8, 0, 2}, {16, 0, 2}, {22, 1.5, 2}, {24, 2, 2}},
+    {{-1, -4, 2}, {1.5, -3.2, 2}, {8, 0, 2}, {16, 0, 2}, {22, -3.5, 2}, {24, -4.5, 2}},
+    {{-1, 4, 2}, {1.5, 3.2, 2}, {8, 0, 2}, {16, 0, 2}, {22, 3.5, 2}, {24, 4.5, 2}}};
+
+TEST(ThesisSpline, KnotShiftMovesTable41PathsByTheDocumentedMillimetres) {
+  // docs/architecture.md ("Rescaling"): on Table 4-1's setting (the five routes over uniform
+  // [0, 10] knots, δ = 0.5, 1.0, 1.5) the shift moves a path by at most 6.8 mm (vehicles 4 and 5
+  // at δ = 1.5), nothing where the first legs are straight (vehicles 1 and 3: the curve only
+  // slides along them). The moved part lies in the first p + 1 spans. These are the curves the
+  // safety checks see: the conflict check and RescaleOptions::admissible (limits, clearance)
+  // take the shifted curve itself, so the millimetres are checked, never assumed away.
+  constexpr double kTolM = 0.05e-3;
+  const std::vector<double> deltas{0.5, 1.0, 1.5};
+  const std::vector<std::vector<double>> moved_mm{
+      {0.0, 0.0, 0.0}, {2.47, 4.37, 5.82}, {0.0, 0.0, 0.0}, {2.88, 5.09, 6.78}, {2.88, 5.09, 6.78}};
+  for (std::size_t v = 0; v < kTable41Routes.size(); ++v) {
+    const BSpline base = thesisSpline(kTable41Routes[v], 0.0, 10.0);
+    ASSERT_EQ(base.controlPoints().size(), 16u);
+    for (std::size_t k = 0; k < deltas.size(); ++k) {
+      const BSpline shifted = base.withKnotsShiftedAfterStart(deltas[k]);
+      EXPECT_NEAR(pathMoved(base, shifted), moved_mm[v][k] * 1e-3, kTolM)
+          << "vehicle " << v + 1 << ", δ " << deltas[k];
+      // From knot u_{2p+1} on the shifted curve is the base curve δ later.
+      for (double t = shifted.knots()[7]; t <= shifted.tEnd(); t += 0.05) {
+        EXPECT_LT((shifted.eval(t) - base.eval(t - deltas[k])).norm(), 1e-12) << t;
+      }
+    }
+  }
+}
+
+TEST(ThesisSpline, KnotShiftLowersTheLaunchSpeedStepButDoesNotRemoveIt) {
+  // The thesis curve starts moving, at C'(u_p) = 3·(P_1 − P_0)/(u_{p+1} − u_p): a vehicle
+  // hovering at its start steps to that speed. The shift lengthens u_{p+1} − u_p by δ, so the
+  // step shrinks (vehicle 5 of Table 4-1: 3.41 m/s, then 2.07, 1.48, 1.16 m/s) but stays, and the
+  // speed bound that the limits check certifies covers it and never grows.
+  const BSpline base = thesisSpline(kTable41Routes[4], 0.0, 10.0);
+  const double leg = (base.controlPoints()[1] - base.controlPoints()[0]).norm();
+  const double h = 10.0 / 13.0;
+  EXPECT_NEAR(base.derivative(base.tBegin(), 1).norm(), 3.0 * leg / h, 1e-9);
+  EXPECT_NEAR(base.derivative(base.tBegin(), 1).norm(), 3.41, 0.005);
+  const double base_bound = limitBounds(base, 1e-3).speed_mps;
+  double previous = base.derivative(base.tBegin(), 1).norm();
+  for (double delta : {0.5, 1.0, 1.5}) {
+    const BSpline shifted = base.withKnotsShiftedAfterStart(delta);
+    const double launch = shifted.derivative(shifted.tBegin(), 1).norm();
+    EXPECT_NEAR(launch, 3.0 * leg / (h + delta), 1e-9) << delta;
+    EXPECT_LT(launch, previous) << delta;
+    EXPECT_GT(launch, 1.0) << "still a step from rest at δ " << delta;
+    previous = launch;
+    const double bound = limitBounds(shifted, 1e-3).speed_mps;
+    EXPECT_GE(bound, launch);
+    EXPECT_LE(bound, base_bound * (1.0 + 1e-3));
+  }
 }
 
 }  // namespace

@@ -8,9 +8,11 @@
 /// the thesis' rule for each pair whose *paths* come within the required separation — the
 /// vehicle with the shorter arc length to that meeting region passes first, ties by lower id —
 /// and a fixed tie-break that turns the pairwise rule into one total order. The rank uses path
-/// geometry only, and time scaling never changes geometry, so ranks never change while vehicles
-/// rescale. A vehicle's trajectory is a pure function of its own path and the trajectories of
-/// the vehicles ranked above it (it stretches its knots just enough to pass after all of them).
+/// geometry only: stretching or shifting all knots keeps it, and the thesis's knot shift, which
+/// moves the first p + 1 spans by millimetres (BSpline::withKnotsShiftedAfterStart), is undone
+/// before ranking (spline::withoutKnotShift), so ranks never change while vehicles rescale. A
+/// vehicle's trajectory is a pure function of its own path and the trajectories of the vehicles
+/// ranked above it (it retimes its knots just enough to pass after all of them).
 /// By induction on the rank, the first vehicle never changes, and once the first k are fixed the
 /// (k+1)-th is fixed after one computation: with n vehicles the swarm settles after at most n
 /// rounds of message propagation, and nobody republishes an unchanged trajectory.
@@ -48,7 +50,8 @@ struct PathSamples {
 
 /// Samples the curve's geometry every spacing_m or finer (chord length approximates arc length),
 /// uniformly in its parameter: sample i of n is at the fraction i/n of the domain, which stays
-/// true of any curve retimed from it by a stretch or shift of its knots.
+/// true of any curve retimed from it by a stretch or shift of all its knots (not of the thesis's
+/// shift of the knots after the leading p + 1, which lengthens the first span only).
 PathSamples samplePath(const spline::BSpline& curve, double spacing_m = 0.2);
 
 /// Which of two vehicles passes first where their paths meet.
@@ -75,8 +78,10 @@ PairPriority pairPriority(VehicleId a, const PathSamples& pa, VehicleId b, const
 /// reaches the meeting region earlier on its timed trajectory goes first (the order their
 /// negotiation gave them, so a vehicle ahead never waits for one behind it), and when both
 /// reach it within tie_s of each other, pairPriority's geometric rule decides. pa and pb sample
-/// the curves of ta and tb (or curves they were retimed from). nullopt when the paths never
-/// meet. Symmetric: swapping a and b negates the answer.
+/// the curves of ta and tb (or curves they were retimed from by stretching or shifting all
+/// knots); a time is read as begin + fraction·duration, so samples taken before a thesis knot
+/// shift δ give a time early by δ·(1 − fraction). nullopt when the paths never meet.
+/// Symmetric: swapping a and b negates the answer.
 std::optional<bool> passesFirstInFlight(VehicleId a, const PathSamples& pa, const TimedCurve& ta,
                                         VehicleId b, const PathSamples& pb, const TimedCurve& tb,
                                         double required_m, double tie_s);

@@ -63,6 +63,8 @@ class WorldValidity final : public ValidityChecker {
   std::optional<std::vector<Vec3>> routeFrom(const Vec3& from, const Vec3& velocity_mps,
                                              const Vec3& to,
                                              const std::vector<Vec3>& previous) const override;
+  /// Alg. 3.1.1 on the map at the safety distance and the query's keep-outs; in the thesis's
+  /// spline mode only on paths of more than five segments, as planVehicle does before launch.
   std::vector<Vec3> shortened(const std::vector<Vec3>& waypoints) const override;
 
  private:

@@ -65,10 +65,13 @@ class BSpline {
   /// Same curve, every knot moved by delta_s.
   BSpline shiftedInTime(double delta_s) const;
   /// The thesis's time scaling (Ch. 4, Table 4-1): every knot after the leading p + 1 moved by
-  /// delta_s ≥ 0. From knot u_{2p+1} on the curve is the same motion delta_s later; before it
-  /// the first p spans are stretched and their basis functions change, so the geometry there
-  /// moves slightly (a caller checks the result, not the original). Knot spacings only grow,
-  /// so the hodograph's control points (and the speed bound) never grow.
+  /// delta_s ≥ 0. Only the first span [u_p, u_{p+1}] gets longer (by delta_s), but the p + 1
+  /// basis functions N_{0..p} span both unmoved and moved knots and change shape; they are
+  /// non-zero up to u_{2p+1}, so over the first p + 1 spans the geometry moves slightly (within
+  /// the hull of P_0..P_{2p}; a caller checks the result, not the original). From u_{2p+1} on
+  /// the curve is the same motion delta_s later. Knot spacings only grow, so the hodograph's
+  /// control points (and the speed bound) never grow; the launch speed, p·|P_1 − P_0| over the
+  /// first span's length, drops but stays a step from rest unless P_1 = P_0.
   BSpline withKnotsShiftedAfterStart(double delta_s) const;
   /// The same curve with knot t inserted `times` more times (Boehm's algorithm, Piegl &
   /// Tiller A5.1 applied once per insertion); the geometry and timing do not change.

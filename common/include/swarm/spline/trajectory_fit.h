@@ -1,5 +1,6 @@
 #pragma once
-/// Cubic B-spline through waypoints with pseudo-control points, timed within v_max and a_max.
+/// Cubic B-spline through waypoints by global interpolation, timed within v_max and a_max (the
+/// thesis's §3.2 pseudo-control-point construction is thesis_spline.h).
 
 #include <optional>
 #include <vector>
