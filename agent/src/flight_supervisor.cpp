@@ -6,6 +6,7 @@
 
 #include "swarm/agent/state_beacon.h"
 #include "swarm/core/format.h"
+#include "swarm/spline/thesis_spline.h"
 
 namespace swarm::agent {
 
@@ -30,7 +31,7 @@ void FlightSupervisor::launch(spline::BSpline curve, std::vector<Vec3> route,
                               std::vector<double> route_times, double launch_wall_s,
                               double now_wall_s) {
   curve_ = std::move(curve);
-  path_ = conflict::samplePath(*curve_);
+  path_ = conflict::samplePath(spline::withoutKnotShift(*curve_));
   route_ = std::move(route);
   route_times_ = std::move(route_times);
   launch_wall_s_ = launch_wall_s;
@@ -129,7 +130,7 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
   if (!result.ok()) return false;
   plan::Replan* r = &result.replan;
   curve_ = std::move(r->curve);
-  path_ = conflict::samplePath(*curve_);
+  path_ = conflict::samplePath(spline::withoutKnotShift(*curve_));
   route_ = std::move(r->route);
   route_times_ = std::move(r->route_times);
   ++replans_;

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "swarm/agent/flight_supervisor.h"
+#include "swarm/agent/peer_table.h"
+#include "swarm/spline/thesis_spline.h"
 #include "swarm/spline/trajectory_fit.h"
 
 namespace swarm::agent {
@@ -86,6 +88,43 @@ TEST_F(Fixture, OncomingThreatIsAvoidedByAReplan) {
   EXPECT_TRUE(flight.position(now).isApprox(straight(Vec3(2, 5, 2), Vec3(18, 5, 2)).eval(1.0)));
   EXPECT_TRUE(plan::trajectoryClear(flight.curve(), clock.toSim_s(kLaunch),
                                     flight.flightTime_sim_s(now), threats.validate, validity));
+}
+
+/// In flight, two vehicles order themselves by passesFirstInFlight on each one's samples of both
+/// paths; a vehicle flying a thesis-shifted curve must sample its own path as its peers sample
+/// it (before the shift), or each side reads different meeting fractions and times.
+TEST_F(Fixture, ItsPathSamplesAreThoseItsPeersHoldOfTheSameTrajectory) {
+  const std::vector<Vec3> w = {Vec3(2, 5, 2),  Vec3(5, 8, 2),  Vec3(8, 5, 2),
+                               Vec3(11, 8, 2), Vec3(14, 5, 2), Vec3(18, 5, 2)};
+  const spline::BSpline shifted =
+      spline::thesisSpline(w, 0.0, 10.0).withKnotsShiftedAfterStart(1.5);
+  flight.launch(shifted, w, {}, kLaunch, kLaunch);
+
+  msg::Trajectory t;
+  t.vehicle = VehicleId(1);
+  t.revision = 1;
+  t.launch_wall_s = kLaunch;
+  t.start_wall_s = kLaunch;
+  t.roadmap_digest = "d";
+  t.status = msg::TrajectoryStatus::kCommitted;
+  t.degree = shifted.degree();
+  t.control_points = shifted.controlPoints();
+  t.knots = shifted.knots();
+  PeerTable peer_view{VehicleId(2), "d"};
+  std::string why;
+  ASSERT_TRUE(peer_view.offer(t, kLaunch, why)) << why;
+  const conflict::PathSamples& theirs = peer_view.peers().at(VehicleId(1)).path;
+  ASSERT_EQ(flight.path().points.size(), theirs.points.size());
+  for (std::size_t i = 0; i < theirs.points.size(); ++i) {
+    EXPECT_TRUE(flight.path().points[i].isApprox(theirs.points[i], 1e-12)) << i;
+  }
+  // The shift moves the sampled geometry, so sampling the flown curve would differ.
+  const conflict::PathSamples flown = conflict::samplePath(shifted);
+  double moved = 0.0;
+  for (std::size_t i = 0; i < std::min(flown.points.size(), theirs.points.size()); ++i) {
+    moved = std::max(moved, (flown.points[i] - theirs.points[i]).norm());
+  }
+  EXPECT_GT(moved, 1e-3);
 }
 
 TEST(FlightOptions, BadValuesAreNamed) {

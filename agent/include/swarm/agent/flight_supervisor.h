@@ -55,7 +55,9 @@ class FlightSupervisor {
               double launch_wall_s, double now_wall_s);
   bool launched() const { return curve_.has_value(); }
   const spline::BSpline& curve() const { return *curve_; }
-  /// Samples of the committed curve's geometry (conflict::samplePath), kept with the curve.
+  /// Samples of the committed curve's geometry before a thesis knot shift, the samples its peers
+  /// hold of it (PeerTable): both vehicles of a pair then read the same meeting times and agree
+  /// on who passes first in flight (conflict::passesFirstInFlight).
   const conflict::PathSamples& path() const { return path_; }
   double launch_wall_s() const { return launch_wall_s_; }
   /// Simulated seconds since the launch at now.
