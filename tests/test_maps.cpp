@@ -80,6 +80,57 @@ TEST(Octomap, FullTreeFileReadsLikeTheBinaryOne) {
   EXPECT_EQ(a.obstaclePoints(0.5), b.obstaclePoints(0.5));
 }
 
+/// The message of the MapError parseOctomap raises, or "accepted".
+std::string octomapError(const std::string& bytes, const std::string& name, double threshold) {
+  try {
+    parseOctomap(bytes, name, kRegion, {threshold, UnknownSpace::kFree});
+  } catch (const MapError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+/// A .bt file stores leaves only as occupied or free, read back at OctoMap's clamping limits
+/// (0.971, 0.1192): a threshold above the one frees every scanned obstacle, one at or below the
+/// other fills every free leaf. Both are errors naming the field and the file; the limits
+/// themselves work.
+TEST(Octomap, ThresholdOutsideWhatTheLeavesHoldIsRejected) {
+  const std::string bt = smallTree();
+  EXPECT_EQ(octomapError(bt, "t.bt", 0.98)
+                .rfind("t.bt: occupancy_threshold 0.980000 is above the "
+                       "highest occupancy a leaf of this tree holds (0.97",
+                       0),
+            0u)
+      << octomapError(bt, "t.bt", 0.98);
+  EXPECT_EQ(octomapError(bt, "t.bt", 0.1)
+                .rfind("t.bt: occupancy_threshold 0.100000 is at or below "
+                       "the lowest occupancy a leaf of this tree holds (0.11",
+                       0),
+            0u)
+      << octomapError(bt, "t.bt", 0.1);
+  const std::size_t blocked =
+      parseOctomap(bt, "t.bt", kRegion, {0.5, UnknownSpace::kFree}).blockedCount();
+  EXPECT_EQ(parseOctomap(bt, "t.bt", kRegion, {0.971, UnknownSpace::kFree}).blockedCount(),
+            blocked);
+  EXPECT_EQ(parseOctomap(bt, "t.bt", kRegion, {0.12, UnknownSpace::kFree}).blockedCount(), blocked);
+}
+
+/// A full .ot tree stores each leaf's own log-odds: a leaf written with a higher clamping limit
+/// holds more than 0.971, and a threshold it reaches is accepted and finds it occupied.
+TEST(Octomap, FullTreeLeafAboveTheDefaultClampIsHonoured) {
+  octomap::OcTree tree(kRes);
+  tree.setClampingThresMax(0.999);
+  for (int i = 0; i < 20; ++i) tree.updateNode(0.05, 0.05, 0.05, true);
+  tree.updateNode(0.25, 0.05, 0.05, true);  // one hit: 0.7
+  std::ostringstream out;
+  tree.write(out);
+  const CellGrid g = parseOctomap(out.str(), "t.ot", kRegion, {0.98, UnknownSpace::kFree});
+  EXPECT_TRUE(g.blockedAt(Vec3(0.05, 0.05, 0.05)));
+  EXPECT_FALSE(g.blockedAt(Vec3(0.25, 0.05, 0.05)));
+  EXPECT_NE(octomapError(out.str(), "t.ot", 0.9995).find("is above the highest occupancy"),
+            std::string::npos);
+}
+
 /// The clearance map over the obstacle points never reports more clearance than the cells truly
 /// have (brute force over every blocked cell), and reports blocked space as closer than reach.
 TEST(Octomap, ObstaclePointsAreSoundAgainstTheCells) {
@@ -383,6 +434,32 @@ TEST(MapScenario, BadMapFieldsAreNamed) {
                                   "origin: [0, 0, 0]}"))
                 .find("not a MovingAI 3D map"),
             std::string::npos);
+}
+
+/// fr079_corridor6 with occupancy_threshold 0.98: geb079.bt's occupied leaves hold 0.971, so no
+/// wall of the scan would be an obstacle. The scenario is rejected naming the field and the file.
+TEST(MapScenario, Geb079ThresholdAboveItsLeavesIsRejected) {
+  const std::string maps_dir = std::string(SWARM_SOURCE_DIR) + "/configs/maps";
+  std::ifstream in(std::string(SWARM_SOURCE_DIR) + "/configs/scenarios/fr079_corridor6.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string from = "file: ../maps/geb079.bt, occupancy_threshold: 0.5";
+  ASSERT_NE(yaml.find(from), std::string::npos);
+  yaml.replace(yaml.find(from), from.size(),
+               "file: " + maps_dir + "/geb079.bt, occupancy_threshold: 0.98");
+  const std::string path = testDir() + "/fr079_098.yaml";
+  std::ofstream(path) << yaml;
+  try {
+    config::loadScenario(path);
+    FAIL() << "occupancy_threshold 0.98 accepted on geb079.bt";
+  } catch (const config::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": obstacles[0].octomap.file: " + maps_dir +
+                                         "/geb079.bt: occupancy_threshold 0.980000 is above the "
+                                         "highest occupancy a leaf of this tree holds (0.971"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(MapScenario, StartInUnknownSpaceIsRejected) {

@@ -3,19 +3,23 @@
 // reads every message back, recomputes the data section CRC, validates every message with ajv
 // against the schema embedded for its channel, checks that each embedded foxglove.* schema is
 // the official one of the pinned @foxglove/schemas package byte for byte, and compares topics,
-// counts and the scene's contents with the recording the file came from.
-// Usage: node check_mcap.mjs FILE.mcap recording.jsonl
+// counts and the scene's contents with the recording the file came from. With --dump-cloud
+// OUT.json it also writes the /scene/point_cloud points as read back ({voxel_m, frame_id,
+// points: [[x, y, z], ...]}; no points without that message) for the caller to check.
+// Usage: node check_mcap.mjs FILE.mcap recording.jsonl [--dump-cloud OUT.json]
 import { McapIndexedReader } from '@mcap/core';
 import { crc32 } from '@foxglove/crc';
 import Ajv from 'ajv';
-import { readFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 
 const require = createRequire(import.meta.url);
 const foxgloveSchemas = require('@foxglove/schemas/jsonschema');
 const schemasVersion = require('@foxglove/schemas/package.json').version;
 
-const [mcapPath, recordingPath] = process.argv.slice(2);
+const [mcapPath, recordingPath, ...flags] = process.argv.slice(2);
+const dumpAt = flags.indexOf('--dump-cloud');
+const dumpCloud = dumpAt >= 0 ? flags[dumpAt + 1] : undefined;
 if (!mcapPath || !recordingPath) {
   console.error('usage: check_mcap.mjs FILE.mcap recording.jsonl');
   process.exit(2);
@@ -163,6 +167,19 @@ check(md && md.get('scenario') === header.scenario && Number(md.get('time_scale'
   md.get('roadmap_digest') === String(header.roadmap_digest) && (md.get('git_version') || '').length > 0 &&
   md.get('foxglove_schemas') === schemasVersion,
   'metadata swarm_run lacks scenario, time scale, roadmap digest, git version or schema version');
+
+if (dumpCloud) {
+  const points = [];
+  if (cloud) {
+    const raw = Buffer.from(cloud.data, 'base64');
+    for (let i = 0; i + 12 <= raw.length; i += 12) {
+      points.push([raw.readFloatLE(i), raw.readFloatLE(i + 4), raw.readFloatLE(i + 8)]);
+    }
+  }
+  writeFileSync(dumpCloud, JSON.stringify({
+    voxel_m: Number(md?.get('point_cloud_voxel_m')), frame_id: cloud?.frame_id ?? null, points,
+  }));
+}
 
 if (failures.length) {
   console.error('FAIL\n  ' + failures.join('\n  '));

@@ -41,10 +41,13 @@ target_compile_definitions(test_faults PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURC
 add_dependencies(test_faults swarm_agent swarm_monitor)
 gtest_discover_tests(test_faults PROPERTIES LABELS runtime TIMEOUT 400 DISCOVERY_TIMEOUT 60)
 
-# Issue 16: six-vehicle swarms in real maps (FR-079 OctoMap scan, MovingAI DA1 crop); domains 61-62.
+# Issue 16: six-vehicle swarms in real maps (FR-079 OctoMap scan, MovingAI DA1 crop; domains 72
+# and 73), their report and MCAP export read back (node, tests/report/check_mcap.mjs), and bad map
+# files given to every tool that reads scenarios (exit 3 before DDS; domain 75 in case).
 add_executable(test_maps_runtime test_maps_runtime.cpp)
 target_link_libraries(test_maps_runtime PRIVATE swarm_process swarm_run_report swarm_common octomap_iface nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_maps_runtime PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                     SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_dependencies(test_maps_runtime swarm_agent swarm_monitor swarm_launch)
+                                                     SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+                                                     SWARM_NODE="${SWARM_NODE}")
+add_dependencies(test_maps_runtime swarm_agent swarm_monitor swarm_launch swarm_report)
 gtest_discover_tests(test_maps_runtime PROPERTIES LABELS runtime TIMEOUT 300 DISCOVERY_TIMEOUT 60)

@@ -1,6 +1,7 @@
 #include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -148,6 +149,36 @@ std::unique_ptr<octomap::OcTree> readTree(const std::string& bytes, const Header
   return std::unique_ptr<octomap::OcTree>(tree);
 }
 
+/// Rejects an occupancy threshold that no leaf of the tree can fall on either side of. A leaf's
+/// log-odds lie between the tree's clamping limits (a `.bt` file stores only occupied or free:
+/// OctoMap reads them as exactly those limits, 0.971 and 0.1192 by default; a `.ot` file stores
+/// each leaf's value, which may lie beyond them). Above the highest, every leaf is free and the
+/// scanned walls vanish; at or below the lowest, every leaf is occupied and the scan is solid.
+void checkThreshold(const octomap::OcTree& tree, double threshold, const std::string& name) {
+  float lo = tree.getClampingThresMinLog();
+  float hi = tree.getClampingThresMaxLog();
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    lo = std::min(lo, it->getLogOdds());
+    hi = std::max(hi, it->getLogOdds());
+  }
+  // isNodeOccupied's own test: log-odds >= the threshold's log-odds (as float).
+  const float t = tree.getOccupancyThresLog();
+  if (t > hi) {
+    bad(name, "occupancy_threshold " + std::to_string(threshold) +
+                  " is above the highest occupancy a leaf of this tree holds (" +
+                  std::to_string(octomap::probability(hi)) +
+                  "; a .bt file's occupied leaves read as OctoMap's clamping maximum): no leaf "
+                  "would be occupied");
+  }
+  if (t <= lo) {
+    bad(name, "occupancy_threshold " + std::to_string(threshold) +
+                  " is at or below the lowest occupancy a leaf of this tree holds (" +
+                  std::to_string(octomap::probability(lo)) +
+                  "; a .bt file's free leaves read as OctoMap's clamping minimum): every leaf "
+                  "would be occupied");
+  }
+}
+
 }  // namespace
 
 CellGrid parseOctomap(const std::string& bytes, const std::string& name, const Bounds& region,
@@ -160,6 +191,7 @@ CellGrid parseOctomap(const std::string& bytes, const std::string& name, const B
   checkNodes(bytes, h, name);
   const std::unique_ptr<octomap::OcTree> tree = readTree(bytes, h, name);
   tree->setOccupancyThres(options.occupancy_threshold);
+  checkThreshold(*tree, options.occupancy_threshold, name);
   CellGrid grid(region, h.res, Vec3::Zero(), options.unknown == UnknownSpace::kOccupied, name,
                 options.max_cells);
   for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {

@@ -94,6 +94,9 @@ std::string readMapFile(const std::string& path);
 /// An OctoMap tree (binary `.bt` or full `.ot`, OcTree only) as cells over `region`: occupied
 /// leaves of every depth at their true extent, free leaves free, unknown space as options say.
 /// The tree's structure is checked before OctoMap reads it (truncation, depth > 16, bad sizes).
+/// An occupancy_threshold above every leaf's occupancy (or at or below every leaf's, counting
+/// OctoMap's clamping limits, 0.971 and 0.1192 for a `.bt`) is a MapError: it would free every
+/// scanned obstacle (or fill every scanned free leaf).
 CellGrid parseOctomap(const std::string& bytes, const std::string& name, const Bounds& region,
                       const OctomapOptions& options);
 
