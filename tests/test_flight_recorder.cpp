@@ -159,6 +159,64 @@ TEST_F(Fixture, SecondWritersAreListedApartAndDroppedSendersNamed) {
   EXPECT_EQ(events, 2) << "one event per sender (rate-limited)";
 }
 
+/// The three causes of a refused sample, each from its own sender, land each in its own list
+/// with that sender's GUID and nowhere else (issue 15, item 4).
+TEST_F(Fixture, RejectedUnknownAndSecondWriterSendersAreListedApart) {
+  agent::Inbox in;
+  msg::Trajectory malformed = committed(2, kEpoch);
+  malformed.degree = 0;
+  in.trajectories = {committed(1, kEpoch), malformed};
+  in.trajectory_writers = {"p1|t", "pbad|t"};
+  in.states = {state(99, kEpoch, Vec3(1, 3, 2))};
+  in.state_writers = {"p99|s"};
+  in.duplicate_writers = {{VehicleId(1), "trajectory", "px|t", "p1"}};
+  msg::Obstacle bad_obstacle;
+  bad_obstacle.id = 55;
+  in.obstacles = {bad_obstacle};
+  rec->ingest(in, kEpoch);
+  const RunReport r = rec->report(kEpoch + 1.0);
+  EXPECT_EQ(r.trajectory_messages, 1u) << "only vehicle 1's own writer is recorded";
+
+  const auto expectOnly = [](const std::vector<DroppedSender>& list,
+                             const std::vector<DroppedSender>& want, const char* name) {
+    ASSERT_EQ(list.size(), want.size()) << name;
+    for (std::size_t i = 0; i < want.size(); ++i) {
+      EXPECT_EQ(list[i].kind, want[i].kind) << name << "[" << i << "]";
+      EXPECT_EQ(list[i].id, want[i].id) << name << "[" << i << "]";
+      EXPECT_EQ(list[i].sender, want[i].sender) << name << "[" << i << "]";
+      EXPECT_EQ(list[i].messages, want[i].messages) << name << "[" << i << "]";
+    }
+  };
+  // Obstacles come with no writer GUID from the transport.
+  expectOnly(r.rejected_senders, {{"obstacle", 55, "", 1}, {"trajectory", 2, "pbad|t", 1}},
+             "rejected_senders");
+  EXPECT_EQ(r.rejected_messages, 2u);
+  expectOnly(r.unknown_vehicle_senders, {{"state", 99, "p99|s", 1}}, "unknown_vehicle_senders");
+  EXPECT_EQ(r.unknown_vehicle_messages, 1u);
+  ASSERT_EQ(r.duplicate_writers.size(), 1u);
+  EXPECT_EQ(r.duplicate_writers[0].vehicle, VehicleId(1));
+  EXPECT_EQ(r.duplicate_writers[0].sender, "px|t");
+  EXPECT_EQ(r.duplicate_writers[0].bound_sender, "p1");
+  EXPECT_EQ(r.duplicate_writers[0].messages, 1u);
+  EXPECT_EQ(r.duplicate_writer_messages, 1u);
+
+  // report.json carries the lists as they are.
+  RunReport back;
+  from_json(nlohmann::json(r), back);
+  expectOnly(back.rejected_senders, r.rejected_senders, "rejected_senders read back");
+  expectOnly(back.unknown_vehicle_senders, r.unknown_vehicle_senders,
+             "unknown_vehicle_senders read back");
+  nlohmann::json broken = r;
+  broken["unknown_vehicle_senders"][0].erase("sender");
+  try {
+    from_json(broken, back);
+    FAIL() << "read a sender list entry without its sender";
+  } catch (const RunReportError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown_vehicle_senders[0].sender"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(Fixture, AVehicleHeardByTheOthersButNotByTheMonitorIsNamed) {
   EXPECT_FALSE(rec->heardOnlyByVehicles());
   // Vehicle 1 holds the trajectories of 2 and of 9 (not in the scenario); the monitor has heard
@@ -412,8 +470,10 @@ TEST_F(Fixture, RunReportJsonKeepsTheFormatAndReadsBackExactly) {
                                          "dense_equivalent_bytes_mean",
                                          "state_messages",
                                          "rejected_messages",
+                                         "rejected_senders",
                                          "undecodable_messages",
                                          "unknown_vehicle_messages",
+                                         "unknown_vehicle_senders",
                                          "duplicate_writer_messages",
                                          "duplicate_writers",
                                          "partition_mismatch_messages",

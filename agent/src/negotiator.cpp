@@ -11,6 +11,19 @@
 
 namespace swarm::agent {
 
+namespace {
+
+/// An obstacle predicted slower than this (simulated m/s) stands still: a re-route passes it.
+constexpr double kStandingSpeedMps = 0.05;
+/// A region whose centre lies this fraction of its radius from a known one of at least its size
+/// is the same region (a parked stranger's reported position jitters; the margin covers it).
+constexpr double kSameRegionFraction = 0.1;
+
+/// A dynamic obstacle or a stranger's motion (ObstacleTracker, Membership), not a member.
+bool isObstacle(const conflict::Obstruction& o) { return (o.id.value() & kObstacleIdBit) != 0; }
+
+}  // namespace
+
 void NegotiatorOptions::validate() const {
   if (!(separation_m > 0.0) || !std::isfinite(separation_m)) {
     throw std::invalid_argument("negotiation.separation_m must be positive (" +
@@ -124,8 +137,9 @@ std::vector<roadmap::KeepOut> Negotiator::standingRegions(
     const Vec3& goal) const {
   std::vector<roadmap::KeepOut> out;
   for (const conflict::Obstruction& o : obstructions) {
-    // Dynamic obstacles move on (their prediction ends at the world's edge or a horizon).
-    if ((o.id.value() & kObstacleIdBit) != 0) continue;
+    // Moving obstacles move on (their prediction ends at the world's edge or a horizon); one that
+    // stands still, such as a stranger parked on the path, stays where it is while it is seen.
+    if (isObstacle(o) && o.speed_bound_mps >= kStandingSpeedMps) continue;
     const roadmap::KeepOut k{o.curve.eval(o.curve.tEnd()), o.required_m * options_.keep_out_margin};
     if ((k.centre_m - start).norm() < k.radius_m || (k.centre_m - goal).norm() < k.radius_m) {
       continue;
@@ -145,7 +159,8 @@ std::vector<roadmap::KeepOut> Negotiator::pathRegions(
   if (paths_kept_out_of_.count(blocker)) return out;
   const conflict::Obstruction* path = nullptr;
   for (const conflict::Obstruction& o : obstructions) {
-    if (o.id == blocker && o.curve.duration() > 0.0 && o.speed_bound_mps > 0.0 &&
+    // An obstacle's prediction is a line to the world's edge, not a path it will fly.
+    if (o.id == blocker && !isObstacle(o) && o.curve.duration() > 0.0 && o.speed_bound_mps > 0.0 &&
         (!path || o.curve.duration() > path->curve.duration())) {
       path = &o;
     }
@@ -165,7 +180,8 @@ bool Negotiator::keepOutOf(const std::vector<roadmap::KeepOut>& regions) {
   for (const roadmap::KeepOut& k : regions) {
     const bool known =
         std::any_of(keep_out_.begin(), keep_out_.end(), [&](const roadmap::KeepOut& o) {
-          return (o.centre_m - k.centre_m).norm() < 1e-6 && o.radius_m >= k.radius_m - 1e-9;
+          return (o.centre_m - k.centre_m).norm() <= kSameRegionFraction * k.radius_m &&
+                 o.radius_m >= k.radius_m - 1e-9;
         });
     if (!known) {
       keep_out_.push_back(k);

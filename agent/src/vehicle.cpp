@@ -316,8 +316,9 @@ bool Vehicle::reroute(const std::vector<conflict::Obstruction>& higher, double l
       (blocker && negotiator_.keepOutOf(negotiator_.pathRegions(higher, *blocker, start(), goal)));
   if (!grew) return false;
   plan::VehiclePlan p = planRoute(planOptions());
-  const std::string around = std::to_string(negotiator_.keepOuts().size()) +
-                             " regions where vehicles stand still or fly head-on";
+  const std::string around =
+      std::to_string(negotiator_.keepOuts().size()) +
+      " regions where vehicles or strangers stand still or vehicles fly head-on";
   if (p.status != PlanStatus::kOk) {
     log_("warn", "no route around " + around + ": " + std::string(toString(p.status)));
     return false;

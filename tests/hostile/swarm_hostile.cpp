@@ -1,6 +1,7 @@
 /// swarm_hostile: a publisher that is not a member of the swarm, for the hostile-peer test
-/// (issue 15). It joins the domain as an ordinary participant and, every tick for --duration-s,
-/// writes on the swarm's trajectory and state topics (wire types, so it can break any field):
+/// (issue 15). It joins the domain as an ordinary participant and, every tick for --duration-s
+/// (or until SIGTERM or SIGINT), writes on the swarm's trajectory and state topics (wire types,
+/// so it can break any field):
 /// - malformed samples under id 77: NaN/Inf knots and control points, decreasing knots, a
 ///   wrong knot count, degree 0 and 200, format_version 0, status 7, phase 9, NaN positions,
 ///   unsorted heard lists;
@@ -8,13 +9,16 @@
 /// - vehicle 99 (not in the scenario) flying a plausible trajectory that parks at --park;
 /// - ids 0 and 109 with format_version 999, parked at --stray;
 /// - a spoof of --spoof-vehicle with revisions from kSpoofRevisionBase, its own knots (from
-///   kSpoofKnotStart) and states at --spoof-at: recognisable wherever they end up.
+///   kSpoofKnotStart) and states at --spoof-at with revisions from kSpoofRevisionBase:
+///   recognisable wherever they end up.
 /// Output: one JSON line per event on stdout, the last {"event": "done", <counts>}.
 /// Exit codes: 0 ran, 2 bad arguments, 3 a DDS entity was refused.
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -45,6 +49,10 @@ constexpr std::uint32_t kSpoofRevisionBase = 1000000;
 /// The spoof's knots start at this simulated second (real plans start near 0).
 constexpr double kSpoofKnotStart = 500.0;
 constexpr std::uint32_t kMalformedId = 77;
+
+/// Set by SIGTERM or SIGINT: stop publishing and report what was written, as at --duration-s.
+std::atomic<bool> g_stop{false};
+extern "C" void onStopSignal(int) { g_stop = true; }
 constexpr std::uint32_t kFloodId = 4242;
 constexpr std::uint32_t kStrangerId = 99;
 /// The wire format the swarm speaks (agent/dds convert.cpp).
@@ -240,6 +248,8 @@ int main(int argc, char** argv) {
     const swarm_idl::Point park_at = parsePoint(park);
     const swarm_idl::Point stray_at = parsePoint(stray);
     const swarm_idl::Point spoof_pos = parsePoint(spoof_at);
+    std::signal(SIGTERM, onStopSignal);
+    std::signal(SIGINT, onStopSignal);
     Hostile h(options);
     std::cout << nlohmann::json{{"event", "started"}}.dump() << std::endl;
     const double t0 = wallSeconds();
@@ -254,7 +264,7 @@ int main(int argc, char** argv) {
           start + tick * std::chrono::duration_cast<std::chrono::nanoseconds>(period);
       std::this_thread::sleep_until(tick_at);
       const double elapsed = std::chrono::duration<double>(tick_at - start).count();
-      if (elapsed > duration_s) break;
+      if (elapsed > duration_s || g_stop) break;
       const double now = wallSeconds();
       writeMalformed(h, now);
       stranger.revision(tick + 1);
@@ -280,7 +290,9 @@ int main(int argc, char** argv) {
       forged.revision(kSpoofRevisionBase + tick);
       forged.status(0);
       h.write(forged, "spoof_trajectory");
-      h.write(state(spoof, spoof_pos, 2), "spoof_state");
+      swarm_idl::VehicleState spoofed = state(spoof, spoof_pos, 2);
+      spoofed.revision(static_cast<std::uint32_t>(kSpoofRevisionBase + tick));
+      h.write(spoofed, "spoof_state");
       for (flood_due += flood_hz / rate_hz; flood_due >= 1.0; flood_due -= 1.0) {
         swarm_idl::Trajectory w =
             line(kFloodId, point(1, 1, 1), point(35, 15, 5), flood_points, 0.0, 60.0, now);

@@ -1,12 +1,13 @@
 /// Issue 15: a real local corridor5 swarm (five swarm_agent processes and swarm_monitor over
 /// Fast DDS) while swarm_hostile, a participant that is not a member, sends malformed samples,
-/// a flood, vehicle 99 parking in the exit area, ids 0 and 109, and a spoofed vehicle 3 with
-/// higher revisions. Every vehicle arrives without collision, everything hostile is counted,
-/// and the monitor's record holds only what the real vehicles published.
+/// a flood, vehicle 99 parking on vehicle 3's path for longer than the flights, ids 0 and 109, and
+/// a spoofed vehicle 3 with higher revisions. Every vehicle arrives without collision, everything
+/// hostile is counted, and the monitor's record holds only what the real vehicles published.
 
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <csignal>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
@@ -28,6 +29,9 @@ const std::string kBin = SWARM_BIN_DIR;
 const std::string kCorridor = std::string(SWARM_SOURCE_DIR) + "/configs/scenarios/corridor5.yaml";
 constexpr int kDomain = 68;
 constexpr int kSpoofed = 3;
+/// swarm_hostile's --duration-s, longer than any run: it stops when the test has seen the swarm
+/// land and sends it SIGTERM.
+constexpr int kHostileSeconds = 300;
 /// swarm_hostile's marks: spoofed revisions and knots start at these.
 constexpr std::uint64_t kSpoofRevisionBase = 1000000;
 constexpr double kSpoofKnotStart = 500.0;
@@ -57,11 +61,17 @@ TEST(HostilePeers, SwarmArrivesAndTheRecordHoldsOnlyTheRealVehicles) {
   // Once vehicle 3 has published (and been heard), a second writer claims its id.
   ASSERT_TRUE(waitForLog(log(kSpoofed), "planned", 60)) << readFile(log(kSpoofed));
   std::this_thread::sleep_for(std::chrono::seconds(1));
-  ChildProcess hostile({kBin + "/swarm_hostile", "--domain", domain, "--duration-s", "15"},
+  // Vehicle 99 parks on vehicle 3's way from the tunnel to its goal (33, 8, 3) and stays there,
+  // publishing, until after every vehicle has landed (the test then stops it): waiting for it to
+  // leave cannot help, going around it must (issue 15 item 1).
+  ChildProcess hostile({kBin + "/swarm_hostile", "--domain", domain, "--duration-s",
+                        std::to_string(kHostileSeconds), "--park", "30,8,3"},
                        {dir + "/hostile.out", dir + "/hostile.log"});
 
   for (auto& [id, a] : agents) EXPECT_EQ(waitFor(*a, 110), 0) << "vehicle " << id;
+  EXPECT_FALSE(hostile.poll().has_value()) << "vehicle 99 left before the swarm had landed";
   EXPECT_EQ(waitFor(monitor, 40), 0) << readFile(dir + "/monitor.log");
+  hostile.signal(SIGTERM);
   EXPECT_EQ(waitFor(hostile, 30), 0) << readFile(dir + "/hostile.log");
   const std::string hostile_out = readFile(dir + "/hostile.out");
   ASSERT_NE(hostile_out.find("\"event\":\"done\""), std::string::npos) << hostile_out;
@@ -91,6 +101,20 @@ TEST(HostilePeers, SwarmArrivesAndTheRecordHoldsOnlyTheRealVehicles) {
     named_writer |= sender.find("(writer ") != std::string::npos;
   }
   EXPECT_TRUE(named_writer) << "dropped samples are listed with their writer GUID";
+  // Rejected and unknown-vehicle samples are listed apart, each with its sender: the malformed
+  // samples (id 77) among the rejected, ids 0, 99 and 109 among the unknown.
+  std::set<std::uint32_t> rejected_ids, unknown_ids;
+  for (const swarm::monitor::DroppedSender& d : r.rejected_senders) {
+    rejected_ids.insert(d.id);
+    if (d.kind != "obstacle") EXPECT_FALSE(d.sender.empty()) << "rejected, id " << d.id;
+  }
+  for (const swarm::monitor::DroppedSender& d : r.unknown_vehicle_senders) {
+    unknown_ids.insert(d.id);
+    EXPECT_FALSE(d.sender.empty()) << "unknown, id " << d.id;
+    EXPECT_TRUE(d.id == 0 || d.id > 5) << d.id;
+  }
+  EXPECT_TRUE(rejected_ids.count(77));
+  for (std::uint32_t id : {0u, 99u, 109u}) EXPECT_TRUE(unknown_ids.count(id)) << id;
 
   // The record: nothing of the spoof, no stranger, no stranger in any heard list.
   const swarm::monitor::VehicleReport& v3 = r.per_vehicle.at(VehicleId(kSpoofed));
@@ -108,7 +132,8 @@ TEST(HostilePeers, SwarmArrivesAndTheRecordHoldsOnlyTheRealVehicles) {
       EXPECT_GE(j.at("vehicle").get<int>(), 1);
       EXPECT_LE(j.at("vehicle").get<int>(), 5);
     } else if (type == "state") {
-      EXPECT_LT(j.at("position")[2].get<double>(), 5.4) << "a spoofed state: " << line;
+      EXPECT_LT(j.at("revision").get<std::uint64_t>(), kSpoofRevisionBase)
+          << "a spoofed state: " << line;
       for (const auto& h : j.at("heard")) {
         EXPECT_TRUE(h.get<int>() >= 1 && h.get<int>() <= 5) << "heard a stranger: " << line;
       }

@@ -457,7 +457,7 @@ Scenario parseRoot(const YAML::Node& root, const std::string& origin) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     Reader v(list[i], "vehicles[" + std::to_string(i) + "]", origin);
     const long id = v.get<long>("id");
-    if (id < 0 || id > 0xFFFFFFFFL) v.fail(v.field("id"), "must be in 0..4294967295", str(id));
+    if (id < 0 || id > 0xFFFFFFFFL) v.fail(v.field("id"), "must be in 1..4294967295", str(id));
     VehicleSpec spec{
         VehicleId(static_cast<std::uint32_t>(id)), v.vec3("start"), v.vec3("goal"), {}};
     if (v.has("via")) {
@@ -602,6 +602,9 @@ void Scenario::validate() const {
   for (std::size_t i = 0; i < vehicles.size(); ++i) {
     const VehicleSpec& v = vehicles[i];
     const std::string f = "vehicles[" + std::to_string(i) + "]";
+    // Id 0 is never a member (docs/security.md, "Membership"): a listed vehicle 0 would be no
+    // peer to the others, only an obstacle they avoid without negotiating with it.
+    if (v.id == VehicleId(0)) fail(s, f + ".id", "must be in 1..4294967295", "0");
     if (!ids.insert(v.id.value()).second) {
       fail(s, f + ".id", "duplicate vehicle id", std::to_string(v.id.value()));
     }

@@ -251,7 +251,7 @@ void FlightRecorder::ingest(const agent::Inbox& in, double now_s) {
 void FlightRecorder::onObstacle(const msg::Obstacle& o, double now_s) {
   const std::string why = msg::validateObstacle(o);
   if (!why.empty()) {
-    ++rejected_;
+    ++rejected_[{"obstacle", o.id, ""}];
     drop("obstacle", "obstacle " + std::to_string(o.id), std::nullopt, why, now_s);
     return;
   }
@@ -295,12 +295,12 @@ void FlightRecorder::onTrajectory(const msg::Trajectory& t, const std::string& w
                                   double now_s) {
   const std::string why = msg::validateTrajectory(t, now_s);
   if (!why.empty()) {
-    ++rejected_;
+    ++rejected_[{"trajectory", t.vehicle.value(), writer}];
     drop("trajectory", vehicleSender(t.vehicle, writer), t.vehicle, why, now_s);
     return;
   }
   if (!expected_.count(t.vehicle)) {
-    ++unknown_vehicle_;
+    ++unknown_vehicle_[{"trajectory", t.vehicle.value(), writer}];
     drop("trajectory", vehicleSender(t.vehicle, writer), t.vehicle, "not a scenario vehicle",
          now_s);
     return;
@@ -361,12 +361,12 @@ void FlightRecorder::onTrajectory(const msg::Trajectory& t, const std::string& w
 void FlightRecorder::onState(const msg::VehicleState& s, const std::string& writer, double now_s) {
   const std::string why = msg::validateState(s);
   if (!why.empty()) {
-    ++rejected_;
+    ++rejected_[{"state", s.vehicle.value(), writer}];
     drop("state", vehicleSender(s.vehicle, writer), s.vehicle, why, now_s);
     return;
   }
   if (!expected_.count(s.vehicle)) {
-    ++unknown_vehicle_;
+    ++unknown_vehicle_[{"state", s.vehicle.value(), writer}];
     drop("state", vehicleSender(s.vehicle, writer), s.vehicle, "not a scenario vehicle", now_s);
     return;
   }
@@ -622,9 +622,18 @@ RunReport FlightRecorder::report(double now_s) const {
       trajectory_messages_ ? double(trajectory_bytes_) / trajectory_messages_ : 0.0;
   j.dense_equivalent_bytes_mean =
       trajectory_messages_ ? double(dense_bytes_) / trajectory_messages_ : 0.0;
-  j.rejected_messages = rejected_;
+  const auto listed = [](const SenderCounts& counts, std::uint64_t& total) {
+    std::vector<DroppedSender> out;
+    for (const auto& [key, n] : counts) {
+      const auto& [kind, id, sender] = key;
+      out.push_back({kind, id, sender, n});
+      total += n;
+    }
+    return out;
+  };
+  j.rejected_senders = listed(rejected_, j.rejected_messages);
   j.undecodable_messages = undecodable_;
-  j.unknown_vehicle_messages = unknown_vehicle_;
+  j.unknown_vehicle_senders = listed(unknown_vehicle_, j.unknown_vehicle_messages);
   j.duplicate_writer_messages = duplicate_writer_messages_;
   j.partition_mismatch_messages = partition_mismatch_messages_;
   for (const auto& [key, value] : duplicate_writers_) {

@@ -130,6 +130,31 @@ class Reader {
   std::string path_;
 };
 
+/// The JSON array of a list of dropped senders.
+json droppedSendersJson(const std::vector<DroppedSender>& list) {
+  json out = json::array();
+  for (const DroppedSender& d : list) {
+    out.push_back({{"kind", d.kind}, {"id", d.id}, {"sender", d.sender}, {"messages", d.messages}});
+  }
+  return out;
+}
+
+/// Reads the list of dropped senders under `key`, naming the first bad entry.
+std::vector<DroppedSender> droppedSendersFrom(const Reader& r, const std::string& key) {
+  std::vector<DroppedSender> out;
+  const json& list = r.array(key);
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const Reader d(list[i], r.name(key) + "[" + std::to_string(i) + "]");
+    const std::int64_t id = d.integer("id");
+    if (id < 0 || id > std::numeric_limits<std::uint32_t>::max()) {
+      throw RunReportError("run report: key '" + d.name("id") + "' is not an id");
+    }
+    out.push_back({d.string("kind"), static_cast<std::uint32_t>(id), d.string("sender"),
+                   d.count("messages")});
+  }
+  return out;
+}
+
 json vehicleJson(const VehicleReport& v) {
   json j;
   j["trajectory_messages"] = v.trajectory_messages;
@@ -221,8 +246,10 @@ void to_json(nlohmann::json& j, const RunReport& r) {
   j["dense_equivalent_bytes_mean"] = r.dense_equivalent_bytes_mean;
   j["state_messages"] = r.state_messages;
   j["rejected_messages"] = r.rejected_messages;
+  j["rejected_senders"] = droppedSendersJson(r.rejected_senders);
   j["undecodable_messages"] = r.undecodable_messages;
   j["unknown_vehicle_messages"] = r.unknown_vehicle_messages;
+  j["unknown_vehicle_senders"] = droppedSendersJson(r.unknown_vehicle_senders);
   j["duplicate_writer_messages"] = r.duplicate_writer_messages;
   json duplicates = json::array();
   for (const DuplicateWriter& d : r.duplicate_writers) {
@@ -286,8 +313,10 @@ void from_json(const nlohmann::json& j, RunReport& out) {
   x.dense_equivalent_bytes_mean = r.number("dense_equivalent_bytes_mean");
   x.state_messages = r.count("state_messages");
   x.rejected_messages = r.count("rejected_messages");
+  x.rejected_senders = droppedSendersFrom(r, "rejected_senders");
   x.undecodable_messages = r.count("undecodable_messages");
   x.unknown_vehicle_messages = r.count("unknown_vehicle_messages");
+  x.unknown_vehicle_senders = droppedSendersFrom(r, "unknown_vehicle_senders");
   x.duplicate_writer_messages = r.count("duplicate_writer_messages");
   const json& duplicates = r.array("duplicate_writers");
   for (std::size_t i = 0; i < duplicates.size(); ++i) {

@@ -80,22 +80,26 @@ class Negotiator {
   NegotiationRound rescale(const std::vector<conflict::Obstruction>& obstructions,
                            double launch_sim_s, NegotiationRound round);
   /// Where the obstructions stand still for ever near this vehicle's base path: holding,
-  /// failed or unheard vehicles, a lost vehicle's region, and the end of every vehicle's
-  /// trajectory (it parks at its goal). Regions around `start` or `goal` are left out (no path
-  /// can avoid them). These are what timing cannot pass and a re-route can.
+  /// failed or unheard vehicles, a lost vehicle's region, the end of every vehicle's trajectory
+  /// (it parks at its goal), and obstacles seen standing still (a stranger parked on the path,
+  /// issue 15; moving obstacles are left to timing). Regions around `start` or `goal` are left
+  /// out (no path can avoid them). These are what timing cannot pass and a re-route can.
   std::vector<roadmap::KeepOut> standingRegions(
       const std::vector<conflict::Obstruction>& obstructions, const Vec3& start,
       const Vec3& goal) const;
   /// The path of the blocker that timing could not pass, as a chain of regions along it, once
-  /// per blocker (empty afterwards, and for a vehicle that stands still: standingRegions covers
-  /// it). For a pair that swaps along one line (each goal the other's start) no timing and no
-  /// region where someone stands still separates them; beside the other's path, they pass.
-  /// Regions within two region radii of `start` or `goal` are left out: the vehicle leaves its
-  /// start and reaches its goal there, where the other is not yet or no longer.
+  /// per blocker (empty afterwards, for a vehicle that stands still: standingRegions covers it,
+  /// and for an obstacle, whose predicted line is no path it will fly). For a pair that swaps along
+  /// one line (each goal the other's start) no timing and no region where someone stands still
+  /// separates them; beside the other's path, they pass. Regions within two region radii of `start`
+  /// or `goal` are left out: the vehicle leaves its start and reaches its goal there, where the
+  /// other is not yet or no longer.
   std::vector<roadmap::KeepOut> pathRegions(const std::vector<conflict::Obstruction>& obstructions,
                                             VehicleId blocker, const Vec3& start, const Vec3& goal);
   /// Adds regions to keep out of on every later plan; true when one of them is new (a re-route
-  /// is worth trying only then, which bounds the re-routes: the regions come from a finite swarm).
+  /// is worth trying only then, which bounds the re-routes: the regions come from a finite swarm
+  /// and from where obstacles were seen standing). A region within a tenth of its radius of a
+  /// known one at least as large is not new.
   bool keepOutOf(const std::vector<roadmap::KeepOut>& regions);
   /// Every region kept out of so far.
   const std::vector<roadmap::KeepOut>& keepOuts() const { return keep_out_; }

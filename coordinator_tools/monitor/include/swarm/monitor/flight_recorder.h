@@ -10,6 +10,7 @@
 #include <ostream>
 #include <set>
 #include <string>
+#include <tuple>
 
 #include "swarm/agent/clock_offset.h"
 #include "swarm/agent/transport.h"
@@ -70,8 +71,9 @@ struct Sample {
 ///
 /// The recorder is the referee: it validates every message (msg validators, scenario vehicle
 /// ids) and drops, counts and logs the bad ones with their sender (vehicle id and writer GUID);
-/// samples the transport refused because a second writer claimed a bound id are listed apart,
-/// so the record holds only what each vehicle's bound writer published; obstacle clearance is taken
+/// rejected messages, messages for ids outside the scenario and samples the transport refused
+/// because a second writer claimed a bound id are each listed apart with their senders, so the
+/// record holds only what each vehicle's bound writer published; obstacle clearance is taken
 /// against the ground truth (scenario obstacles and the scripted ones played by
 /// env/obstacle_script.h from the epoch the committed trajectories give), never against what
 /// the vehicles were told.
@@ -175,8 +177,10 @@ class FlightRecorder {
   std::uint64_t trajectory_bytes_ = 0;
   std::uint64_t dense_bytes_ = 0;
   std::uint64_t undecodable_ = 0;
-  std::uint64_t rejected_ = 0;
-  std::uint64_t unknown_vehicle_ = 0;
+  /// Dropped messages of one cause per sender: (kind, claimed id, writer GUID) -> count.
+  using SenderCounts = std::map<std::tuple<std::string, std::uint32_t, std::string>, std::uint64_t>;
+  SenderCounts rejected_;         ///< refused by a validator
+  SenderCounts unknown_vehicle_;  ///< valid, for an id the scenario does not list
   /// Second writers per (vehicle, writer GUID): bound participant and samples refused.
   std::map<std::pair<VehicleId, std::string>, std::pair<std::string, std::uint64_t>>
       duplicate_writers_;

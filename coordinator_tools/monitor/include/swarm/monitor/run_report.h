@@ -66,6 +66,15 @@ struct DroppedMessages {
   std::map<std::string, std::uint64_t> by_sender;  ///< "vehicle 3", "obstacle 55" -> count
 };
 
+/// One sender of messages the referee dropped for one cause ("rejected_senders" and
+/// "unknown_vehicle_senders" entries), so each cause names who sent it apart from the others.
+struct DroppedSender {
+  std::string kind;      ///< "trajectory", "state" or "obstacle"
+  std::uint32_t id = 0;  ///< the vehicle id the messages claimed (the obstacle id for obstacles)
+  std::string sender;    ///< writer GUID; "" where the transport names none (obstacles)
+  std::uint64_t messages = 0;
+};
+
 /// A second writer that claimed a vehicle id bound to another participant
 /// ("duplicate_writers" entry): none of its samples reached the record.
 struct DuplicateWriter {
@@ -106,8 +115,12 @@ struct RunReport {
   double dense_equivalent_bytes_mean = 0.0;  ///< the same paths sampled at 50 Hz
   std::uint64_t state_messages = 0;
   std::uint64_t rejected_messages = 0;
+  /// Who sent the messages a validator rejected, per kind, claimed id and writer.
+  std::vector<DroppedSender> rejected_senders;
   std::uint64_t undecodable_messages = 0;
   std::uint64_t unknown_vehicle_messages = 0;
+  /// Who sent the valid messages for ids the scenario does not list, as rejected_senders.
+  std::vector<DroppedSender> unknown_vehicle_senders;
   /// Samples refused because a second writer claimed a bound id, and who sent them.
   std::uint64_t duplicate_writer_messages = 0;
   std::vector<DuplicateWriter> duplicate_writers;
