@@ -91,6 +91,11 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
   } else {
     result = plan::avoidMoving(in, threats.validate, validity, plan, options_.replan);
   }
+  if (!result.ok() && parked) {
+    log_("debug", std::string("parked short of the goal, no resume yet (") +
+                      plan::toString(result.status) + ", " +
+                      std::to_string(threats.standing.size()) + " standing regions)");
+  }
   if (!result.ok() && parked && plan::insideAny(position(now_wall_s), threats.needed)) {
     // Parked where another vehicle still has to pass: it may wait for this one to leave.
     result = plan::makeWay(in, threats.validate, threats.needed, validity, plan, options_.make_way);
