@@ -3,9 +3,10 @@
 /// 30×30×15), the comparison of A*, JPS, dynamic JPS (search, and replanning from a motion
 /// state) and TDC-JPS — nodes, time, path length, maximum turning angle, minimum obstacle
 /// distance — plus the open-3D jump-bound sweep and MCTS's success rate and time against the
-/// risk grid's size (the MDP paper: solved up to 10×10, failed at 15×15). Prints JSON, or Markdown
-/// tables with
-/// --markdown. Timing is measured here, at the benchmark boundary, never inside the planners.
+/// risk grid's size (the MDP paper: solved up to 10×10, failed at 15×15) and DWA against risk
+/// Dijkstra and risk A* on its 15×15 grid world (path length, clearance). Prints JSON, or
+/// Markdown tables with --markdown. Timing is measured here, at the benchmark boundary, never
+/// inside the planners.
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -20,6 +21,7 @@
 #include "swarm/cli/runtime.h"
 #include "swarm/core/random.h"
 #include "swarm/grid/distance_field.h"
+#include "swarm/grid/dwa.h"
 #include "swarm/grid/dynamic_jps.h"
 #include "swarm/grid/mcts.h"
 #include "swarm/grid/moves.h"
@@ -315,6 +317,121 @@ nlohmann::json mctsSweep(const std::vector<int>& sizes, int maps, std::uint64_t 
   return out;
 }
 
+/// The MDP paper's comparison of DWA with Dijkstra and A* on its risk grid world (§VII: 15 × 15
+/// cells of 1 m, start lower left, goal upper right, path lengths 21.55 / 22.73 / 20.15 m at
+/// cost-to-goal gain 5): `maps` random maps of n × n cells with 15 % blocked columns, three
+/// layers high so the vehicle's layer keeps 2 m from the floor and ceiling (outside counts as
+/// blocked). Risk Dijkstra and risk A* search the cells; DWA (dwaStep, G = α·cost_to_goal +
+/// β·clearance + γ·vel over its dynamic window) flies from rest, heading at the goal, either
+/// straight at the goal (the paper's use) or at a point 1 m ahead on risk A*'s path
+/// (lookaheadPoint), for α = 1 and α = 5, until within 0.3 m of the goal or max_decisions; the
+/// path follower also with r_s = 0.5 m (the paper gives no r_s; DwaOptions' default is 1 m).
+nlohmann::json dwaSweep(int n, int maps, int max_decisions, std::uint64_t seed) {
+  struct Acc {
+    std::string planner;
+    double alpha = 0.0;
+    bool follows_path = false;
+    double r_s_m = DwaOptions{}.r_s_m;
+    int reached = 0;
+    double length_m = 0, length_ratio = 0, min_dist_m = 0, ms = 0, decisions = 0;
+  };
+  std::vector<Acc> acc = {{"risk_dijkstra"}, {"risk_astar"}};
+  for (double r_s : {DwaOptions{}.r_s_m, 0.5}) {
+    for (double alpha : {1.0, 5.0}) {
+      for (bool follows : {false, true}) {
+        if (follows || r_s == DwaOptions{}.r_s_m) {
+          acc.push_back({follows ? "dwa (A* path)" : "dwa (goal)", alpha, follows, r_s});
+        }
+      }
+    }
+  }
+  int tried = 0;
+  for (int k = 0; k < maps; ++k) {
+    SeededRng rng(seed + static_cast<std::uint64_t>(k));
+    OccupancyGrid g(n, n, 3, 1.0);
+    int blocked = 0;
+    while (blocked < 0.15 * n * n) {
+      const int x = static_cast<int>(rng.uniform01() * n),
+                y = static_cast<int>(rng.uniform01() * n);
+      if (g.blocked(Voxel{x, y, 1})) continue;
+      for (int z = 0; z < 3; ++z) g.setBlocked(Voxel{x, y, z}, true);
+      ++blocked;
+    }
+    const Voxel s{0, 0, 1}, t{n - 1, n - 1, 1};
+    for (int z = 0; z < 3; ++z) {
+      g.setBlocked(Voxel{s.x, s.y, z}, false);
+      g.setBlocked(Voxel{t.x, t.y, z}, false);
+    }
+    const DistanceField field(g);
+    const RiskMap risk(g, field, RiskMapOptions{});
+    const Vec3 sw = g.center(s), tw = g.center(t);
+    double t0 = nowMs();
+    const SearchResult dijkstra = riskSearch(g, risk, s, t, false);
+    const double dijkstra_ms = nowMs() - t0;
+    if (dijkstra.status != PlanStatus::kOk) continue;
+    ++tried;
+    t0 = nowMs();
+    const SearchResult astar_r = riskSearch(g, risk, s, t, true);
+    const double astar_ms = nowMs() - t0;
+    const std::vector<Vec3> dijkstra_path = toWorld(g, dijkstra.path, sw, tw);
+    const std::vector<Vec3> astar_path = toWorld(g, astar_r.path, sw, tw);
+    const double dijkstra_len = pathLength(dijkstra_path);
+    for (Acc& a : acc) {
+      if (a.planner == "risk_dijkstra" || a.planner == "risk_astar") {
+        const bool is_dijkstra = a.planner == "risk_dijkstra";
+        const std::vector<Vec3>& path = is_dijkstra ? dijkstra_path : astar_path;
+        ++a.reached;
+        a.length_m += pathLength(path);
+        a.length_ratio += pathLength(path) / dijkstra_len;
+        a.min_dist_m += minClearance(field, path, g.voxelSize());
+        a.ms += is_dijkstra ? dijkstra_ms : astar_ms;
+        continue;
+      }
+      DwaOptions o;
+      o.alpha = a.alpha;
+      o.r_s_m = a.r_s_m;
+      DwaState st;
+      st.position_m = sw;
+      st.yaw_rad = std::atan2(tw.y() - sw.y(), tw.x() - sw.x());
+      double length = 0.0, closest = field.interpolate(sw);
+      int d = 0;
+      const double start_ms = nowMs();
+      for (; d < max_decisions && (st.position_m - tw).norm() > 0.3; ++d) {
+        const Vec3 aim = a.follows_path ? lookaheadPoint(astar_path, st.position_m, 1.0) : tw;
+        const DwaCommand c = dwaStep(st, aim, field, risk, o);
+        const DwaState next = dwaPropagate(st, c.v_mps, c.omega_radps, o.dt_s);
+        length += (next.position_m - st.position_m).norm();
+        closest = std::min(closest, field.interpolate(next.position_m));
+        st = next;
+      }
+      const double run_ms = nowMs() - start_ms;
+      if ((st.position_m - tw).norm() > 0.3) continue;
+      ++a.reached;
+      a.length_m += length;
+      a.length_ratio += length / dijkstra_len;
+      a.min_dist_m += closest;
+      a.ms += run_ms;
+      a.decisions += d;
+    }
+  }
+  nlohmann::json out;
+  out["size"] = n;
+  out["maps"] = tried;
+  for (const Acc& a : acc) {
+    const double r = std::max(1, a.reached);
+    out["planners"].push_back({{"planner", a.planner},
+                               {"alpha", a.alpha},
+                               {"r_s_m", a.r_s_m},
+                               {"reached", a.reached},
+                               {"mean_length_m", a.length_m / r},
+                               {"mean_length_vs_dijkstra", a.length_ratio / r},
+                               {"mean_min_obstacle_distance_m", a.min_dist_m / r},
+                               {"mean_ms", a.ms / r},
+                               {"mean_decisions", a.decisions / r}});
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -373,6 +490,32 @@ int main(int argc, char** argv) {
                     r["optimal"].get<int>(), r["mean_cost_vs_dijkstra"].get<double>(),
                     r["mean_mcts_ms"].get<double>(), r["mean_mcts_tree_nodes"].get<double>(),
                     r["mean_risk_astar_ms"].get<double>());
+      }
+    }
+    out["dwa"] = dwaSweep(15, mcts_maps, 3000, 41);
+    if (markdown) {
+      std::cout
+          << "\n#### DWA against risk Dijkstra and risk A*, " << out["dwa"]["size"].get<int>()
+          << "x" << out["dwa"]["size"].get<int>() << "x3 columns, 15 % blocked ("
+          << out["dwa"]["maps"].get<int>()
+          << " maps)\n\n| planner | α (cost_to_goal gain) | r_s m | goal reached | length m | "
+             "length vs Dijkstra | min obstacle dist m | ms | DWA decisions |\n"
+             "|---|---|---|---|---|---|---|---|---|\n";
+      for (const auto& r : out["dwa"]["planners"]) {
+        const std::string p = r["planner"].get<std::string>();
+        const int reached = r["reached"].get<int>();
+        const double len = r["mean_length_m"].get<double>(),
+                     ratio = r["mean_length_vs_dijkstra"].get<double>(),
+                     dist = r["mean_min_obstacle_distance_m"].get<double>(),
+                     ms = r["mean_ms"].get<double>();
+        if (p.rfind("dwa", 0) == 0) {
+          std::printf("| %s | %.0f | %.1f | %d | %.2f | %.3f | %.2f | %.3f | %.0f |\n", p.c_str(),
+                      r["alpha"].get<double>(), r["r_s_m"].get<double>(), reached, len, ratio, dist,
+                      ms, r["mean_decisions"].get<double>());
+        } else {
+          std::printf("| %s | - | - | %d | %.2f | %.3f | %.2f | %.3f | - |\n", p.c_str(), reached,
+                      len, ratio, dist, ms);
+        }
       }
     }
     out["open_3d"].push_back(openSweep(64, std::max(5, queries / 2), repeats));

@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "swarm/config/scenario.h"
 #include "swarm/plan/pipeline.h"
@@ -78,6 +81,74 @@ TEST(DynamicJpsHook, AvoidStaticDetoursWithDynamicJps) {
   for (std::size_t i = 0; i + 1 < r.replan.route.size(); ++i) {
     EXPECT_TRUE(validity.segmentFree(r.replan.route[i], r.replan.route[i + 1])) << i;
   }
+}
+
+/// A WorldValidity that keeps what its last routeFrom returned: the detour whose first leg is
+/// the command dynamic JPS chose.
+struct RecordingValidity final : ValidityChecker {
+  explicit RecordingValidity(const WorldValidity& inner) : inner(inner) {}
+  bool inBounds(const Vec3& p) const override { return inner.inBounds(p); }
+  bool pointFree(const Vec3& p) const override { return inner.pointFree(p); }
+  bool segmentFree(const Vec3& a, const Vec3& b) const override { return inner.segmentFree(a, b); }
+  bool curveFree(const spline::BSpline& curve, const std::vector<double>& waypoint_times,
+                 std::size_t* failed_interval) const override {
+    return inner.curveFree(curve, waypoint_times, failed_interval);
+  }
+  std::optional<std::vector<Vec3>> route(const Vec3& from, const Vec3& to) const override {
+    return inner.route(from, to);
+  }
+  std::optional<std::vector<Vec3>> routeFrom(const Vec3& from, const Vec3& velocity_mps,
+                                             const Vec3& to,
+                                             const std::vector<Vec3>& previous) const override {
+    detour = inner.routeFrom(from, velocity_mps, to, previous);
+    return detour;
+  }
+  std::vector<Vec3> shortened(const std::vector<Vec3>& waypoints) const override {
+    return inner.shortened(waypoints);
+  }
+  bool routeFromStartsWithCommand() const override { return inner.routeFromStartsWithCommand(); }
+  const WorldValidity& inner;
+  mutable std::optional<std::vector<Vec3>> detour;
+};
+
+/// The in-flight detour flies dynamic JPS's chosen command: its start (where the vehicle leaves
+/// with the velocity the window was built around) and its end (the (v, ω) motion's end) stay in
+/// the route, one after the other, and the new curve passes both. Here the straight segment
+/// from the splice point to the point after the command's end is free, so shortening the whole
+/// route would drop the command's end.
+TEST(DynamicJpsHook, AvoidStaticKeepsTheChosenCommandsEndPoint) {
+  const config::Scenario s = scenarioWith("dynamic_jps");
+  World world(s);
+  const PlanOptions options = planOptionsFor(s);
+  const Vec3 start(2, 10, 3), goal(18, 10, 3);
+  const VehiclePlan p = planVehicle(world, start, goal, options);
+  ASSERT_EQ(p.status, PlanStatus::kOk);
+  ReplanInput in;
+  in.current = &*p.spline;
+  in.splice_time_s = 4.0;
+  in.route = p.waypoints;
+  in.route_times = waypointTimes(*p.spline);
+  in.goal_m = goal;
+  world.applyStaticObstacle(env::Box{Vec3(14, 9, 0), Vec3(15, 12, 6)});
+  const WorldValidity world_validity(world, options);
+  const RecordingValidity validity(world_validity);
+  ASSERT_TRUE(routeBlocked(in, validity));
+  const ReplanResult r = avoidStatic(in, Threats{}, validity, options, ReplanOptions{});
+  ASSERT_TRUE(r.ok()) << toString(r.status);
+  ASSERT_TRUE(validity.detour);
+  const std::vector<Vec3>& detour = *validity.detour;
+  ASSERT_GE(detour.size(), 3u);
+  const Vec3 command_start = detour[0], command_end = detour[1];
+  // Without keeping it, shortening would skip the command's end.
+  ASSERT_TRUE(validity.segmentFree(command_start, detour[2]));
+  const std::vector<Vec3>& route = r.replan.route;
+  const auto at = std::find(route.begin(), route.end(), command_start);
+  ASSERT_NE(at, route.end());
+  ASSERT_NE(at + 1, route.end());
+  EXPECT_EQ(*(at + 1), command_end);
+  const std::size_t i = static_cast<std::size_t>(at + 1 - route.begin());
+  ASSERT_LT(i, r.replan.route_times.size());
+  EXPECT_LT((r.replan.curve.eval(r.replan.route_times[i]) - command_end).norm(), 1e-6);
 }
 
 TEST(DynamicJpsHook, OtherPlannersIgnoreTheMotionState) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "grid_test_util.h"
 #include "swarm/core/constants.h"
@@ -429,6 +430,69 @@ TEST(TdcJps, LearningRateDecaysAndMaxIterationsStop) {
   EXPECT_LT(iterations, o.max_iterations);
 }
 
+TEST(TdcJps, LearningRateIsThePapersDecay) {
+  // η^(k) = η^(k−1) for 0 < k < K_decay, ρ·η^(k−1) from K_decay on (§3.4.2): with η^(0) = 0.01,
+  // ρ = 0.5, K_decay = 3 the rates of iterations 0..5 are 0.01, 0.01, 0.01, 0.005, 0.0025,
+  // 0.00125.
+  TdcJpsOptions o;
+  o.eta = 0.01;
+  o.eta_decay = 0.5;
+  o.k_decay = 3;
+  const std::vector<double> expected{0.01, 0.01, 0.01, 0.005, 0.0025, 0.00125};
+  double eta = o.eta;
+  for (int k = 0; k < static_cast<int>(expected.size()); ++k) {
+    eta = learningRate(eta, k, o);
+    EXPECT_DOUBLE_EQ(eta, expected[static_cast<std::size_t>(k)]) << "k = " << k;
+  }
+  // The defaults (η^(0) = 0.01, ρ = 0.98, K_decay = 50): η^(49) = 0.01, η^(50) = 0.0098,
+  // η^(60) = 0.01·0.98^11 = 0.0080073135...
+  o = {};
+  eta = o.eta;
+  for (int k = 0; k <= 60; ++k) {
+    eta = learningRate(eta, k, o);
+    if (k == 49) EXPECT_DOUBLE_EQ(eta, 0.01);
+    if (k == 50) EXPECT_DOUBLE_EQ(eta, 0.0098);
+  }
+  EXPECT_NEAR(eta, 0.008007313507497959, 1e-15);
+}
+
+TEST(TdcJps, SmoothingStopsWhenTheConvergenceTestHoldsAndNotBefore) {
+  // §3.4.2: J below the threshold, or |ΔJ| below the tolerance for j_patience iterations in a
+  // row; a larger change starts the count again.
+  TdcJpsOptions o;
+  o.j_threshold = 0.1;
+  o.j_tolerance = 0.01;
+  o.j_patience = 3;
+  SmoothingConvergence flat(o);
+  EXPECT_FALSE(flat.converged(10.0));   // no ΔJ yet
+  EXPECT_FALSE(flat.converged(5.0));    // |ΔJ| = 5
+  EXPECT_FALSE(flat.converged(4.995));  // 1 flat
+  EXPECT_FALSE(flat.converged(4.99));   // 2 flat
+  EXPECT_FALSE(flat.converged(4.0));    // |ΔJ| = 0.99: the count restarts
+  EXPECT_FALSE(flat.converged(3.995));  // 1
+  EXPECT_FALSE(flat.converged(3.99));   // 2
+  EXPECT_TRUE(flat.converged(3.985));   // 3 in a row
+  SmoothingConvergence at_threshold(o);
+  EXPECT_FALSE(at_threshold.converged(0.1));  // not below
+  EXPECT_TRUE(at_threshold.converged(0.09));
+  // smoothPath stops on these tests: a tolerance no ΔJ exceeds stops it after j_patience
+  // iterations (the first has no ΔJ), exactly; a threshold above J before the first step.
+  const std::vector<Vec3> corner{Vec3(1, 1, 1), Vec3(5, 1, 1), Vec3(5, 5, 1)};
+  const OccupancyGrid open(12, 12, 3, 0.5);
+  o = {};
+  o.j_threshold = 0.0;
+  o.j_tolerance = 1e9;
+  o.j_patience = 5;
+  int iterations = -1;
+  smoothPath(open, densifyCorners(corner, o), o, &iterations);
+  EXPECT_EQ(iterations, 5);
+  o.j_tolerance = 0.0;
+  o.j_threshold = 1e9;
+  const std::vector<Vec3> p_init = densifyCorners(corner, o);
+  EXPECT_EQ(smoothPath(open, p_init, o, &iterations), p_init);
+  EXPECT_EQ(iterations, 0);
+}
+
 TEST(RiskMap, AstarMatchesDijkstraAndKeepsMoreClearanceThanShortest) {
   const World w;
   const DistanceField field(w.grid);
@@ -540,6 +604,71 @@ TEST(Dwa, CostIsThePapersG) {
   ASSERT_TRUE(cmd.admissible);
   EXPECT_LE(std::abs(cmd.v_mps - 0.5), o.a_max_mps2 * o.dt_s + 1e-12);
   EXPECT_LE(std::abs(cmd.omega_radps), o.alpha_max_radps2 * o.dt_s + 1e-12);
+}
+
+TEST(Dwa, PropagateIsTheUnicycleArcOfEquationsFourAndFive) {
+  // Eq. 1–2 integrated over dt at constant (v, ω) (Eq. 4–5): straight for ω = 0,
+  // Δx = (v/ω)(sin(θ + ω·dt) − sin θ), Δy = (v/ω)(cos θ − cos(θ + ω·dt)) otherwise.
+  DwaState s;
+  s.position_m = Vec3(1, 2, 3);
+  s.yaw_rad = kPi / 6.0;
+  // ω = 0: v·dt = 1 m along 30°: (cos 30°, sin 30°) = (0.8660254..., 0.5).
+  DwaState n = dwaPropagate(s, 2.0, 0.0, 0.5);
+  EXPECT_NEAR(n.position_m.x(), 1.8660254037844387, 1e-12);
+  EXPECT_NEAR(n.position_m.y(), 2.5, 1e-12);
+  EXPECT_EQ(n.position_m.z(), 3.0);
+  EXPECT_DOUBLE_EQ(n.yaw_rad, kPi / 6.0);
+  EXPECT_EQ(n.v_mps, 2.0);
+  EXPECT_EQ(n.omega_radps, 0.0);
+  // A left quarter circle heading east: v = 1 m/s, ω = π/2 rad/s, dt = 1 s, radius 2/π:
+  // Δ = (2/π, 2/π), heading north.
+  s.yaw_rad = 0.0;
+  n = dwaPropagate(s, 1.0, kPi / 2.0, 1.0);
+  EXPECT_NEAR(n.position_m.x(), 1.0 + 0.6366197723675814, 1e-12);
+  EXPECT_NEAR(n.position_m.y(), 2.0 + 0.6366197723675814, 1e-12);
+  EXPECT_NEAR(n.yaw_rad, kPi / 2.0, 1e-12);
+  EXPECT_EQ(n.omega_radps, kPi / 2.0);
+  // A right quarter circle heading north: Δ = (2/π, 2/π), heading east.
+  s.yaw_rad = kPi / 2.0;
+  n = dwaPropagate(s, 1.0, -kPi / 2.0, 1.0);
+  EXPECT_NEAR(n.position_m.x(), 1.0 + 0.6366197723675814, 1e-12);
+  EXPECT_NEAR(n.position_m.y(), 2.0 + 0.6366197723675814, 1e-12);
+  EXPECT_NEAR(n.yaw_rad, 0.0, 1e-12);
+  // The yaw wraps: 3 + 1·0.5 = 3.5 rad is −2.7831853... rad; no speed, no motion.
+  s.yaw_rad = 3.0;
+  n = dwaPropagate(s, 0.0, 1.0, 0.5);
+  EXPECT_NEAR(n.yaw_rad, -2.7831853071795862, 1e-12);
+  EXPECT_EQ(n.position_m, s.position_m);
+  // Ten intervals of 0.1 s of one command are one arc of 1 s (Eq. 4's sum over intervals), and
+  // the arc tends to the straight line as ω → 0 (continuous in ω).
+  s.yaw_rad = 0.3;
+  DwaState stepped = s;
+  for (int k = 0; k < 10; ++k) stepped = dwaPropagate(stepped, 0.8, 0.6, 0.1);
+  const DwaState arc = dwaPropagate(s, 0.8, 0.6, 1.0);
+  EXPECT_LT((stepped.position_m - arc.position_m).norm(), 1e-12);
+  EXPECT_NEAR(stepped.yaw_rad, arc.yaw_rad, 1e-12);
+  EXPECT_LT((dwaPropagate(s, 1.0, 1e-7, 1.0).position_m - dwaPropagate(s, 1.0, 0.0, 1.0).position_m)
+                .norm(),
+            1e-7);
+}
+
+TEST(Dwa, NoTrajectoryLeavesTheGrid) {
+  // Outside the grid counts as blocked. 0.3 m from the +x border, heading out at 0.5 m/s with a
+  // goal beyond it: every command of the window (v ≥ 0.45 m/s for 1 s) leaves the grid, where the
+  // clamped distance field still reads 1 m, so none is admissible and the command brakes.
+  const OccupancyGrid g(9, 9, 9, 1.0);
+  const DistanceField field(g);
+  const RiskMap risk(g, field, RiskMapOptions{});
+  DwaState s;
+  s.position_m = Vec3(8.7, 4.5, 4.5);
+  s.v_mps = 0.5;
+  const DwaOptions o;
+  const DwaCommand out = dwaStep(s, Vec3(20, 4.5, 4.5), field, risk, o);
+  EXPECT_FALSE(out.admissible);
+  EXPECT_NEAR(out.v_mps, 0.45, 1e-12);
+  // 2 m further in, the same state keeps inside and moves on.
+  s.position_m = Vec3(6.7, 4.5, 4.5);
+  EXPECT_TRUE(dwaStep(s, Vec3(20, 4.5, 4.5), field, risk, o).admissible);
 }
 
 TEST(Dwa, LookaheadWalksAlongThePath) {

@@ -108,11 +108,13 @@ DwaCommand dwaStep(const DwaState& state, const Vec3& goal_m, const DistanceFiel
       const double w = w_lo + (w_hi - w_lo) * j / (o.omega_samples - 1);
       trajectory.assign(1, state);
       double clearance = field.interpolate(state.position_m);
+      bool collides = false;
       for (int k = 0; k < steps; ++k) {
         trajectory.push_back(dwaPropagate(trajectory.back(), v, w, o.dt_s));
         clearance = std::min(clearance, field.interpolate(trajectory.back().position_m));
+        collides = collides || risk.probabilityAt(trajectory.back().position_m) >= 1.0;
       }
-      if (clearance < o.min_clearance_m) continue;
+      if (collides || clearance < o.min_clearance_m) continue;
       if (std::abs(v) >
           std::sqrt(2.0 * std::max(0.0, clearance - o.min_clearance_m) * o.a_max_mps2)) {
         continue;

@@ -216,6 +216,20 @@ SmoothingObjective smoothingObjective(const std::vector<Vec3>& p, const std::vec
   return r;
 }
 
+double learningRate(double eta_previous, int k, const TdcJpsOptions& o) {
+  return k > 0 && k >= o.k_decay ? o.eta_decay * eta_previous : eta_previous;
+}
+
+SmoothingConvergence::SmoothingConvergence(const TdcJpsOptions& o)
+    : j_threshold_(o.j_threshold), j_tolerance_(o.j_tolerance), j_patience_(o.j_patience) {}
+
+bool SmoothingConvergence::converged(double j) {
+  if (j < j_threshold_) return true;
+  flat_ = std::abs(j_previous_ - j) < j_tolerance_ ? flat_ + 1 : 0;
+  j_previous_ = j;
+  return flat_ >= j_patience_;
+}
+
 std::vector<Vec3> smoothPath(const OccupancyGrid& grid, const std::vector<Vec3>& p_init,
                              const TdcJpsOptions& o, int* iterations, std::size_t* rejected_moves) {
   o.validate();
@@ -225,15 +239,11 @@ std::vector<Vec3> smoothPath(const OccupancyGrid& grid, const std::vector<Vec3>&
   if (p.size() >= 3) {
     std::vector<Vec3> delta(p.size(), Vec3::Zero());  // Δp^(k−1)
     double eta = o.eta;
-    double j_prev = std::numeric_limits<double>::infinity();
-    int flat = 0;
+    SmoothingConvergence convergence(o);
     for (; k < o.max_iterations; ++k) {
-      if (k >= o.k_decay) eta *= o.eta_decay;
+      eta = learningRate(eta, k, o);
       const SmoothingObjective obj = smoothingObjective(p, p_init, o);
-      if (obj.j < o.j_threshold) break;
-      flat = std::abs(j_prev - obj.j) < o.j_tolerance ? flat + 1 : 0;
-      if (flat >= o.j_patience) break;
-      j_prev = obj.j;
+      if (convergence.converged(obj.j)) break;
       for (std::size_t i = 1; i + 1 < p.size(); ++i) {
         Vec3 step = -eta * obj.gradient[i] + o.mu * delta[i];
         if (step.norm() > o.max_step_m) step *= o.max_step_m / step.norm();

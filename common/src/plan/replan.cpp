@@ -475,6 +475,9 @@ ReplanResult avoidStatic(const ReplanInput& in, const Threats& threats,
     }
   }
   std::vector<Vec3> route;
+  // Index in `route` of the end of the detour's first leg (0: no detour), kept by the shortening
+  // when that leg is a motion command (routeFromStartsWithCommand).
+  std::size_t departure_end = 0;
   if (first < w.size()) {
     while (first > 0 && !validity.pointFree(w[first])) --first;
     while (last + 1 < w.size() && !validity.pointFree(w[last])) ++last;
@@ -483,6 +486,7 @@ ReplanResult avoidStatic(const ReplanInput& in, const Threats& threats,
       route.assign(w.begin(), w.begin() + static_cast<long>(first) + 1);
       route.insert(route.end(), detour->begin() + 1, detour->end() - 1);
       route.insert(route.end(), w.begin() + static_cast<long>(last), w.end());
+      departure_end = first + 1;
     }
   } else {
     route = w;  // the polyline is free; only the curve cut a corner: regenerate it
@@ -492,7 +496,19 @@ ReplanResult avoidStatic(const ReplanInput& in, const Threats& threats,
     if (!whole) return {ReplanStatus::kRouteUnrepairable, {}};
     route = *whole;
   }
-  route = validity.shortened(route);
+  if (departure_end > 0 && validity.routeFromStartsWithCommand()) {
+    // The detour's first leg leaves w[first] with the velocity routeFrom was given: for
+    // dynamic JPS it is the chosen (v, ω) command, which is flown only if both its ends stay.
+    // So the route is shortened up to the leg's start and from the leg's end on, never across.
+    std::vector<Vec3> head = validity.shortened(
+        std::vector<Vec3>(route.begin(), route.begin() + static_cast<long>(departure_end)));
+    const std::vector<Vec3> tail = validity.shortened(
+        std::vector<Vec3>(route.begin() + static_cast<long>(departure_end), route.end()));
+    head.insert(head.end(), tail.begin(), tail.end());
+    route = std::move(head);
+  } else {
+    route = validity.shortened(route);
+  }
   dropNearDuplicates(route);
   ReplanResult r =
       spliceThrough(in, route, std::vector<double>(route.size() - 1, 0.0), validity, plan);

@@ -81,11 +81,14 @@ std::optional<std::vector<Vec3>> WorldValidity::route(const Vec3& from, const Ve
   return shortened(w);
 }
 
+bool WorldValidity::routeFromStartsWithCommand() const {
+  return world_.grid() && world_.planner() == config::PlannerKind::kDynamicJps;
+}
+
 std::optional<std::vector<Vec3>> WorldValidity::routeFrom(const Vec3& from,
                                                           const Vec3& velocity_mps, const Vec3& to,
                                                           const std::vector<Vec3>& previous) const {
-  if (!world_.grid() || world_.planner() != config::PlannerKind::kDynamicJps)
-    return route(from, to);
+  if (!routeFromStartsWithCommand()) return route(from, to);
   const std::optional<Vec3> a = gridEntry(*world_.grid(), *this, from);
   const std::optional<Vec3> b = gridEntry(*world_.grid(), *this, to);
   if (!a || !b) return std::nullopt;

@@ -44,6 +44,9 @@ class ValidityChecker {
   }
   /// `waypoints` shortened so that every kept segment stays free (first and last kept).
   virtual std::vector<Vec3> shortened(const std::vector<Vec3>& waypoints) const = 0;
+  /// Whether routeFrom's first leg is a motion command that must be flown as planned (both its
+  /// ends kept by any shortening); by default routeFrom is route() and has none.
+  virtual bool routeFromStartsWithCommand() const { return false; }
 };
 
 /// The ValidityChecker of a World: its clearance map at its safety distance, its global planner
@@ -66,6 +69,8 @@ class WorldValidity final : public ValidityChecker {
   /// Alg. 3.1.1 on the map at the safety distance and the query's keep-outs; in the thesis's
   /// spline mode only on paths of more than five segments, as planVehicle does before launch.
   std::vector<Vec3> shortened(const std::vector<Vec3>& waypoints) const override;
+  /// True for dynamic_jps on its grid: its route starts with the chosen (v, ω) command.
+  bool routeFromStartsWithCommand() const override;
 
  private:
   /// The grid planner's route, entering and leaving the grid through the nearest free voxel

@@ -66,9 +66,10 @@ DwaCost dwaCost(const std::vector<DwaState>& trajectory, double v_mps, const Vec
 
 /// One DWA decision: samples the dynamic window (v within a_max·dt of the current speed and in
 /// [v_min, v_max], ω within alpha_max·dt and in [−ω_max, ω_max]), simulates each pair for
-/// horizon_s, rejects those that come closer than min_clearance_m or cannot stop before the
-/// nearest obstacle (|v| ≤ √(2·d·a_max), Fox et al.'s admissible velocities) and keeps the
-/// lowest G.
+/// horizon_s, rejects those that reach a cell of P_c = 1 (blocked, or outside the grid, which
+/// counts as blocked: the distance field's interpolation clamps to the grid and would let a
+/// trajectory leave it), come closer than min_clearance_m or cannot stop before the nearest
+/// obstacle (|v| ≤ √(2·d·a_max), Fox et al.'s admissible velocities) and keeps the lowest G.
 DwaCommand dwaStep(const DwaState& state, const Vec3& goal_m, const DistanceField& field,
                    const RiskMap& risk, const DwaOptions& options);
 
@@ -77,7 +78,13 @@ DwaCommand dwaStep(const DwaState& state, const Vec3& goal_m, const DistanceFiel
 /// follows a global grid path instead of getting trapped in front of obstacles.
 Vec3 lookaheadPoint(const std::vector<Vec3>& path_m, const Vec3& p_m, double lookahead_m);
 
-/// The state after applying (v, ω) for dt_s (exact unicycle arc).
+/// The state after applying (v, ω) for dt_s: the circular arc of Eq. 4–5 integrating Eq. 1–2
+/// (ẋ = v·cos θ, ẏ = v·sin θ, θ̇ = ω), Δx = (v/ω)·(sin(θ + ω·dt) − sin θ),
+/// Δy = (v/ω)·(cos θ − cos(θ + ω·dt)), and Δx = v·cos θ·dt, Δy = v·sin θ·dt for ω = 0; θ (yaw)
+/// += ω·dt, wrapped to (−π, π]; altitude unchanged.
+/// Ambiguity: Eq. 5 as printed (after Fox et al.) reads (v/ω)·(sin θ − sin(θ + ω·t)), whose limit
+/// for ω → 0 is −v·cos θ·t, the opposite of its own ω = 0 case and of Eq. 1; the integral of
+/// Eq. 1, continuous in ω, is used.
 DwaState dwaPropagate(const DwaState& state, double v_mps, double omega_radps, double dt_s);
 
 }  // namespace swarm::grid

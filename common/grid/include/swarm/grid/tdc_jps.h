@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "swarm/core/types.h"
@@ -119,12 +120,35 @@ struct SmoothingObjective {
 SmoothingObjective smoothingObjective(const std::vector<Vec3>& p, const std::vector<Vec3>& p_init,
                                       const TdcJpsOptions& options);
 
+/// η^(k) from η^(k−1) (§3.4.2): ρ·η^(k−1) for k ≥ K_decay, η^(k−1) for 0 < k < K_decay, with
+/// ρ = eta_decay; η^(0) = eta. After k ≥ K_decay iterations η^(k) = η^(0)·ρ^(k − K_decay + 1).
+double learningRate(double eta_previous, int k, const TdcJpsOptions& options);
+
+/// The first two stopping tests of the descent (§3.4.2), fed J^(k) once per iteration: J below
+/// j_threshold, or |J^(k) − J^(k−1)| below j_tolerance for j_patience consecutive iterations
+/// ("the change in J is smaller than a tolerance for several iterations"). The third, the
+/// iteration limit, bounds smoothPath's loop. Not thread-safe (it counts the flat iterations).
+class SmoothingConvergence {
+ public:
+  /// Tests with the options' j_threshold, j_tolerance and j_patience.
+  explicit SmoothingConvergence(const TdcJpsOptions& options);
+  /// True when the descent stops at an iteration whose objective is j.
+  bool converged(double j);
+
+ private:
+  double j_threshold_;
+  double j_tolerance_;
+  int j_patience_;
+  double j_previous_ = std::numeric_limits<double>::infinity();
+  int flat_ = 0;  ///< consecutive iterations with |ΔJ| < j_tolerance
+};
+
 /// Momentum gradient descent p^(k+1) = p^(k) − η^(k)·∇J + μ·Δp^(k−1) from p^init (§3.4.2) with
-/// the decaying η^(k) and the paper's three stopping tests; Δp is clipped to max_step_m. The
-/// ends stay fixed. An update that would make one of the point's two segments leave free space
-/// (segmentFree) is halved up to 3 times, then refused (the point keeps its position and loses
-/// its momentum), so the result is as free as p^init (the paper optimises without obstacles;
-/// the grid's inflation makes free space keep d_safe).
+/// the decaying η^(k) (learningRate) and the paper's three stopping tests (SmoothingConvergence,
+/// max_iterations); Δp is clipped to max_step_m. The ends stay fixed. An update that would make one
+/// of the point's two segments leave free space (segmentFree) is halved up to 3 times, then refused
+/// (the point keeps its position and loses its momentum), so the result is as free as p^init (the
+/// paper optimises without obstacles; the grid's inflation makes free space keep d_safe).
 std::vector<Vec3> smoothPath(const OccupancyGrid& grid, const std::vector<Vec3>& p_init,
                              const TdcJpsOptions& options, int* iterations = nullptr,
                              std::size_t* rejected_moves = nullptr);
