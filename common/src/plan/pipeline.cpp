@@ -120,6 +120,14 @@ std::optional<FittedSpline> fitSafeSpline(std::vector<Vec3>& waypoints, const Wo
   return std::nullopt;
 }
 
+std::vector<Vec3> shortenRoute(const std::vector<Vec3>& waypoints, const World& world,
+                               const PlanOptions& options) {
+  const bool thesis = options.spline == config::SplineConstruction::kThesis;
+  return roadmap::shortenPath(waypoints, world.map(), world.safetyDistance(),
+                              options.query.keep_out,
+                              roadmap::ShortenOptions{thesis ? roadmap::kThesisMinSegments : 0});
+}
+
 VehiclePlan planVehicle(const World& world, const Vec3& start, const Vec3& goal,
                         const PlanOptions& options, const std::vector<Vec3>& via) {
   VehiclePlan plan;
@@ -156,10 +164,7 @@ VehiclePlan planVehicle(const World& world, const Vec3& start, const Vec3& goal,
       plan.roadmap_waypoints = q.waypoints;
       plan.node_ids = q.node_ids;
     }
-    // The thesis shortens only paths of more than five segments (Alg. 3.1.1's trade-off).
-    const std::vector<Vec3> shortened = roadmap::shortenPath(
-        plan.roadmap_waypoints, world.map(), world.safetyDistance(), options.query.keep_out,
-        roadmap::ShortenOptions{thesis ? roadmap::kThesisMinSegments : 0});
+    const std::vector<Vec3> shortened = shortenRoute(plan.roadmap_waypoints, world, options);
     // The thesis fits its construction to the shortened waypoints themselves; the interpolation
     // adds timing points on long segments so its speed profile can follow the limits.
     plan.waypoints = thesis ? shortened : spline::withTimingWaypoints(shortened, options.fit);

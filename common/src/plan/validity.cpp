@@ -109,11 +109,7 @@ std::optional<std::vector<Vec3>> WorldValidity::routeFrom(const Vec3& from,
 }
 
 std::vector<Vec3> WorldValidity::shortened(const std::vector<Vec3>& waypoints) const {
-  // As planVehicle: in thesis mode Alg. 3.1.1 runs only on paths of more than five segments.
-  const bool thesis = plan_.spline == config::SplineConstruction::kThesis;
-  return roadmap::shortenPath(waypoints, world_.map(), world_.safetyDistance(),
-                              plan_.query.keep_out,
-                              roadmap::ShortenOptions{thesis ? roadmap::kThesisMinSegments : 0});
+  return shortenRoute(waypoints, world_, plan_);
 }
 
 }  // namespace swarm::plan

@@ -110,6 +110,12 @@ std::optional<FittedSpline> fitWaypoints(const std::vector<Vec3>& waypoints,
 std::optional<FittedSpline> fitSafeSpline(std::vector<Vec3>& waypoints, const World& world,
                                           const PlanOptions& options, int* densified = nullptr);
 
+/// Alg. 3.1.1 on the world's map at its safety distance and the query's keep-outs; with the
+/// thesis's spline construction only on paths of more than five segments (the thesis's
+/// trade-off). Before launch (planVehicle) and for in-flight detours (WorldValidity).
+std::vector<Vec3> shortenRoute(const std::vector<Vec3>& waypoints, const World& world,
+                               const PlanOptions& options);
+
 /// Global plan (the scenario's planner), shorten and fit for one vehicle. With `via` points
 /// the route is start → via → goal as given (an operator's route: no search, no shortening);
 /// a segment of it closer than d_safe to an obstacle gives kNoPath.

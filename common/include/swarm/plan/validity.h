@@ -66,8 +66,7 @@ class WorldValidity final : public ValidityChecker {
   std::optional<std::vector<Vec3>> routeFrom(const Vec3& from, const Vec3& velocity_mps,
                                              const Vec3& to,
                                              const std::vector<Vec3>& previous) const override;
-  /// Alg. 3.1.1 on the map at the safety distance and the query's keep-outs; in the thesis's
-  /// spline mode only on paths of more than five segments, as planVehicle does before launch.
+  /// shortenRoute: Alg. 3.1.1 as planVehicle runs it before launch (the thesis's >5 rule).
   std::vector<Vec3> shortened(const std::vector<Vec3>& waypoints) const override;
   /// True for dynamic_jps on its grid: its route starts with the chosen (v, ω) command.
   bool routeFromStartsWithCommand() const override;
