@@ -35,6 +35,22 @@ TEST(Conflict, ParallelNearMissAndNearHit) {
   EXPECT_NEAR(*r_hit.t_conflict_s, 0.0, 1e-12);
 }
 
+TEST(Conflict, ExactlyTheSeparationMeetsItDespiteRounding) {
+  // forest_crossing12: a goal 1 m below another vehicle's start, read 0.9999999999999996 m.
+  EXPECT_FALSE(undercuts(0.9999999999999996, 1.0));
+  EXPECT_FALSE(undercuts(1.0, 1.0));
+  EXPECT_TRUE(undercuts(1.0 - 1e-6, 1.0));
+  const Vec3 goal(38, 17.4, 2.5);
+  const spline::BSpline parked = spline::BSpline::constant(goal + Vec3(0, 0, 1.0));
+  const auto arriving = line({30, 17.4, 2.5}, goal);
+  const auto r = checkSeparation(makeTimedCurve(arriving, 0), makeTimedCurve(parked, 0), 1.0);
+  EXPECT_FALSE(r.inConflict());
+  EXPECT_NEAR(r.min_separation_m, 1.0, 1e-12);
+  const spline::BSpline closer = spline::BSpline::constant(goal + Vec3(0, 0, 0.999));
+  EXPECT_TRUE(
+      checkSeparation(makeTimedCurve(arriving, 0), makeTimedCurve(closer, 0), 1.0).inConflict());
+}
+
 TEST(Conflict, CrossingFoundAtTheRightTimeAndPlace) {
   const auto a = line({0, 5, 2}, {10, 5, 2});
   const auto b = line({5, 0, 2}, {5, 10, 2});

@@ -83,7 +83,7 @@ LaunchDecision LaunchAgreement::decide(double now_wall_s, const LaunchSituation&
   }
   if (!s.resolved) {
     ++relaunches_;
-    launch_wall_s_ = now_wall_s + options_.negotiation_window_wall_s;
+    launch_wall_s_ = now_wall_s + options_.relaunchStep_wall_s();
     return LaunchDecision::kRelaunch;
   }
   if (!s.above_settled) {

@@ -33,6 +33,14 @@ void NegotiatorOptions::validate() const {
     throw std::invalid_argument("negotiation.keep_out_margin must be at least 1 (" +
                                 core::fmt(keep_out_margin) + ")");
   }
+  if (!(detour_wait_fraction > 0.0) || !std::isfinite(detour_wait_fraction)) {
+    throw std::invalid_argument("negotiation.detour_wait_fraction must be positive (" +
+                                core::fmt(detour_wait_fraction) + ")");
+  }
+  if (!(detour_gain_fraction > 0.0) || !std::isfinite(detour_gain_fraction)) {
+    throw std::invalid_argument("negotiation.detour_gain_fraction must be positive (" +
+                                core::fmt(detour_gain_fraction) + ")");
+  }
   if (!(rescale_step_s > 0.0) || !std::isfinite(rescale_step_s)) {
     throw std::invalid_argument("negotiation.rescale_step_s must be positive (" +
                                 core::fmt(rescale_step_s) + ")");
@@ -95,14 +103,8 @@ std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(const PeerTable
     if (v == self_) break;
     ++round->rank;
     const Peer& peer = peers.peers().at(v);
-    auto cached = meets_.find(v);
-    if (cached == meets_.end() || cached->second.first != peer.trajectory.revision) {
-      const bool meets =
-          conflict::pairPriority(self_, base_->path, v, peer.path, options_.separation_m).meets;
-      cached = meets_.insert_or_assign(v, std::make_pair(peer.trajectory.revision, meets)).first;
-    }
     const bool settled = peer.lost || peer.trajectory.status != msg::TrajectoryStatus::kNegotiating;
-    above_settled_ = above_settled_ && (settled || !cached->second.second);
+    above_settled_ = above_settled_ && (settled || !meets(v, peer));
     const double separation = health.separationFrom(peer, options_.separation_m, 1.0);
     round->inputs.insert(
         round->inputs.end(),
@@ -115,6 +117,16 @@ std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(const PeerTable
     }
   }
   return higher;
+}
+
+bool Negotiator::meets(VehicleId id, const Peer& peer) {
+  auto cached = meets_.find(id);
+  if (cached == meets_.end() || cached->second.first != peer.trajectory.revision) {
+    const bool m =
+        conflict::pairPriority(self_, base_->path, id, peer.path, options_.separation_m).meets;
+    cached = meets_.insert_or_assign(id, std::make_pair(peer.trajectory.revision, m)).first;
+  }
+  return cached->second.second;
 }
 
 NegotiationRound Negotiator::rescale(const std::vector<conflict::Obstruction>& obstructions,
@@ -152,11 +164,10 @@ std::vector<roadmap::KeepOut> Negotiator::standingRegions(
   return out;
 }
 
-std::vector<roadmap::KeepOut> Negotiator::pathRegions(
+std::vector<roadmap::KeepOut> Negotiator::regionsAlong(
     const std::vector<conflict::Obstruction>& obstructions, VehicleId blocker, const Vec3& start,
-    const Vec3& goal) {
+    const Vec3& goal) const {
   std::vector<roadmap::KeepOut> out;
-  if (paths_kept_out_of_.count(blocker)) return out;
   const conflict::Obstruction* path = nullptr;
   for (const conflict::Obstruction& o : obstructions) {
     // An obstacle's prediction is a line to the world's edge, not a path it will fly.
@@ -166,13 +177,58 @@ std::vector<roadmap::KeepOut> Negotiator::pathRegions(
     }
   }
   if (!path) return out;
-  paths_kept_out_of_.insert(blocker);
   const double radius = path->required_m * options_.keep_out_margin;
   for (const Vec3& p : conflict::samplePath(path->curve, radius / 2.0).points) {
     if ((p - start).norm() < 2.0 * radius || (p - goal).norm() < 2.0 * radius) continue;
     out.push_back({p, radius});
   }
   return out;
+}
+
+std::vector<roadmap::KeepOut> Negotiator::pathRegions(
+    const std::vector<conflict::Obstruction>& obstructions, VehicleId blocker, const Vec3& start,
+    const Vec3& goal) {
+  if (paths_kept_out_of_.count(blocker)) return {};
+  std::vector<roadmap::KeepOut> out = regionsAlong(obstructions, blocker, start, goal);
+  if (!out.empty()) paths_kept_out_of_.insert(blocker);
+  return out;
+}
+
+bool Negotiator::meetsHeadOn(const std::vector<conflict::Obstruction>& obstructions,
+                             VehicleId blocker, double launch_sim_s) const {
+  const spline::BSpline mine = rescaled();
+  const conflict::TimedCurve timed = conflict::makeTimedCurve(mine, launch_sim_s);
+  const spline::BSpline my_velocity = mine.derivativeCurve();
+  for (const conflict::Obstruction& o : obstructions) {
+    if (o.id != blocker || o.curve.duration() <= 0.0) continue;
+    const conflict::SeparationReport c = conflict::checkAgainst(timed, o);
+    if (!c.inConflict()) continue;
+    const double t_mine = std::clamp(*c.t_conflict_s - launch_sim_s, mine.tBegin(), mine.tEnd());
+    const double t_theirs =
+        std::clamp(*c.t_conflict_s - o.start_sim_s, o.curve.tBegin(), o.curve.tEnd());
+    if (my_velocity.eval(t_mine).dot(o.curve.derivativeCurve().eval(t_theirs)) < 0.0) return true;
+  }
+  return false;
+}
+
+std::vector<roadmap::KeepOut> Negotiator::detourRegions(
+    const std::vector<conflict::Obstruction>& obstructions, VehicleId blocker, const Vec3& start,
+    const Vec3& goal) {
+  if (!detoured_around_.insert(blocker).second) return {};
+  return regionsAlong(obstructions, blocker, start, goal);
+}
+
+bool Negotiator::waitsLongEnoughToDetour() const {
+  return options_.rescaling == config::RescalingMode::kFastest && resolved_ && timing_.blocker &&
+         waitCost_s() > options_.detour_wait_fraction * base_->curve.duration();
+}
+
+double Negotiator::detourGain_s() const {
+  return options_.detour_gain_fraction * base_->curve.duration();
+}
+
+double Negotiator::waitCost_s() const {
+  return timing_.apply(base_->curve).tEnd() - base_->curve.tEnd();
 }
 
 bool Negotiator::keepOutOf(const std::vector<roadmap::KeepOut>& regions) {
@@ -203,6 +259,23 @@ bool Negotiator::adoptIfResolves(spline::BSpline curve, std::vector<Vec3> route,
   timing_ = r;
   resolved_ = true;
   last_inputs_ = inputs;
+  return true;
+}
+
+bool Negotiator::adoptIfEarlier(spline::BSpline curve, std::vector<Vec3> route,
+                                std::vector<double> route_times,
+                                const std::vector<conflict::Obstruction>& obstructions,
+                                double launch_sim_s, const std::vector<roadmap::KeepOut>& regions,
+                                double min_gain_s) {
+  const conflict::RescaleResult r =
+      conflict::rescaleToPassAfter(curve, launch_sim_s, obstructions, rescaleOptions());
+  if (!r.resolved || r.apply(curve).tEnd() > rescaled().tEnd() - min_gain_s) return false;
+  const std::optional<std::vector<double>> inputs = last_inputs_;
+  setBase(std::move(curve), std::move(route), std::move(route_times));
+  timing_ = r;
+  resolved_ = true;
+  last_inputs_ = inputs;
+  keepOutOf(regions);
   return true;
 }
 

@@ -83,6 +83,22 @@ std::vector<conflict::Obstruction> PeerObstructions::lostRegion(const Peer& peer
 
 std::vector<conflict::Obstruction> PeerObstructions::of(const Peer& peer, double now_wall_s) const {
   std::vector<conflict::Obstruction> out{trajectoryOf(peer)};
+  // The clock's uncertainty widens the separation where the peer moves (it may be anywhere the
+  // uncertain time puts it on its curve); once it has surely arrived (its end plus the
+  // uncertainty) it stands at its goal whatever the clock, so the bare distance binds there. A
+  // goal placed at exactly the separation from a waiting vehicle's start stays passable.
+  const double bare = health_.separationFrom(peer, scenario_.separation_m, 0.0);
+  if (!peer.lost && out.front().required_m > bare && out.front().curve.duration() > 0.0) {
+    conflict::Obstruction& moving = out.front();
+    const double surely_arrived_sim_s =
+        moving.start_sim_s + moving.curve.tEnd() + peer.clock.uncertainty_s() * clock_.scale();
+    conflict::Obstruction parked = conflict::makeObstruction(
+        moving.id, spline::BSpline::constant(moving.curve.eval(moving.curve.tEnd())),
+        moving.start_sim_s, bare);
+    parked.binds_from_sim_s = surely_arrived_sim_s;
+    moving.binds_until_sim_s = surely_arrived_sim_s;
+    out.push_back(std::move(parked));
+  }
   if (peer.lost) {
     for (conflict::Obstruction& o : lostRegion(peer, now_wall_s)) out.push_back(std::move(o));
   }

@@ -11,6 +11,10 @@ namespace {
 
 using core::fmt;
 
+/// The second try of a re-route scales the regions by this: the default 1.25 × separation margin
+/// becomes 1.05 × (NegotiatorOptions::keep_out_margin).
+constexpr double kTightKeepOutFraction = 1.05 / 1.25;
+
 std::set<VehicleId> rosterOf(const config::Scenario& scenario) {
   std::set<VehicleId> roster;
   for (const config::VehicleSpec& v : scenario.vehicles) roster.insert(v.id);
@@ -181,12 +185,15 @@ void Vehicle::ingest(double now_wall_s) {
     in.obstacles.push_back(std::move(o));
   }
   peers_.countUndecodable(in.undecodable);
-  for (const msg::Trajectory& t : in.trajectories) {
+  for (std::size_t i = 0; i < in.trajectories.size(); ++i) {
+    const msg::Trajectory& t = in.trajectories[i];
     std::string why;
     if (!peers_.offer(t, now_wall_s, why)) {
       if (!why.empty()) {
-        log_("warn",
-             "dropped trajectory from vehicle " + std::to_string(t.vehicle.value()) + ": " + why);
+        const std::string writer =
+            i < in.trajectory_writers.size() ? " (writer " + in.trajectory_writers[i] + ")" : "";
+        log_("warn", "dropped trajectory from vehicle " + std::to_string(t.vehicle.value()) +
+                         writer + ": " + why);
       }
       continue;
     }
@@ -197,11 +204,15 @@ void Vehicle::ingest(double now_wall_s) {
                       std::to_string(t.revision) + ", launch " + fmt(t.launch_wall_s));
     const Peer& peer = peers_.peers().at(t.vehicle);
     // A corrected clock is known only to within the tolerance: proposals that close are not
-    // later (else two vehicles with skewed clocks push each other's launch forever).
+    // later (else two vehicles with skewed clocks push each other's launch forever). Only a
+    // vehicle whose path meets this one's moves its launch: trajectories carry absolute times,
+    // so vehicles apart need no common launch, and a swarm-wide one made everybody wait for the
+    // slowest negotiation anywhere.
     const double corr = health_.clockCorrection_s(peer);
     const double deadband = corr != 0.0 ? options_.health.clock.tolerance_wall_s : 0.0;
     if (phase_ == msg::Phase::kNegotiating && t.status == msg::TrajectoryStatus::kNegotiating &&
-        !peer.digest_mismatch && launch_.consider(t.launch_wall_s + corr, deadband, now_wall_s)) {
+        !peer.digest_mismatch && negotiator_.meets(t.vehicle, peer) &&
+        launch_.consider(t.launch_wall_s + corr, deadband, now_wall_s)) {
       log_("info", "adopted launch " + fmt(launch_.launch_wall_s()) + " from vehicle " +
                        std::to_string(t.vehicle.value()));
     }
@@ -295,9 +306,31 @@ void Vehicle::negotiate(double now_wall_s) {
   if (!round.skipped && !negotiator_.resolved() && reroute(higher, launch_sim_s)) {
     round.changed = true;
   }
+  // A detour is worth its cost only against the whole swarm's plans (or once launching without
+  // a silent one): a wait seen before everyone is heard is mostly for the unheard starts.
+  const bool informed = health_.neverHeard(peers_).empty() || !launched_without_.empty();
+  if (!round.skipped && informed && negotiator_.waitsLongEnoughToDetour() &&
+      detour(higher, launch_sim_s)) {
+    round.changed = true;
+  }
   const conflict::RescaleResult& r = negotiator_.timing();
   log_("debug", "negotiated: " + where_ranked + ", stretch " + fmt(r.factor) + ", delay " +
                     fmt(r.delay_s) + (r.resolved ? "" : ", unresolved"));
+  if (!r.resolved && r.blocker) {
+    const spline::BSpline mine = negotiator_.rescaled();
+    const conflict::TimedCurve timed = conflict::makeTimedCurve(mine, launch_sim_s);
+    for (const conflict::Obstruction& o : higher) {
+      if (o.id != *r.blocker) continue;
+      const conflict::SeparationReport c = conflict::checkAgainst(timed, o);
+      if (!c.inConflict()) continue;
+      log_("debug", "conflict with vehicle " + std::to_string(o.id.value()) + " at " +
+                        fmt(*c.t_conflict_s - launch_sim_s) + " s after launch: here " +
+                        where(c.p_conflict_a) + ", it " + where(c.p_conflict_b) + ", " +
+                        fmt((c.p_conflict_a - c.p_conflict_b).norm()) + " m, short of " +
+                        fmt(o.required_m) + " m by " +
+                        fmt(o.required_m - (c.p_conflict_a - c.p_conflict_b).norm()) + " m");
+    }
+  }
   if (!r.resolved) {
     log_("warn", "cannot yet pass vehicle " +
                      (r.blocker ? std::to_string(r.blocker->value()) : std::string("?")) +
@@ -313,25 +346,65 @@ bool Vehicle::reroute(const std::vector<conflict::Obstruction>& higher, double l
   const std::optional<VehicleId> blocker = negotiator_.timing().blocker;
   const bool grew =
       negotiator_.keepOutOf(negotiator_.standingRegions(higher, start(), goal)) ||
-      (blocker && negotiator_.keepOutOf(negotiator_.pathRegions(higher, *blocker, start(), goal)));
+      (blocker && negotiator_.meetsHeadOn(higher, *blocker, launch_sim_s) &&
+       negotiator_.keepOutOf(negotiator_.pathRegions(higher, *blocker, start(), goal)));
   if (!grew) return false;
-  plan::VehiclePlan p = planRoute(planOptions());
   const std::string around =
       std::to_string(negotiator_.keepOuts().size()) +
       " regions where vehicles or strangers stand still or vehicles fly head-on";
+  // The regions' margin leaves room for the curve's deviation from its route; in a corridor
+  // barely wide enough for two vehicles abreast it closes the way, so a route nearer the
+  // separation itself is tried next (the rescaling's conflict check is what decides).
+  bool routed = false;
+  for (const double margin : {1.0, kTightKeepOutFraction}) {
+    plan::PlanOptions opts = planOptions();
+    for (roadmap::KeepOut& k : opts.query.keep_out) k.radius_m *= margin;
+    plan::VehiclePlan p = planRoute(opts);
+    if (p.status != PlanStatus::kOk) continue;
+    routed = true;
+    if (negotiator_.adoptIfResolves(std::move(*p.spline), std::move(p.waypoints),
+                                    std::move(p.waypoint_times), higher, launch_sim_s)) {
+      ++reroutes_;
+      log_("info", "re-routed around " + around + (margin < 1.0 ? ", keeping nearer them" : "") +
+                       ": " + fmt(negotiator_.base().length_m()) + " m, stretch " +
+                       fmt(negotiator_.timing().factor) + ", delay " +
+                       fmt(negotiator_.timing().delay_s) + " s");
+      return true;
+    }
+  }
+  if (!routed) {
+    log_("warn", "no route around " + around);
+  } else {
+    log_("info", "a route around " + around + " exists but timing still cannot pass");
+  }
+  return false;
+}
+
+bool Vehicle::detour(const std::vector<conflict::Obstruction>& higher, double launch_sim_s) {
+  const VehicleId blocker = *negotiator_.timing().blocker;
+  const double wait_s = negotiator_.waitCost_s();
+  const std::vector<roadmap::KeepOut> regions =
+      negotiator_.detourRegions(higher, blocker, start(), scenario_.vehicle(id_)->goal_m);
+  if (regions.empty()) return false;
+  plan::PlanOptions opts = planOptions();
+  opts.query.keep_out.insert(opts.query.keep_out.end(), regions.begin(), regions.end());
+  plan::VehiclePlan p = planRoute(opts);
+  const std::string around = "vehicle " + std::to_string(blocker.value()) + "'s path";
   if (p.status != PlanStatus::kOk) {
-    log_("warn", "no route around " + around + ": " + std::string(toString(p.status)));
+    log_("debug", "no detour around " + around + ": " + std::string(toString(p.status)));
     return false;
   }
-  if (!negotiator_.adoptIfResolves(std::move(*p.spline), std::move(p.waypoints),
-                                   std::move(p.waypoint_times), higher, launch_sim_s)) {
-    log_("info", "a route around " + around + " exists but timing still cannot pass");
+  if (!negotiator_.adoptIfEarlier(std::move(*p.spline), std::move(p.waypoints),
+                                  std::move(p.waypoint_times), higher, launch_sim_s, regions,
+                                  negotiator_.detourGain_s())) {
+    log_("debug",
+         "a detour around " + around + " arrives no earlier than waiting " + fmt(wait_s) + " s");
     return false;
   }
   ++reroutes_;
-  log_("info", "re-routed around " + around + ": " + fmt(negotiator_.base().length_m()) +
-                   " m, stretch " + fmt(negotiator_.timing().factor) + ", delay " +
-                   fmt(negotiator_.timing().delay_s) + " s");
+  log_("info", "detoured around " + around + " rather than wait " + fmt(wait_s) +
+                   " s: " + fmt(negotiator_.base().length_m()) + " m, waits " +
+                   fmt(negotiator_.waitCost_s()) + " s");
   return true;
 }
 

@@ -86,13 +86,15 @@ TEST(LaunchAgreement, RelaunchesAnOpenConflictAndWaitsForThoseAbove) {
   s.resolved = false;
   EXPECT_EQ(a.decide(kBoot + 3.0, s), LaunchDecision::kRelaunch);
   EXPECT_EQ(a.relaunches(), 1);
-  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 6.0);
+  // The guard (1 s) and two wait steps (0.5 s) later, not a whole window (3 s) later.
+  EXPECT_DOUBLE_EQ(LaunchOptions{}.relaunchStep_wall_s(), 2.0);
+  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 5.0);
   s.resolved = true;
   s.above_settled = false;
-  EXPECT_EQ(a.decide(kBoot + 6.05, s), LaunchDecision::kWaitForAbove);
-  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 6.0);  // within the late-launch margin
-  EXPECT_EQ(a.decide(kBoot + 6.2, s), LaunchDecision::kWaitForAbove);
-  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 7.7);
+  EXPECT_EQ(a.decide(kBoot + 5.05, s), LaunchDecision::kWaitForAbove);
+  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 5.0);  // within the late-launch margin
+  EXPECT_EQ(a.decide(kBoot + 5.2, s), LaunchDecision::kWaitForAbove);
+  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 6.7);
 }
 
 TEST(LaunchAgreement, NeverLaunchesAPlanTimedFromALaunchAlreadyPast) {

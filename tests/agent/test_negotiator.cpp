@@ -1,6 +1,7 @@
 /// Negotiator's re-route regions (issue 12 item 2, issue 15 item 1): what stands still on the base
 /// path is kept out of, whoever it is — a vehicle, or a stranger parked on the path — while a
-/// moving obstacle is left to timing and its predicted line is never taken for a path.
+/// moving obstacle is left to timing and its predicted line is never taken for a path; and the
+/// detour taken where waiting for a vehicle above would cost more than going around its path.
 
 #include <gtest/gtest.h>
 
@@ -9,6 +10,7 @@
 #include "swarm/agent/membership.h"
 #include "swarm/agent/negotiator.h"
 #include "swarm/agent/obstacle_tracker.h"
+#include "swarm/spline/trajectory_fit.h"
 
 namespace swarm::agent {
 namespace {
@@ -75,6 +77,66 @@ TEST_F(Fixture, AJitteredStandingPositionIsNotANewRegion) {
   EXPECT_TRUE(negotiator.keepOutOf({{Vec3(11, 0, 2), r}}));
   EXPECT_TRUE(negotiator.keepOutOf({{Vec3(11, 0, 2), 2.0 * r}}));
   EXPECT_EQ(negotiator.keepOuts().size(), 3u);
+}
+
+/// Vehicle 2, ranked above, crawls across the base path (0,0,2)–(20,0,2) at x = 10 (0.1 m/s,
+/// within 2 m of the path from 10 s to 50 s); the base flies there at 10 s, so waiting costs
+/// about 40 s.
+conflict::Obstruction crawlerAcross() {
+  return conflict::makeObstruction(VehicleId(2), line(Vec3(10, -3, 2), Vec3(10, 17, 2), 0.0, 200.0),
+                                   0.0, kRequired);
+}
+
+void rescaleOnce(Negotiator& n, const conflict::Obstruction& o) {
+  NegotiationRound round;
+  round.inputs = {1.0};
+  n.rescale({o}, 0.0, round);
+}
+
+TEST_F(Fixture, ALongWaitIsTradedForADetourThatArrivesEarlier) {
+  const conflict::Obstruction crawler = crawlerAcross();
+  rescaleOnce(negotiator, crawler);
+  ASSERT_TRUE(negotiator.resolved());
+  ASSERT_TRUE(negotiator.timing().blocker.has_value());
+  EXPECT_EQ(*negotiator.timing().blocker, VehicleId(2));
+  EXPECT_GT(negotiator.waitCost_s(), 30.0);
+  EXPECT_TRUE(negotiator.waitsLongEnoughToDetour());
+  const std::vector<roadmap::KeepOut> regions =
+      negotiator.detourRegions({crawler}, VehicleId(2), start, goal);
+  ASSERT_FALSE(regions.empty());
+  EXPECT_TRUE(negotiator.detourRegions({crawler}, VehicleId(2), start, goal).empty());  // once
+  spline::FitOptions fit;
+  fit.v_max_mps = 1.0;
+  fit.a_max_mps2 = 1.0;
+  // Going round far to the south arrives later than waiting: refused, nothing changes.
+  const std::vector<Vec3> far = {start, Vec3(5, -60, 2), Vec3(15, -60, 2), goal};
+  const double wait_s = negotiator.waitCost_s();
+  EXPECT_FALSE(negotiator.adoptIfEarlier(*spline::fitTimedSpline(far, fit), far, {}, {crawler}, 0.0,
+                                         regions, negotiator.detourGain_s()));
+  EXPECT_DOUBLE_EQ(negotiator.waitCost_s(), wait_s);
+  EXPECT_TRUE(negotiator.keepOuts().empty());
+  // Round the crawler's start, clear of it: adopted, arriving well before the wait would.
+  const double waited_arrival_s = negotiator.rescaled().tEnd();
+  const std::vector<Vec3> round_it = {start, Vec3(5, -7, 2), Vec3(15, -7, 2), goal};
+  ASSERT_TRUE(negotiator.adoptIfEarlier(*spline::fitTimedSpline(round_it, fit), round_it, {},
+                                        {crawler}, 0.0, regions, negotiator.detourGain_s()));
+  EXPECT_TRUE(negotiator.resolved());
+  EXPECT_LT(negotiator.rescaled().tEnd(), waited_arrival_s - negotiator.detourGain_s());
+  EXPECT_EQ(negotiator.keepOuts().size(), regions.size());
+  EXPECT_FALSE(
+      conflict::firstConflict(conflict::makeTimedCurve(negotiator.rescaled(), 0.0), {crawler}));
+}
+
+TEST(NegotiatorDetour, TheThesisRescalingNeverDetours) {
+  NegotiatorOptions o;
+  o.rescaling = config::RescalingMode::kThesis;
+  Negotiator thesis(o, VehicleId(1));
+  const Vec3 a(0, 0, 2), b(20, 0, 2);
+  thesis.setBase(line(a, b), {a, b}, {0.0, 20.0});
+  rescaleOnce(thesis, crawlerAcross());
+  ASSERT_TRUE(thesis.resolved());
+  EXPECT_GT(thesis.waitCost_s(), 30.0);
+  EXPECT_FALSE(thesis.waitsLongEnoughToDetour());
 }
 
 }  // namespace

@@ -28,7 +28,7 @@ SeparationReport checkSeparation(const TimedCurve& a, const TimedCurve& b, doubl
       r.min_separation_m = d;
       r.t_min_s = t;
     }
-    if (d < required_m && !r.t_conflict_s) {
+    if (undercuts(d, required_m) && !r.t_conflict_s) {
       r.t_conflict_s = t;
       r.p_conflict_a = pa;
       r.p_conflict_b = pb;

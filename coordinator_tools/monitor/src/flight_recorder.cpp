@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "swarm/agent/rejoin_policy.h"
+#include "swarm/conflict/conflict.h"
 #include "swarm/core/sim_clock.h"
 #include "swarm/env/obstacle_model.h"
 #include "swarm/msg/validate.h"
@@ -585,7 +586,7 @@ RunReport FlightRecorder::report(double now_s) const {
     for (auto b = std::next(a); b != vehicles_.end(); ++b) {
       double at = 0.0;
       const double d = minTrackSeparation(tracks[a->first], tracks[b->first], &at);
-      if (d < scenario_.separation_m) ++violations;
+      if (conflict::undercuts(d, scenario_.separation_m)) ++violations;
       if (d < 2.0 * r_u) ++contacts;
       if (d < min_sep) {
         min_sep = d;

@@ -4,11 +4,13 @@
 /// relaunch. Publishes nothing and reads no clock: the vehicle acts on its decisions.
 ///
 /// Every vehicle proposes a launch at the time its plan is ready plus the negotiation window and
-/// adopts any later proposal it hears while its own launch is more than launch_guard_wall_s away;
-/// so vehicles started within a window of each other launch together, at the latest proposal. A
+/// adopts any later proposal it is offered while its own launch is more than launch_guard_wall_s
+/// away (the vehicle offers those of peers whose paths meet its own); so vehicles started within
+/// a window of each other whose paths meet launch together, at the latest proposal. A
 /// vehicle that hears of a launch only inside the guard, or after it, launches later in its own
 /// group and yields to the earlier one. Launch times are wall-clock UNIX seconds.
 
+#include <algorithm>
 #include <optional>
 #include <utility>
 
@@ -34,6 +36,13 @@ struct LaunchOptions {
   /// ahead of where it stands, as any loop period late. At least late_launch_wall_s.
   double late_start_limit_wall_s = 0.5;
   RejoinOptions rejoin;
+  /// How far a relaunch moves the launch: past the guard with two wait steps for one more round
+  /// (the holding announcement, the re-ranked trajectories), at most the negotiation window. A
+  /// full window per relaunch, which every negotiating peer adopts, cost a crossing swarm at
+  /// time scale 10 fifty simulated seconds each time.
+  double relaunchStep_wall_s() const {
+    return std::min(negotiation_window_wall_s, launch_guard_wall_s + 2.0 * wait_step_wall_s);
+  }
   /// Throws std::invalid_argument naming the bad field and value.
   void validate() const;
 };

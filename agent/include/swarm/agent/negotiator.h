@@ -27,6 +27,11 @@ struct NegotiatorOptions {
   /// A re-route keeps this multiple of an obstruction's required distance from what stands
   /// still (room for the spline's deviation from its waypoints).
   double keep_out_margin = 1.25;
+  /// Waiting longer than this fraction of the base plan's duration for a vehicle above is worth
+  /// a detour around its path (fastest rescaling only: the thesis's mode only rescales)...
+  double detour_wait_fraction = 0.2;
+  /// ...adopted when it arrives at least this fraction of that duration earlier.
+  double detour_gain_fraction = 0.1;
   config::RescalingMode rescaling = config::RescalingMode::kFastest;
   double rescale_step_s = 0.5;  ///< the thesis rescaling's δ step, simulated seconds
   /// Throws std::invalid_argument naming the bad field and value.
@@ -75,6 +80,9 @@ class Negotiator {
                                                        const PeerHealth& health,
                                                        const PeerObstructions& view,
                                                        double now_wall_s, NegotiationRound* round);
+  /// Whether the peer's path meets the base path (conflict::pairPriority), cached per peer
+  /// revision.
+  bool meets(VehicleId id, const Peer& peer);
   /// Finds the knot rescaling that passes every obstruction, launching at launch_sim_s; skipped
   /// when round.inputs equal the last rescale's (a peer ranked below changed, or nothing did).
   NegotiationRound rescale(const std::vector<conflict::Obstruction>& obstructions,
@@ -96,6 +104,35 @@ class Negotiator {
   /// other is not yet or no longer.
   std::vector<roadmap::KeepOut> pathRegions(const std::vector<conflict::Obstruction>& obstructions,
                                             VehicleId blocker, const Vec3& start, const Vec3& goal);
+  /// Whether the current timing (launching at launch_sim_s) first conflicts with the blocker
+  /// head-on: their velocities there point against each other. Only then is the blocker's path
+  /// worth keeping out of; one flying the same way is passed by waiting behind it.
+  bool meetsHeadOn(const std::vector<conflict::Obstruction>& obstructions, VehicleId blocker,
+                   double launch_sim_s) const;
+  /// The blocker's path as pathRegions makes it, for a detour tried because waiting for the
+  /// blocker costs more than a detour might (see adoptIfEarlier): once per blocker, apart from
+  /// pathRegions' own once (an unresolvable conflict may still need the regions later). Empty
+  /// when tried before or when the blocker has no path.
+  std::vector<roadmap::KeepOut> detourRegions(
+      const std::vector<conflict::Obstruction>& obstructions, VehicleId blocker, const Vec3& start,
+      const Vec3& goal);
+  /// How long after its base plan the current timing arrives (delay and stretch), seconds.
+  double waitCost_s() const;
+  /// The current timing resolves but waits for timing().blocker longer than
+  /// detour_wait_fraction of the base duration (fastest rescaling only).
+  bool waitsLongEnoughToDetour() const;
+  /// The least gain, seconds, a detour must bring (detour_gain_fraction of the base duration).
+  double detourGain_s() const;
+  /// Tries `curve`, planned around the current keep-outs and `regions`, as the new base plan:
+  /// adopted, with its rescaling and with `regions` kept out of from now on, only when that
+  /// rescaling resolves every obstruction and arrives at least min_gain_s earlier than the
+  /// current timing. Each adoption strictly advances the arrival and each blocker is tried once
+  /// (detourRegions), so a vehicle detours finitely often (the termination argument of
+  /// conflict/negotiation.h holds as for re-routes).
+  bool adoptIfEarlier(spline::BSpline curve, std::vector<Vec3> route,
+                      std::vector<double> route_times,
+                      const std::vector<conflict::Obstruction>& obstructions, double launch_sim_s,
+                      const std::vector<roadmap::KeepOut>& regions, double min_gain_s);
   /// Adds regions to keep out of on every later plan; true when one of them is new (a re-route
   /// is worth trying only then, which bounds the re-routes: the regions come from a finite swarm
   /// and from where obstacles were seen standing). A region within a tenth of its radius of a
@@ -128,6 +165,10 @@ class Negotiator {
  private:
   /// The rescaling search's options for this vehicle.
   conflict::RescaleOptions rescaleOptions() const;
+  /// The blocker's longest moving trajectory as a chain of keep-out regions (pathRegions).
+  std::vector<roadmap::KeepOut> regionsAlong(const std::vector<conflict::Obstruction>& obstructions,
+                                             VehicleId blocker, const Vec3& start,
+                                             const Vec3& goal) const;
 
   NegotiatorOptions options_;
   VehicleId self_;
@@ -139,6 +180,7 @@ class Negotiator {
   std::optional<std::vector<double>> last_inputs_;
   std::vector<roadmap::KeepOut> keep_out_;
   std::set<VehicleId> paths_kept_out_of_;
+  std::set<VehicleId> detoured_around_;
   /// Whether each peer's path meets the base path, by peer revision (paths change only with a
   /// new revision; the cache empties with a new base).
   std::map<VehicleId, std::pair<std::uint32_t, bool>> meets_;

@@ -49,8 +49,8 @@ struct VehicleSummary {
   int relaunches = 0;               ///< launches moved because a conflict was still open
   int rejoins = 0;                  ///< times the transport rejoined for an unheard peer
   std::size_t mismatched_peers = 0;
-  int replans = 0;                   ///< in-flight trajectory changes
-  int reroutes = 0;                  ///< new paths before launch around what stands still
+  int replans = 0;   ///< in-flight trajectory changes
+  int reroutes = 0;  ///< new paths before launch: around what stands still, or detours
   std::size_t static_obstacles = 0;  ///< new static obstacles applied to the roadmap
   ReceptionCounters counters;
   MembershipCounters membership;  ///< strangers' and second writers' samples screened out
@@ -114,6 +114,10 @@ class Vehicle {
   /// this one's (parked, holding, failed, lost or unheard vehicles), adopted only if it
   /// resolves them. True when adopted.
   bool reroute(const std::vector<conflict::Obstruction>& higher, double launch_sim_s);
+  /// Where timing resolves but waits long for a vehicle above: a new path around that
+  /// vehicle's path, adopted only if it arrives clearly earlier (Negotiator::adoptIfEarlier).
+  /// True when adopted.
+  bool detour(const std::vector<conflict::Obstruction>& higher, double launch_sim_s);
   /// Plan options with the regions this vehicle keeps out of.
   plan::PlanOptions planOptions() const;
   /// The scenario's via points still ahead: all of them, or after resuming from the body, those

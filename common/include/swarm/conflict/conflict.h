@@ -8,6 +8,16 @@
 
 namespace swarm::conflict {
 
+/// How far below a required separation a distance may read and still meet it: rounding of an
+/// equal distance (a goal placed exactly the separation from another vehicle's start reads
+/// 0.9999999999999996 m of 1 m), never a real approach. The checks and the monitor share it.
+constexpr double kSeparationRoundingM = 1e-9;
+
+/// True when d_m falls short of required_m by more than rounding.
+inline bool undercuts(double d_m, double required_m) {
+  return d_m < required_m - kSeparationRoundingM;
+}
+
 /// A spline flown from an absolute start time; before it the vehicle holds at the first
 /// point, after it at the last one (a vehicle waits at its start and hovers at its goal).
 struct TimedCurve {

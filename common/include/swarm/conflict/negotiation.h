@@ -28,6 +28,13 @@
 /// so every vehicle re-routes finitely often; a new path changes the geometry, so ranks may
 /// change once per re-route, and after the last re-route of the swarm the argument above
 /// applies unchanged: negotiation still terminates.
+///
+/// Detours. Where the rescaling resolves but waits for a vehicle above longer than a fraction of
+/// the vehicle's own flight (agent::NegotiatorOptions::detour_wait_fraction), it plans once per
+/// such blocker a path around the blocker's path and adopts it only when its rescaling resolves
+/// and arrives earlier by a set gain. Each blocker is tried at most once, so a vehicle detours at
+/// most n − 1 times; like a re-route, a detour changes the geometry and the ranks once, and the
+/// argument above applies after the last one. The thesis's rescaling mode never detours.
 
 #include <functional>
 #include <map>
@@ -67,10 +74,9 @@ struct PairPriority {
 /// The thesis rule on geometry: the vehicle closer (by arc length along its own path) to the
 /// region where the paths meet passes first; equal lengths (within 1 mm) fall back to the
 /// lower id. Two cases timing alone could never resolve come first (the project's additions to
-/// the thesis's rule): a vehicle whose start lies
-/// on the other's path goes first (waiting there would block it), and one whose goal lies on
-/// the other's path goes last (it parks there). Symmetric: pairPriority(b, a) is the mirror of
-/// pairPriority(a, b).
+/// the thesis's rule): a vehicle whose start lies on the other's path goes first (waiting there
+/// would block it), and one whose goal lies on the other's path goes last (it parks there).
+/// Symmetric: pairPriority(b, a) is the mirror of pairPriority(a, b).
 PairPriority pairPriority(VehicleId a, const PathSamples& pa, VehicleId b, const PathSamples& pb,
                           double required_m);
 
