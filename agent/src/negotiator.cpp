@@ -195,20 +195,38 @@ std::vector<roadmap::KeepOut> Negotiator::pathRegions(
 }
 
 bool Negotiator::meetsHeadOn(const std::vector<conflict::Obstruction>& obstructions,
-                             VehicleId blocker, double launch_sim_s) const {
-  const spline::BSpline mine = rescaled();
-  const conflict::TimedCurve timed = conflict::makeTimedCurve(mine, launch_sim_s);
-  const spline::BSpline my_velocity = mine.derivativeCurve();
+                             VehicleId blocker) const {
+  const conflict::Obstruction* theirs = nullptr;
   for (const conflict::Obstruction& o : obstructions) {
-    if (o.id != blocker || o.curve.duration() <= 0.0) continue;
-    const conflict::SeparationReport c = conflict::checkAgainst(timed, o);
-    if (!c.inConflict()) continue;
-    const double t_mine = std::clamp(*c.t_conflict_s - launch_sim_s, mine.tBegin(), mine.tEnd());
-    const double t_theirs =
-        std::clamp(*c.t_conflict_s - o.start_sim_s, o.curve.tBegin(), o.curve.tEnd());
-    if (my_velocity.eval(t_mine).dot(o.curve.derivativeCurve().eval(t_theirs)) < 0.0) return true;
+    if (o.id == blocker && !isObstacle(o) && o.curve.duration() > 0.0 &&
+        (!theirs || o.curve.duration() > theirs->curve.duration())) {
+      theirs = &o;
+    }
   }
-  return false;
+  if (!theirs) return false;
+  // Where the paths run within the separation, the direction each flies there, summed: the
+  // sign tells whether they mostly fly against each other.
+  const std::vector<Vec3>& a = base_->path.points;
+  const std::vector<Vec3> b = conflict::samplePath(theirs->curve).points;
+  const double r2 = theirs->required_m * theirs->required_m;
+  const auto tangent = [](const std::vector<Vec3>& p, std::size_t i) -> Vec3 {
+    const Vec3 d = p[std::min(i + 1, p.size() - 1)] - p[i == 0 ? 0 : i - 1];
+    return d.norm() > 1e-12 ? Vec3(d.normalized()) : Vec3::Zero();
+  };
+  double sum = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    std::size_t best = b.size();
+    double best_d2 = r2;
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      const double d2 = (a[i] - b[j]).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best = j;
+      }
+    }
+    if (best < b.size()) sum += tangent(a, i).dot(tangent(b, best));
+  }
+  return sum < 0.0;
 }
 
 std::vector<roadmap::KeepOut> Negotiator::detourRegions(

@@ -346,7 +346,7 @@ bool Vehicle::reroute(const std::vector<conflict::Obstruction>& higher, double l
   const std::optional<VehicleId> blocker = negotiator_.timing().blocker;
   const bool grew =
       negotiator_.keepOutOf(negotiator_.standingRegions(higher, start(), goal)) ||
-      (blocker && negotiator_.meetsHeadOn(higher, *blocker, launch_sim_s) &&
+      (blocker && negotiator_.meetsHeadOn(higher, *blocker) &&
        negotiator_.keepOutOf(negotiator_.pathRegions(higher, *blocker, start(), goal)));
   if (!grew) return false;
   const std::string around =

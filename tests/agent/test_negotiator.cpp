@@ -70,6 +70,18 @@ TEST_F(Fixture, AnObstaclesPredictedLineIsNoPathToKeepOutOf) {
   EXPECT_FALSE(negotiator.pathRegions({vehicle}, VehicleId(2), start, goal).empty());
 }
 
+TEST_F(Fixture, OnlyAPathFlownTheOtherWayIsHeadOn) {
+  const auto against = conflict::makeObstruction(
+      VehicleId(2), line(Vec3(20, 0.5, 2), Vec3(0, 0.5, 2)), 0.0, kRequired);
+  const auto along = conflict::makeObstruction(
+      VehicleId(3), line(Vec3(0, 0.5, 2), Vec3(20, 0.5, 2)), 0.0, kRequired);
+  const auto apart =
+      conflict::makeObstruction(VehicleId(4), line(Vec3(20, 9, 2), Vec3(0, 9, 2)), 0.0, kRequired);
+  EXPECT_TRUE(negotiator.meetsHeadOn({against, along, apart}, VehicleId(2)));
+  EXPECT_FALSE(negotiator.meetsHeadOn({against, along, apart}, VehicleId(3)));
+  EXPECT_FALSE(negotiator.meetsHeadOn({against, along, apart}, VehicleId(4)));
+}
+
 TEST_F(Fixture, AJitteredStandingPositionIsNotANewRegion) {
   const double r = kRequired * NegotiatorOptions{}.keep_out_margin;
   EXPECT_TRUE(negotiator.keepOutOf({{Vec3(10, 0, 2), r}}));

@@ -104,11 +104,11 @@ class Negotiator {
   /// other is not yet or no longer.
   std::vector<roadmap::KeepOut> pathRegions(const std::vector<conflict::Obstruction>& obstructions,
                                             VehicleId blocker, const Vec3& start, const Vec3& goal);
-  /// Whether the current timing (launching at launch_sim_s) first conflicts with the blocker
-  /// head-on: their velocities there point against each other. Only then is the blocker's path
-  /// worth keeping out of; one flying the same way is passed by waiting behind it.
-  bool meetsHeadOn(const std::vector<conflict::Obstruction>& obstructions, VehicleId blocker,
-                   double launch_sim_s) const;
+  /// Whether the base path and the blocker's path mostly run against each other where they come
+  /// within the separation (the sum of the dot products of their directions there is negative).
+  /// Only then is the blocker's path worth keeping out of; one flying the same way is passed by
+  /// waiting behind it.
+  bool meetsHeadOn(const std::vector<conflict::Obstruction>& obstructions, VehicleId blocker) const;
   /// The blocker's path as pathRegions makes it, for a detour tried because waiting for the
   /// blocker costs more than a detour might (see adoptIfEarlier): once per blocker, apart from
   /// pathRegions' own once (an unresolvable conflict may still need the regions later). Empty
