@@ -164,10 +164,8 @@ std::vector<roadmap::KeepOut> Negotiator::standingRegions(
   return out;
 }
 
-std::vector<roadmap::KeepOut> Negotiator::regionsAlong(
-    const std::vector<conflict::Obstruction>& obstructions, VehicleId blocker, const Vec3& start,
-    const Vec3& goal) const {
-  std::vector<roadmap::KeepOut> out;
+const conflict::Obstruction* Negotiator::pathOf(
+    const std::vector<conflict::Obstruction>& obstructions, VehicleId blocker) {
   const conflict::Obstruction* path = nullptr;
   for (const conflict::Obstruction& o : obstructions) {
     // An obstacle's prediction is a line to the world's edge, not a path it will fly.
@@ -176,6 +174,14 @@ std::vector<roadmap::KeepOut> Negotiator::regionsAlong(
       path = &o;
     }
   }
+  return path;
+}
+
+std::vector<roadmap::KeepOut> Negotiator::regionsAlong(
+    const std::vector<conflict::Obstruction>& obstructions, VehicleId blocker, const Vec3& start,
+    const Vec3& goal) const {
+  std::vector<roadmap::KeepOut> out;
+  const conflict::Obstruction* path = pathOf(obstructions, blocker);
   if (!path) return out;
   const double radius = path->required_m * options_.keep_out_margin;
   for (const Vec3& p : conflict::samplePath(path->curve, radius / 2.0).points) {
@@ -196,13 +202,7 @@ std::vector<roadmap::KeepOut> Negotiator::pathRegions(
 
 bool Negotiator::meetsHeadOn(const std::vector<conflict::Obstruction>& obstructions,
                              VehicleId blocker) const {
-  const conflict::Obstruction* theirs = nullptr;
-  for (const conflict::Obstruction& o : obstructions) {
-    if (o.id == blocker && !isObstacle(o) && o.curve.duration() > 0.0 &&
-        (!theirs || o.curve.duration() > theirs->curve.duration())) {
-      theirs = &o;
-    }
-  }
+  const conflict::Obstruction* theirs = pathOf(obstructions, blocker);
   if (!theirs) return false;
   // Where the paths run within the separation, the direction each flies there, summed: the
   // sign tells whether they mostly fly against each other.

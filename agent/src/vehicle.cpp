@@ -11,9 +11,9 @@ namespace {
 
 using core::fmt;
 
-/// The second try of a re-route scales the regions by this: the default 1.25 × separation margin
-/// becomes 1.05 × (NegotiatorOptions::keep_out_margin).
-constexpr double kTightKeepOutFraction = 1.05 / 1.25;
+/// The second try of a re-route keeps this multiple of the required distance from the regions'
+/// centres instead of NegotiatorOptions::keep_out_margin (1.25 by default).
+constexpr double kTightKeepOutMargin = 1.05;
 
 std::set<VehicleId> rosterOf(const config::Scenario& scenario) {
   std::set<VehicleId> roster;
@@ -356,7 +356,8 @@ bool Vehicle::reroute(const std::vector<conflict::Obstruction>& higher, double l
   // barely wide enough for two vehicles abreast it closes the way, so a route nearer the
   // separation itself is tried next (the rescaling's conflict check is what decides).
   bool routed = false;
-  for (const double margin : {1.0, kTightKeepOutFraction}) {
+  const double tight = std::min(1.0, kTightKeepOutMargin / options_.negotiation.keep_out_margin);
+  for (const double margin : {1.0, tight}) {
     plan::PlanOptions opts = planOptions();
     for (roadmap::KeepOut& k : opts.query.keep_out) k.radius_m *= margin;
     plan::VehiclePlan p = planRoute(opts);

@@ -165,6 +165,10 @@ class Negotiator {
  private:
   /// The rescaling search's options for this vehicle.
   conflict::RescaleOptions rescaleOptions() const;
+  /// The blocker's longest moving trajectory among the obstructions (an obstacle's predicted
+  /// line is none), or null.
+  static const conflict::Obstruction* pathOf(const std::vector<conflict::Obstruction>& obstructions,
+                                             VehicleId blocker);
   /// The blocker's longest moving trajectory as a chain of keep-out regions (pathRegions).
   std::vector<roadmap::KeepOut> regionsAlong(const std::vector<conflict::Obstruction>& obstructions,
                                              VehicleId blocker, const Vec3& start,
