@@ -367,12 +367,21 @@ std::map<std::string, long> closingCounters(const std::string& out) {
 TEST_F(Security, IdentityPublishesOnlyAsItsOwnVehicle) {
   const std::string dir = freshDir("own_partition");
   const int domain = 76;
-  for (const std::string partition : {"vehicle_2", "", "vehicle_*"}) {
-    const std::string name = "refused" + std::to_string(partition.size());
-    auto refused = intruder(dir, name, domain, asVehicle3(partition, "2", "1"));
-    EXPECT_EQ(waitFor(*refused, 30), 4) << partition << ": " << readFile(dir + "/" + name + ".err");
-    EXPECT_EQ(lastEvent(dir + "/" + name + ".out", "participant")["created"], true) << partition;
-    EXPECT_EQ(lastEvent(dir + "/" + name + ".out", "writer")["created"], false) << partition;
+  const std::vector<std::string> refused_partitions = {"vehicle_2", "", "vehicle_*"};
+  for (std::size_t i = 0; i < refused_partitions.size(); ++i) {
+    const std::string& partition = refused_partitions[i];
+    const std::string out = dir + "/refused" + std::to_string(i) + ".out";
+    const std::string err = dir + "/refused" + std::to_string(i) + ".err";
+    auto refused =
+        intruder(dir, "refused" + std::to_string(i), domain, asVehicle3(partition, "2", "1"));
+    EXPECT_EQ(waitFor(*refused, 30), 4) << partition << ": " << readFile(err);
+    EXPECT_EQ(lastEvent(out, "participant")["created"], true) << partition << ": " << readFile(out);
+    EXPECT_EQ(lastEvent(out, "writer")["created"], false) << partition << ": " << readFile(out);
+    // Fast DDS's refusal is logged on stderr: stdout carries only the intruder's JSON lines,
+    // which its log thread would otherwise interleave mid-line.
+    EXPECT_NE(readFile(err).find("Error checking creation of local writer"), std::string::npos)
+        << partition << ": " << readFile(err);
+    EXPECT_EQ(readFile(out).find("SECURITY"), std::string::npos) << readFile(out);
   }
 
   swarm::dds::DdsOptions o;

@@ -1,6 +1,8 @@
 #include "swarm/dds/qos.h"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 
 #include "return_codes.h"
 #include "swarm/dds/delay_transport.h"
@@ -12,6 +14,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 
 namespace swarm::dds {
@@ -199,7 +202,18 @@ void applyObstacleReaderQos(const DdsOptions& options, fdds::DataReaderQos& qos)
   transportDependent(options, qos);
 }
 
+void logFastDdsToStderr() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    auto consumer = std::make_unique<fdds::StdoutErrConsumer>();
+    consumer->stderr_threshold(fdds::Log::Kind::Info);
+    fdds::Log::ClearConsumers();
+    fdds::Log::RegisterConsumer(std::move(consumer));
+  });
+}
+
 fdds::DomainParticipantQos participantQosFor(const DdsOptions& options) {
+  logFastDdsToStderr();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   if (!options.profiles_file.empty()) {

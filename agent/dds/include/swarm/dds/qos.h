@@ -36,9 +36,15 @@ inline constexpr double kReliableHeartbeatPeriodS = 0.1;
 void applyParticipantOptions(const DdsOptions& options,
                              eprosima::fastdds::dds::DomainParticipantQos& qos);
 
+/// Sends every Fast DDS log line to stderr (once per process). Fast DDS 2.9's default consumer
+/// writes them to stdout from its own thread, where they interleave mid-line with the JSON and
+/// closing lines our tools print there.
+void logFastDdsToStderr();
+
 /// The participant QoS every swarm participant joins with: the file's participant profile when
 /// options.profiles_file is set (loading it), else Fast DDS's default, then
-/// applyParticipantOptions. Throws std::runtime_error naming the step Fast DDS refused.
+/// applyParticipantOptions. Calls logFastDdsToStderr first. Throws std::runtime_error naming the
+/// step Fast DDS refused.
 eprosima::fastdds::dds::DomainParticipantQos participantQosFor(const DdsOptions& options);
 
 /// Trajectory writer contract: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1, AUTOMATIC liveliness,
