@@ -406,6 +406,54 @@ bool anyContains(const std::vector<std::string>& lines, const std::string& text)
                      [&](const std::string& l) { return l.find(text) != std::string::npos; });
 }
 
+/// Validation comes before membership: a stranger's malformed samples (20 a second for 10 s) are
+/// rejected and counted by every vehicle, logged once per kind, and change nothing; the swarm
+/// arrives.
+TEST(SwarmNegotiation, MalformedSamplesAreRejectedByEveryVehicleWhateverIdTheyClaim) {
+  Swarm s(corridor());
+  for (const auto& v : s.scenario.vehicles) s.add(v, 1000.0);
+  agent::Transport& hostile = s.bus.connect(VehicleId(77));
+  msg::Trajectory bad;
+  bad.vehicle = VehicleId(77);
+  bad.degree = 0;
+  bad.control_points = {Vec3(1, 1, 1)};
+  bad.knots = {0, 1};
+  msg::VehicleState nan_state;
+  nan_state.vehicle = VehicleId(77);
+  nan_state.position_m = Vec3(std::nan(""), 0, 0);
+  int sent = 0;
+  double t = 1000.0;
+  for (; t < 1000.0 + s.scenario.runtime.timeout_wall_s; t += 0.05) {
+    if (sent < 200) {
+      nan_state.sent_wall_s = t;
+      hostile.publishTrajectory(bad);
+      hostile.publishState(nan_state);
+      ++sent;
+    }
+    bool all = true;
+    for (auto& v : s.vehicles) {
+      v->step(t);
+      all = all && v->finished();
+    }
+    if (all) break;
+  }
+  ASSERT_EQ(sent, 200) << "the swarm landed before the malformed stream ended";
+  for (const auto& v : s.vehicles) {
+    EXPECT_EQ(v->phase(), msg::Phase::kArrived) << v->failureReason();
+    EXPECT_EQ(v->summary().counters.rejected, 2u * sent);
+    EXPECT_EQ(v->summary().membership.unknown_vehicle, 0u) << "malformed is not a stranger";
+  }
+  const auto logged = [&](const std::string& what) {
+    return std::count_if(s.warnings.begin(), s.warnings.end(), [&](const std::string& l) {
+      return l.find("dropped " + what + " from vehicle 77") != std::string::npos;
+    });
+  };
+  EXPECT_EQ(logged("trajectory"), static_cast<long>(s.vehicles.size())) << "once per vehicle";
+  EXPECT_EQ(logged("state"), static_cast<long>(s.vehicles.size())) << "once per vehicle";
+  EXPECT_GE(minPairSeparation(s), s.scenario.separation_m - 1e-3);
+  EXPECT_TRUE(s.errors.empty()) << s.errors.front();
+}
+
 /// A scenario vehicle that never starts (or is never discovered) may be sitting at its start:
 /// the others launch without it after the peer wait, but keep clear of that point.
 TEST(SwarmNegotiation, NeverHeardVehicleIsAvoidedAtItsStart) {

@@ -94,24 +94,20 @@ std::vector<msg::Obstacle> Membership::screen(Inbox& in, double now_wall_s, cons
   }
   std::map<VehicleId, msg::Obstacle> seen;
   const auto stranger = [&](VehicleId id, const char* kind) {
-    if (admits(id)) return false;
     ++counters_.unknown_vehicle;
     if (strangers_logged_.insert(id).second && log_) {
       log_("warn", std::string(kind) + " from vehicle " + std::to_string(id.value()) +
                        ", not a member of this swarm: never a peer, its motion avoided as an "
                        "obstacle");
     }
-    return true;
   };
-  // Only each stranger's latest trajectory matters: a flood costs one validation per poll.
-  std::map<VehicleId, const msg::Trajectory*> latest;
-  for (const msg::Trajectory& t : in.trajectories) {
-    if (!admits(t.vehicle)) latest[t.vehicle] = &t;
-  }
+  // Validation comes first, as in the monitor: a malformed sample stays in the inbox for the
+  // peer table to reject and count whatever id it claims; only a well-formed one is a
+  // stranger's. Samples arrive in order, so each stranger's last valid one sets its obstacle.
   const auto keepTrajectory = [&](const msg::Trajectory& t) {
-    if (!stranger(t.vehicle, "trajectory")) return true;
-    if (latest.at(t.vehicle) != &t) return false;
-    if (!msg::validateTrajectory(t, now_wall_s).empty() || !(t.time_scale > 0.0)) return false;
+    if (admits(t.vehicle)) return true;
+    if (!msg::validateTrajectory(t, now_wall_s).empty()) return true;
+    stranger(t.vehicle, "trajectory");
     const spline::BSpline curve(t.degree, t.control_points, t.knots);
     const double tau = std::clamp(curve.tBegin() + (now_wall_s - t.start_wall_s) * t.time_scale,
                                   curve.tBegin(), curve.tEnd());
@@ -124,8 +120,9 @@ std::vector<msg::Obstacle> Membership::screen(Inbox& in, double now_wall_s, cons
   };
   keepIf(in.trajectories, keepTrajectory, in.trajectory_writers);
   const auto keepState = [&](const msg::VehicleState& s) {
-    if (!stranger(s.vehicle, "state")) return true;
-    if (!msg::validateState(s).empty()) return false;
+    if (admits(s.vehicle)) return true;
+    if (!msg::validateState(s).empty()) return true;
+    stranger(s.vehicle, "state");
     seen.insert_or_assign(
         s.vehicle, obstacleFor(s.vehicle, s.position_m, clock.toWall_s(1.0) * s.velocity_mps_wall,
                                now_wall_s));

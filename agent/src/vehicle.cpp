@@ -179,6 +179,14 @@ void Vehicle::plan(double now_wall_s) {
   publishTrajectory(negotiator_.base().curve, msg::TrajectoryStatus::kNegotiating);
 }
 
+void Vehicle::logDrop(const std::string& what, const std::string& why) {
+  if (drops_logged_.size() >= kDropsLogged) return;
+  if (!drops_logged_.insert(what + ": " + why).second) return;
+  log_("warn",
+       "dropped " + what + ": " + why +
+           (drops_logged_.size() == kDropsLogged ? " (further kinds of drop not logged)" : ""));
+}
+
 void Vehicle::ingest(double now_wall_s) {
   Inbox in = transport_.poll();
   for (msg::Obstacle& o : membership_.screen(in, now_wall_s, clock_)) {
@@ -192,8 +200,7 @@ void Vehicle::ingest(double now_wall_s) {
       if (!why.empty()) {
         const std::string writer =
             i < in.trajectory_writers.size() ? " (writer " + in.trajectory_writers[i] + ")" : "";
-        log_("warn", "dropped trajectory from vehicle " + std::to_string(t.vehicle.value()) +
-                         writer + ": " + why);
+        logDrop("trajectory from vehicle " + std::to_string(t.vehicle.value()) + writer, why);
       }
       continue;
     }
@@ -221,7 +228,9 @@ void Vehicle::ingest(double now_wall_s) {
     const msg::VehicleState& s = in.states[i];
     std::string why;
     if (!peers_.offerState(s, in.stateReceivedWall_s(i, now_wall_s), why)) {
-      log_("warn", "dropped state from vehicle " + std::to_string(s.vehicle.value()) + ": " + why);
+      const std::string writer =
+          i < in.state_writers.size() ? " (writer " + in.state_writers[i] + ")" : "";
+      logDrop("state from vehicle " + std::to_string(s.vehicle.value()) + writer, why);
     }
   }
   const HealthReview review = health_.review(in, peers_, now_wall_s, published_.has_value());

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -107,17 +108,30 @@ TEST_F(MembershipTest, StrangersAreScreenedOutAndBecomeMovingObstacles) {
   EXPECT_EQ(logged, 3) << "once per stranger";
 }
 
-TEST_F(MembershipTest, ParkedStrangerStandsStillAndInvalidMotionIsNoObstacle) {
+/// Validation comes before membership (as in the monitor): a malformed sample is no stranger's
+/// motion and stays in the inbox, whatever id it claims, for the peer table to reject.
+TEST_F(MembershipTest, ParkedStrangerStandsStillAndMalformedSamplesAreLeftForValidation) {
   Inbox in;
   in.trajectories = {lineOf(99, kT0 - 50.0)};
   msg::Trajectory bad = lineOf(98, kT0);
   bad.knots = {0, 0, 0, 0, 10, 10, 10, 5};
   in.trajectories.push_back(bad);
+  in.trajectory_writers = {"w99", "w98"};
+  msg::VehicleState nan_state = stateOf(97, Vec3(std::nan(""), 0, 0));
+  in.states = {nan_state};
+  in.state_writers = {"s97"};
+  in.state_ages_wall_s = {0.0};
   const std::vector<msg::Obstacle> obstacles = closed.screen(in, kT0, clock);
   ASSERT_EQ(obstacles.size(), 1u);
   EXPECT_NEAR((obstacles[0].position_m - Vec3(10, 0, 2)).norm(), 0.0, 1e-9);
   EXPECT_EQ(obstacles[0].velocity_mps, Vec3::Zero());
-  EXPECT_EQ(closed.counters().unknown_vehicle, 2u);
+  EXPECT_EQ(closed.counters().unknown_vehicle, 1u) << "only the well-formed stranger";
+  ASSERT_EQ(in.trajectories.size(), 1u);
+  EXPECT_EQ(in.trajectories[0].vehicle, VehicleId(98));
+  EXPECT_EQ(in.trajectory_writers, std::vector<std::string>{"w98"});
+  ASSERT_EQ(in.states.size(), 1u);
+  EXPECT_EQ(in.states[0].vehicle, VehicleId(97));
+  EXPECT_EQ(in.state_writers, std::vector<std::string>{"s97"});
 }
 
 TEST_F(MembershipTest, StrangerIsAvoidedWhileItSpeaksAndForgottenAfterItsLifetime) {

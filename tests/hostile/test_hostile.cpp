@@ -141,11 +141,15 @@ TEST(HostilePeers, SwarmArrivesAndTheRecordHoldsOnlyTheRealVehicles) {
   }
   EXPECT_EQ(static_cast<std::uint64_t>(trajectory_lines), r.trajectory_messages);
 
-  // Every vehicle counted strangers; all but the spoofed one refused the second writer (vehicle
-  // 3 hears nothing of its own id: its transport never binds it, its peer table rejects it).
+  // Every vehicle counted strangers and malformed samples; all but the spoofed one refused the
+  // second writer (vehicle 3 hears nothing of its own id: its transport never binds it, its peer
+  // table rejects it).
   for (int id = 1; id <= 5; ++id) {
     const std::string out = readFile(dir + "/vehicle_" + std::to_string(id) + ".out");
     EXPECT_GT(summaryCount(out, "unknown_vehicle"), 0) << out;
+    // The malformed samples (id 77) pass its validators first, as the monitor's.
+    EXPECT_GT(summaryCount(out, "rejected"), 0) << out;
+    EXPECT_NE(readFile(log(id)).find("dropped trajectory from vehicle 77"), std::string::npos);
     EXPECT_NE(readFile(log(id)).find("not a member of this swarm"), std::string::npos);
     if (id == kSpoofed) continue;
     EXPECT_GT(summaryCount(out, "duplicate_writer"), 0) << out;

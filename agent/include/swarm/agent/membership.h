@@ -51,9 +51,11 @@ class Membership {
 
   /// True when samples under `id` may make a peer.
   bool admits(VehicleId id) const;
-  /// Removes every non-member's trajectories, states and liveliness reports from `in` and
-  /// counts them, in.duplicate_writers and in.partition_mismatches; logs each stranger, each
-  /// second writer and each writer outside its claimed vehicle's partition once.
+  /// Removes every non-member's well-formed trajectories and states and its liveliness reports
+  /// from `in` and counts them, in.duplicate_writers and in.partition_mismatches; logs each
+  /// stranger, each second writer and each writer outside its claimed vehicle's partition once.
+  /// A sample failing msg::validate* stays in `in` whatever id it claims: validation comes
+  /// first, so the peer table rejects and counts it (as the monitor does).
   /// Returns the strangers' latest valid reported motion as dynamic obstacles observed at
   /// now_wall_s (their position then, velocity on `clock`, lifetime stranger_lifetime_wall_s).
   std::vector<msg::Obstacle> screen(Inbox& in, double now_wall_s, const SimClock& clock);

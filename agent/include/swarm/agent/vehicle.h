@@ -136,6 +136,9 @@ class Vehicle {
   void publishTrajectory(const spline::BSpline& curve, msg::TrajectoryStatus status);
   /// Tells the beacon the phase, the body's motion and the facts a state carries.
   void syncBeacon();
+  /// Logs a dropped sample once per (what, sender, reason), for at most kDropsLogged of them:
+  /// a malformed stream at 20 Hz is counted, not written to the log 20 times a second.
+  void logDrop(const std::string& what, const std::string& why);
   void fail(const std::string& why, double now_wall_s);
 
   const config::Scenario& scenario_;
@@ -163,6 +166,8 @@ class Vehicle {
   bool finished_ = false;
   std::string failure_;
   bool negotiation_dirty_ = true;  ///< knowledge changed since the last negotiation
+  static constexpr std::size_t kDropsLogged = 256;
+  std::set<std::string> drops_logged_;  ///< "what: why" of every drop logged
   std::optional<msg::Trajectory> published_;
   std::uint32_t revision_ = 0;
   std::optional<std::uint32_t> beacon_curve_revision_;  ///< revision of the curve it was told
