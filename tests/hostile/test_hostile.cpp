@@ -32,6 +32,8 @@ constexpr int kSpoofed = 3;
 /// swarm_hostile's --duration-s, longer than any run: it stops when the test has seen the swarm
 /// land and sends it SIGTERM.
 constexpr int kHostileSeconds = 300;
+/// The flood's rate: the issue's attack wrote 37,950 trajectories of 4,096 points in 20 s.
+constexpr int kFloodHz = 1900;
 /// swarm_hostile's marks: spoofed revisions and knots start at these.
 constexpr std::uint64_t kSpoofRevisionBase = 1000000;
 constexpr double kSpoofKnotStart = 500.0;
@@ -64,9 +66,10 @@ TEST(HostilePeers, SwarmArrivesAndTheRecordHoldsOnlyTheRealVehicles) {
   // Vehicle 99 parks on vehicle 3's way from the tunnel to its goal (33, 8, 3) and stays there,
   // publishing, until after every vehicle has landed (the test then stops it): waiting for it to
   // leave cannot help, going around it must (issue 15 item 1).
-  ChildProcess hostile({kBin + "/swarm_hostile", "--domain", domain, "--duration-s",
-                        std::to_string(kHostileSeconds), "--park", "30,8,3"},
-                       {dir + "/hostile.out", dir + "/hostile.log"});
+  ChildProcess hostile(
+      {kBin + "/swarm_hostile", "--domain", domain, "--duration-s", std::to_string(kHostileSeconds),
+       "--park", "30,8,3", "--flood-hz", std::to_string(kFloodHz)},
+      {dir + "/hostile.out", dir + "/hostile.log"});
 
   for (auto& [id, a] : agents) EXPECT_EQ(waitFor(*a, 110), 0) << "vehicle " << id;
   EXPECT_FALSE(hostile.poll().has_value()) << "vehicle 99 left before the swarm had landed";
@@ -75,6 +78,10 @@ TEST(HostilePeers, SwarmArrivesAndTheRecordHoldsOnlyTheRealVehicles) {
   EXPECT_EQ(waitFor(hostile, 30), 0) << readFile(dir + "/hostile.log");
   const std::string hostile_out = readFile(dir + "/hostile.out");
   ASSERT_NE(hostile_out.find("\"event\":\"done\""), std::string::npos) << hostile_out;
+  // The flood went out at its rate: kFloodHz per second of ticks (20 a second).
+  const nlohmann::json done = nlohmann::json::parse(hostile_out.substr(hostile_out.rfind("{")));
+  EXPECT_GE(done.value("flood", 0), 0.9 * kFloodHz * done.value("stranger_99_trajectory", 0) / 20.0)
+      << hostile_out;
 
   const swarm::monitor::RunReport r = swarm::monitor::loadRunReport(dir + "/report.json");
   EXPECT_EQ(r.arrived, 5);

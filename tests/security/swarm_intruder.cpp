@@ -1,12 +1,13 @@
 /// swarm_intruder: a participant for the DDS Security tests. As a writer it publishes
-/// trajectories on the swarm's trajectory topic claiming an existing vehicle's id, with whatever
-/// identity it is given (none, a foreign CA's, a read-only vehicle's), and reports how many
-/// readers it ever matched. Its publisher may sit in a DDS partition (--partition), and move to
+/// trajectories on the swarm's trajectory topic claiming an existing vehicle's id (and with
+/// --with-states states on the state topic, from the same publisher), with whatever identity it
+/// is given (none, a foreign CA's, a read-only vehicle's), and reports how many readers it ever
+/// matched. Its publisher may sit in a DDS partition (--partition), and move to
 /// another a while after it matched (--move-to-partition, --move-after-s), as an identity trying to
 /// speak for another vehicle would (docs/security.md). As a listener (--listen) it reports every
 /// trajectory it receives.
 /// Output: one JSON object per line on stdout. Exit codes: 0 ran for --duration-s, 2 bad
-/// arguments, 3 the participant was refused, 4 the trajectory writer (or reader) was refused.
+/// arguments, 3 the participant was refused, 4 a writer (or the reader) was refused.
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -68,9 +69,22 @@ struct Placement {
   double move_after_s = 5.0;
 };
 
-/// Publishes forged trajectories for `duration_s`; returns the exit code.
-int publish(Participant& p, fdds::Topic* topic, const swarm::dds::DdsOptions& options,
-            std::uint32_t vehicle, double duration_s, int period_ms, const Placement& placement) {
+/// A forged state claiming `vehicle`, recognisable by its revision.
+swarm_idl::VehicleState forgedState(std::uint32_t vehicle, std::uint32_t n) {
+  swarm::msg::VehicleState s;
+  s.vehicle = swarm::VehicleId(vehicle);
+  s.sent_wall_s = wallSeconds();
+  s.position_m = swarm::Vec3(20.0, 8.0, 3.0);
+  s.phase = swarm::msg::Phase::kFlying;
+  s.revision = kForgedRevisionBase + n;
+  return swarm::dds::toWire(s);
+}
+
+/// Publishes forged trajectories (and states on `state_topic` unless it is null) for
+/// `duration_s`; returns the exit code.
+int publish(Participant& p, fdds::Topic* topic, fdds::Topic* state_topic,
+            const swarm::dds::DdsOptions& options, std::uint32_t vehicle, double duration_s,
+            int period_ms, const Placement& placement) {
   fdds::PublisherQos publisher_qos = p.participant->get_default_publisher_qos();
   if (!placement.partition.empty())
     publisher_qos.partition().push_back(placement.partition.c_str());
@@ -83,6 +97,15 @@ int publish(Participant& p, fdds::Topic* topic, const swarm::dds::DdsOptions& op
   }
   emit({{"event", "writer"}, {"created", writer != nullptr}});
   if (writer == nullptr) return 4;
+  fdds::DataWriter* state_writer = nullptr;
+  if (state_topic != nullptr) {
+    fdds::DataWriterQos qos = publisher->get_default_datawriter_qos();
+    swarm::dds::applyStateWriterQos(options, qos);
+    state_writer = publisher->create_datawriter(state_topic, qos, nullptr);
+    emit({{"event", "state_writer"}, {"created", state_writer != nullptr}});
+    if (state_writer == nullptr) return 4;
+  }
+  int states_written = 0;
   int max_matched = 0;
   int written = 0;
   const auto start = std::chrono::steady_clock::now();
@@ -105,6 +128,11 @@ int publish(Participant& p, fdds::Topic* topic, const swarm::dds::DdsOptions& op
     swarm_idl::Trajectory w = swarm::dds::toWire(t);
     written +=
         writer->write(&w, fdds::HANDLE_NIL) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+    if (state_writer != nullptr) {
+      swarm_idl::VehicleState state = forgedState(vehicle, static_cast<std::uint32_t>(written));
+      states_written += state_writer->write(&state, fdds::HANDLE_NIL) ==
+                        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+    }
     fdds::PublicationMatchedStatus status;
     writer->get_publication_matched_status(status);
     if (status.current_count > max_matched) {
@@ -121,7 +149,10 @@ int publish(Participant& p, fdds::Topic* topic, const swarm::dds::DdsOptions& op
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(period_ms));
   }
-  emit({{"event", "done"}, {"max_matched", max_matched}, {"written", written}});
+  emit({{"event", "done"},
+        {"max_matched", max_matched},
+        {"written", written},
+        {"states_written", states_written}});
   return 0;
 }
 
@@ -187,6 +218,9 @@ int main(int argc, char** argv) {
                  "seconds from the writer's first match to the move")
       ->check(CLI::Range(0.0, 3600.0));
   app.add_flag("--listen", listen_mode, "receive trajectories instead of forging them");
+  bool with_states = false;
+  app.add_flag("--with-states", with_states,
+               "also forge states claiming the vehicle, from the same publisher");
   CLI11_PARSE(app, argc, argv);
   try {
     options.validate();
@@ -204,8 +238,20 @@ int main(int argc, char** argv) {
     }
     emit({{"event", "topic"}, {"created", topic != nullptr}});
     if (topic == nullptr) return 4;
-    return listen_mode ? listen(p, topic, options, duration_s, placement.partition)
-                       : publish(p, topic, options, vehicle, duration_s, period_ms, placement);
+    fdds::TypeSupport state_type(new swarm_idl::VehicleStatePubSubType());
+    fdds::Topic* state_topic = nullptr;
+    if (with_states && !listen_mode) {
+      if (state_type.register_type(p.participant) ==
+          eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        state_topic = p.participant->create_topic(
+            swarm::dds::kStateTopic, state_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+      }
+      emit({{"event", "state_topic"}, {"created", state_topic != nullptr}});
+      if (state_topic == nullptr) return 4;
+    }
+    return listen_mode
+               ? listen(p, topic, options, duration_s, placement.partition)
+               : publish(p, topic, state_topic, options, vehicle, duration_s, period_ms, placement);
   } catch (const std::invalid_argument& e) {
     std::cerr << "swarm_intruder: " << e.what() << std::endl;
     return 2;

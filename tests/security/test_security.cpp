@@ -112,6 +112,12 @@ class Security : public ::testing::Test {
   static std::string foreign() { return root_ + "/certs_foreign"; }
   static std::string readonly() { return root_ + "/certs_readonly"; }
 
+  /// `args` with forged states as well as trajectories.
+  static std::vector<std::string> withStates(std::vector<std::string> args) {
+    args.push_back("--with-states");
+    return args;
+  }
+
   /// swarm_intruder arguments for vehicle 3's identity of the swarm's CA: trajectories claiming
   /// vehicle `claim` from partition `partition` for `seconds`, moving into vehicle 2's
   /// partition after `move_after_s` seconds unless it is empty.
@@ -361,7 +367,8 @@ std::map<std::string, long> closingCounters(const std::string& out) {
 /// Vehicle 3's identity may publish only in partition vehicle_3: a writer in vehicle 2's
 /// partition, in the default partition or in the pattern vehicle_* is refused by access control
 /// when it is created. From its own partition it reaches a secured vehicle's transport, which
-/// accepts its samples as vehicle 3's and refuses those claiming vehicle 2, also after the
+/// accepts its trajectories and states as vehicle 3's and refuses those claiming vehicle 2, also
+/// after the
 /// writer moved into vehicle 2's partition (Fast DDS does not unmatch a writer whose changed
 /// partition fails the remote check).
 TEST_F(Security, IdentityPublishesOnlyAsItsOwnVehicle) {
@@ -389,10 +396,13 @@ TEST_F(Security, IdentityPublishesOnlyAsItsOwnVehicle) {
   o.security_dir = swarm() + "/vehicle_1";
   auto reader = swarm::dds::makeFastDdsTransport(o);
   const std::string seconds = "8";
-  auto itself = intruder(dir, "itself", domain, asVehicle3("vehicle_3", "3", seconds));
-  auto spoof = intruder(dir, "spoof", domain, asVehicle3("vehicle_3", "2", seconds));
-  auto mover = intruder(dir, "mover", domain, asVehicle3("vehicle_3", "2", seconds, "3"));
+  auto itself = intruder(dir, "itself", domain, withStates(asVehicle3("vehicle_3", "3", seconds)));
+  auto spoof = intruder(dir, "spoof", domain, withStates(asVehicle3("vehicle_3", "2", seconds)));
+  auto mover =
+      intruder(dir, "mover", domain, withStates(asVehicle3("vehicle_3", "2", seconds, "3")));
   std::map<std::uint32_t, int> delivered;
+  std::map<std::uint32_t, int> delivered_states;
+  std::map<std::string, int> mismatches_by_kind;
   int mismatches = 0;
   int moved_mismatches = 0;
   const std::vector<std::pair<std::string, ChildProcess*>> writers = {
@@ -402,9 +412,10 @@ TEST_F(Security, IdentityPublishesOnlyAsItsOwnVehicle) {
     while (!p->poll() && std::chrono::steady_clock::now() < deadline) {
       const swarm::agent::Inbox in = reader->poll();
       for (const auto& t : in.trajectories) ++delivered[t.vehicle.value()];
+      for (const auto& st : in.states) ++delivered_states[st.vehicle.value()];
       for (const auto& m : in.partition_mismatches) {
         EXPECT_EQ(m.vehicle.value(), 2u);
-        EXPECT_EQ(m.kind, "trajectory");
+        ++mismatches_by_kind[m.kind];
         ++mismatches;
         moved_mismatches += m.sender_partition == "vehicle_3, moved to vehicle_2 after discovery";
       }
@@ -419,15 +430,21 @@ TEST_F(Security, IdentityPublishesOnlyAsItsOwnVehicle) {
   EXPECT_EQ(lastEvent(dir + "/mover.out", "moved")["ok"], true);
   EXPECT_GT(delivered[3], 0) << "vehicle 3's identity speaks as vehicle 3";
   EXPECT_EQ(delivered.count(2), 0u) << "vehicle 3's identity never speaks as vehicle 2";
+  EXPECT_GT(delivered_states[3], 0) << "its states as vehicle 3 are delivered";
+  EXPECT_EQ(delivered_states.count(2), 0u) << "and none claiming vehicle 2";
+  EXPECT_GT(mismatches_by_kind["trajectory"], 0);
+  EXPECT_GT(mismatches_by_kind["state"], 0);
+  EXPECT_EQ(mismatches_by_kind.size(), 2u);
   EXPECT_GT(mismatches, 0);
   EXPECT_GT(moved_mismatches, 0) << "the mover's samples after its move are refused too";
 }
 
 /// During a secured corridor5 run, vehicle 3's valid identity tries to publish as vehicle 2 in
 /// three ways: from vehicle 2's partition (refused at creation), from its own partition, and
-/// from its own partition moving into vehicle 2's. The swarm completes; no vehicle and not the
-/// monitor accept anything from it: every vehicle counts partition mismatches, nothing else is
-/// dropped, and vehicle 2's recorded trajectories are only its own.
+/// from its own partition moving into vehicle 2's, forging trajectories and states. The swarm
+/// completes; no vehicle and not the monitor accept anything from it: every vehicle counts
+/// partition mismatches, nothing else is dropped, vehicle 2's recorded trajectories are only its
+/// own and no forged state is recorded.
 TEST_F(Security, VehicleIdentityCannotSpeakForAnotherDuringSecuredCorridor5) {
   const std::string dir = freshDir("corridor5_identity");
   const int domain = 77;
@@ -439,8 +456,9 @@ TEST_F(Security, VehicleIdentityCannotSpeakForAnotherDuringSecuredCorridor5) {
   ASSERT_TRUE(waitForLog(dir + "/launch.out", "| v5 ", 60)) << readFile(dir + "/launch.out");
   const std::string seconds = std::to_string(kIntruderSeconds);
   auto refused = intruder(dir, "refused", domain, asVehicle3("vehicle_2", "2", seconds));
-  auto spoof = intruder(dir, "spoof", domain, asVehicle3("vehicle_3", "2", seconds));
-  auto mover = intruder(dir, "mover", domain, asVehicle3("vehicle_3", "2", seconds, "3"));
+  auto spoof = intruder(dir, "spoof", domain, withStates(asVehicle3("vehicle_3", "2", seconds)));
+  auto mover =
+      intruder(dir, "mover", domain, withStates(asVehicle3("vehicle_3", "2", seconds, "3")));
   EXPECT_EQ(waitFor(*refused, 60), 4) << readFile(dir + "/refused.err");
   EXPECT_EQ(lastEvent(dir + "/refused.out", "writer")["created"], false);
   // Readers (five vehicles and the monitor) the better-connected spoofing writer matched at
@@ -454,6 +472,7 @@ TEST_F(Security, VehicleIdentityCannotSpeakForAnotherDuringSecuredCorridor5) {
     const nlohmann::json done = lastEvent(dir + "/" + std::string(name) + ".out", "done");
     ASSERT_FALSE(done.is_null()) << name << " did not finish";
     EXPECT_GT(done["written"].get<int>(), 0) << name;
+    EXPECT_GT(done["states_written"].get<int>(), 0) << name;
     reached = std::max(reached, done["max_matched"].get<int>());
   }
   EXPECT_GE(reached, 1) << "the spoofs must really have reached readers";
@@ -469,6 +488,9 @@ TEST_F(Security, VehicleIdentityCannotSpeakForAnotherDuringSecuredCorridor5) {
   EXPECT_EQ(r.unknown_vehicle_messages, 0u);
   int vehicle2_trajectories = 0;
   for (const auto& j : jsonLines(dir + "/recording.jsonl")) {
+    if (j.value("type", "") == "state") {
+      EXPECT_LT(j.value("revision", 0u), 1000000u) << "a forged state was recorded: " << j.dump();
+    }
     if (j.value("type", "") != "trajectory") continue;
     EXPECT_LT(j.value("revision", 0u), 1000000u)
         << "a forged trajectory was recorded: " << j.dump();
