@@ -139,10 +139,11 @@ bool PeerHealth::cannotYield(const Peer& peer) const {
          st == msg::TrajectoryStatus::kHolding || deafToMe(peer);
 }
 
-double PeerHealth::separationFrom(const Peer& peer, double separation_m, double v_max_mps) const {
+double PeerHealth::separationFrom(const Peer& peer, double separation_m,
+                                  double speed_m_per_wall_s) const {
   const bool distrust = peer.digest_mismatch || peer.lost || peer.clock.corrected();
   return separation_m * (distrust ? options_.distrust_separation_factor : 1.0) +
-         v_max_mps * peer.clock.uncertainty_s();
+         speed_m_per_wall_s * peer.clock.uncertainty_s();
 }
 
 std::optional<std::pair<VehicleId, VehicleId>> PeerHealth::heardOnlyByOthers(

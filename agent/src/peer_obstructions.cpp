@@ -40,14 +40,13 @@ conflict::Obstruction PeerObstructions::trajectoryOf(const Peer& peer) const {
   return conflict::makeObstruction(
       peer.trajectory.vehicle, peer.curve.scaledInTime(peer.curve.tBegin(), to_mine),
       clock_.toSim_s(start_wall_s),
-      health_.separationFrom(peer, scenario_.separation_m, scenario_.limits.v_max_mps));
+      health_.separationFrom(peer, scenario_.separation_m, topSpeed_m_per_wall_s()));
 }
 
 std::vector<conflict::Obstruction> PeerObstructions::lostRegion(const Peer& peer,
                                                                 double now_wall_s) const {
   const double corr = health_.clockCorrection_s(peer);
-  const double sep =
-      health_.separationFrom(peer, scenario_.separation_m, scenario_.limits.v_max_mps);
+  const double sep = health_.separationFrom(peer, scenario_.separation_m, topSpeed_m_per_wall_s());
   const VehicleId pid = peer.trajectory.vehicle;
   const spline::BSpline curve =
       peer.curve.scaledInTime(peer.curve.tBegin(), clock_.scale() / peer.trajectory.time_scale);

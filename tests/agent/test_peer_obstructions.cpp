@@ -127,5 +127,57 @@ TEST_F(StillNeeded, AFlyingPeersPathAheadAndItsGoal) {
   EXPECT_TRUE(view.stillNeeded(table, kT0 + 10.0, 1.25).empty());
 }
 
+/// Clock doubt is in wall seconds: at time scale 4 a vehicle covers 4 × v_max metres in each
+/// of them, and the separation from a peer whose clock is uncertain widens by that much.
+TEST(ClockDoubt, WidensTheSeparationByWhatAVehicleCoversInItsWallSeconds) {
+  const config::Scenario scenario = config::parseScenario(R"(
+name: doubt
+bounds: {min: [-5, -10, 0], max: [25, 10, 5]}
+obstacles: []
+vehicle_limits: {size_m: 0.3, v_max_mps: 1.0, a_max_mps2: 1.0, reaction_time_s: 0.1}
+roadmap: {seed: 1, samples: 50, k_neighbours: 6, max_edge_length_m: 4.0}
+separation_m: 1.0
+runtime: {time_scale: 4.0}
+vehicles:
+  - {id: 1, start: [0, 5, 2], goal: [20, 5, 2]}
+  - {id: 2, start: [0, 0, 2], goal: [20, 0, 2]}
+)",
+                                                          "doubt");
+  PeerTable table{VehicleId(1), "d"};
+  PeerHealth health{VehicleId(1),
+                    {VehicleId(1), VehicleId(2)},
+                    PeerHealthOptions{},
+                    [](const std::string&, const std::string&) {}};
+  const PeerObstructions view{PeerObstructionOptions{}, scenario, health, VehicleId(1)};
+  std::string why;
+  msg::Trajectory t = lineOf(kT0);
+  t.time_scale = 4.0;
+  ASSERT_TRUE(table.offer(t, kT0, why)) << why;
+  // States that arrive 0.3 wall s after they were sent: too much for latency, too little to
+  // correct, so the clock is uncertain by 0.3 s less the latency floor.
+  Inbox in;
+  for (int i = 0; i < 20; ++i) {
+    msg::VehicleState s;
+    s.vehicle = VehicleId(2);
+    s.sent_wall_s = kT0 + 0.05 * i;
+    s.position_m = Vec3(0, 0, 2);
+    ASSERT_TRUE(table.offerState(s, s.sent_wall_s + 0.3, why)) << why;
+    in.states.push_back(s);
+  }
+  health.review(in, table, kT0 + 1.0, true);
+  const Peer& peer = table.peers().at(VehicleId(2));
+  const double doubt_wall_s = peer.clock.uncertainty_s();
+  ASSERT_GT(doubt_wall_s, 0.1);
+  ASSERT_EQ(health.clockCorrection_s(peer), 0.0);
+  const std::vector<conflict::Obstruction> o = view.of(peer, kT0 + 1.0);
+  ASSERT_FALSE(o.empty());
+  EXPECT_NEAR(o.front().required_m, 1.0 + 4.0 * 1.0 * doubt_wall_s, 1e-9);
+  // Surely arrived (its end plus the doubt, on this vehicle's simulated clock): the bare
+  // separation binds at its goal.
+  ASSERT_EQ(o.size(), 2u);
+  EXPECT_NEAR(o.back().required_m, 1.0, 1e-9);
+  EXPECT_NEAR(o.back().binds_from_sim_s, o.front().start_sim_s + 20.0 + 4.0 * doubt_wall_s, 1e-9);
+}
+
 }  // namespace
 }  // namespace swarm::agent

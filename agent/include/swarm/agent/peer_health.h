@@ -70,8 +70,9 @@ class PeerHealth {
   /// What to add to the peer's wall times to read them on this vehicle's clock.
   double clockCorrection_s(const Peer& peer) const { return peer.clock.correction_s(); }
   /// The separation to keep from the peer: wider when it is distrusted, and widened by the
-  /// distance a vehicle at v_max covers in the clock uncertainty.
-  double separationFrom(const Peer& peer, double separation_m, double v_max_mps) const;
+  /// distance a vehicle covers in the clock uncertainty (wall seconds) at `speed_m_per_wall_s`,
+  /// its top speed in metres per WALL second (v_max × time scale).
+  double separationFrom(const Peer& peer, double separation_m, double speed_m_per_wall_s) const;
   /// A scenario vehicle some peer holds the trajectory of but this one does not, with that peer.
   std::optional<std::pair<VehicleId, VehicleId>> heardOnlyByOthers(const PeerTable& peers) const;
   /// The vehicles whose trajectories this one holds, for its state (finished peers left out: a

@@ -79,6 +79,9 @@ class PeerObstructions {
   const SimClock& clock() const { return clock_; }
 
  private:
+  /// v_max in metres per wall second: what a vehicle covers in a wall second of clock doubt.
+  double topSpeed_m_per_wall_s() const { return scenario_.limits.v_max_mps * clock_.scale(); }
+
   PeerObstructionOptions options_;
   const config::Scenario& scenario_;
   const PeerHealth& health_;
