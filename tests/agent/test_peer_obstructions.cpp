@@ -29,21 +29,28 @@ msg::Trajectory lineOf(double start_wall_s) {
   return t;
 }
 
-/// Vehicle 1's view of vehicle 2 (which flies lineOf) in open space.
-struct TwoVehicles : ::testing::Test {
-  config::Scenario scenario = config::parseScenario(R"(
-name: lost
+/// Vehicles 1 and 2 side by side in open space, at `time_scale` simulated s per wall s.
+config::Scenario twoVehicles(double time_scale) {
+  return config::parseScenario(R"(
+name: two
 bounds: {min: [-5, -10, 0], max: [25, 10, 5]}
 obstacles: []
 vehicle_limits: {size_m: 0.3, v_max_mps: 1.0, a_max_mps2: 1.0, reaction_time_s: 0.1}
 roadmap: {seed: 1, samples: 50, k_neighbours: 6, max_edge_length_m: 4.0}
 separation_m: 1.0
-runtime: {time_scale: 1.0}
+runtime: {time_scale: )" + std::to_string(time_scale) +
+                                   R"(}
 vehicles:
   - {id: 1, start: [0, 5, 2], goal: [20, 5, 2]}
   - {id: 2, start: [0, 0, 2], goal: [20, 0, 2]}
 )",
-                                                    "lost");
+                               "two");
+}
+
+/// Vehicle 1's view of vehicle 2 (which flies lineOf) in open space.
+struct TwoVehicles : ::testing::Test {
+  explicit TwoVehicles(double time_scale = 1.0) : scenario(twoVehicles(time_scale)) {}
+  config::Scenario scenario;
   PeerTable table{VehicleId(1), "d"};
   PeerHealth health{VehicleId(1),
                     {VehicleId(1), VehicleId(2)},
@@ -129,26 +136,11 @@ TEST_F(StillNeeded, AFlyingPeersPathAheadAndItsGoal) {
 
 /// Clock doubt is in wall seconds: at time scale 4 a vehicle covers 4 × v_max metres in each
 /// of them, and the separation from a peer whose clock is uncertain widens by that much.
-TEST(ClockDoubt, WidensTheSeparationByWhatAVehicleCoversInItsWallSeconds) {
-  const config::Scenario scenario = config::parseScenario(R"(
-name: doubt
-bounds: {min: [-5, -10, 0], max: [25, 10, 5]}
-obstacles: []
-vehicle_limits: {size_m: 0.3, v_max_mps: 1.0, a_max_mps2: 1.0, reaction_time_s: 0.1}
-roadmap: {seed: 1, samples: 50, k_neighbours: 6, max_edge_length_m: 4.0}
-separation_m: 1.0
-runtime: {time_scale: 4.0}
-vehicles:
-  - {id: 1, start: [0, 5, 2], goal: [20, 5, 2]}
-  - {id: 2, start: [0, 0, 2], goal: [20, 0, 2]}
-)",
-                                                          "doubt");
-  PeerTable table{VehicleId(1), "d"};
-  PeerHealth health{VehicleId(1),
-                    {VehicleId(1), VehicleId(2)},
-                    PeerHealthOptions{},
-                    [](const std::string&, const std::string&) {}};
-  const PeerObstructions view{PeerObstructionOptions{}, scenario, health, VehicleId(1)};
+struct ClockDoubt : TwoVehicles {
+  ClockDoubt() : TwoVehicles(4.0) {}
+};
+
+TEST_F(ClockDoubt, WidensTheSeparationByWhatAVehicleCoversInItsWallSeconds) {
   std::string why;
   msg::Trajectory t = lineOf(kT0);
   t.time_scale = 4.0;
