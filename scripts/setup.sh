@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   iproute2 docker-compose openssl libssl-dev
   chromium clang clang-format-14 libclang-rt-14-dev nftables
+  cyclonedds-dev cyclonedds-tools
 )
 # Node.js and npm from Debian unless a Node.js with npm is already installed (a nodesource
 # nodejs package bundles npm and conflicts with Debian's npm).

@@ -35,6 +35,7 @@ add_subdirectory(netns)
 add_subdirectory(fuzz)
 add_subdirectory(security)
 add_subdirectory(hostile)
+add_subdirectory(interop)
 add_subdirectory(delay)
 # Last: it lists the test executables of the directories above.
 add_subdirectory(sanitize)
