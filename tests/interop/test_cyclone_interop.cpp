@@ -20,22 +20,13 @@
 namespace {
 
 using swarm::process::ChildProcess;
+using swarm::test::jsonLines;
 using swarm::test::readFile;
 using swarm::test::waitFor;
 
 const std::string kBin = SWARM_BIN_DIR;
 const std::string kCorridor = std::string(SWARM_SOURCE_DIR) + "/configs/scenarios/corridor5.yaml";
 constexpr int kDomain = 94;
-
-std::vector<nlohmann::json> jsonLines(const std::string& path) {
-  std::vector<nlohmann::json> out;
-  std::istringstream in(readFile(path));
-  for (std::string line; std::getline(in, line);) {
-    auto j = nlohmann::json::parse(line, nullptr, false);
-    if (!j.is_discarded()) out.push_back(std::move(j));
-  }
-  return out;
-}
 
 TEST(CycloneInterop, SecondVendorDecodesTrajectoriesAndStatesBitForBit) {
   const std::string dir = swarm::test::freshDir("cyclone_interop", "corridor5");

@@ -25,6 +25,7 @@
 namespace {
 
 using swarm::process::ChildProcess;
+using swarm::test::jsonLines;
 using swarm::test::readFile;
 using swarm::test::waitFor;
 using swarm::test::waitForLog;
@@ -36,17 +37,6 @@ const std::string kCorridor5 = kSource + "/configs/scenarios/corridor5.yaml";
 /// Seconds the intruders keep trying: longer than the swarm's discovery, handshakes and
 /// negotiation window, so a forged trajectory that could match would.
 constexpr double kIntruderSeconds = 30.0;
-
-/// The JSON lines of a file (swarm_intruder's stdout, the monitor's recording).
-std::vector<nlohmann::json> jsonLines(const std::string& path) {
-  std::vector<nlohmann::json> out;
-  std::ifstream in(path);
-  for (std::string line; std::getline(in, line);) {
-    auto j = nlohmann::json::parse(line, nullptr, false);
-    if (!j.is_discarded()) out.push_back(std::move(j));
-  }
-  return out;
-}
 
 /// The last line of an intruder's output whose "event" is `event` (null if none).
 nlohmann::json lastEvent(const std::string& path, const std::string& event) {
