@@ -454,6 +454,32 @@ TEST(SwarmNegotiation, MalformedSamplesAreRejectedByEveryVehicleWhateverIdTheyCl
   EXPECT_TRUE(s.errors.empty()) << s.errors.front();
 }
 
+/// From the moment a vehicle launches, its heartbeat announces it flying its committed curve,
+/// even while the rest of that step (the in-flight checks) is still running.
+TEST(SwarmNegotiation, TheHeartbeatFliesTheCommittedCurveFromTheLaunchOn) {
+  Swarm s(corridor());
+  agent::Transport& ear = s.bus.connect(VehicleId(99));
+  double t = 1000.0;
+  std::optional<msg::VehicleState> at_launch;
+  agent::Vehicle* vehicle = nullptr;
+  const config::VehicleSpec& spec = s.scenario.vehicles.front();
+  agent::Vehicle v(s.scenario, spec.id, *s.world, s.bus.connect(spec.id), t,
+                   [&](const std::string&, const std::string& line) {
+                     if (line.rfind("launching:", 0) != 0 || vehicle == nullptr) return;
+                     // The heartbeat thread's tick, due a state period later.
+                     vehicle->heartbeat(t + 1.0, 0.0);
+                     for (const msg::VehicleState& st : ear.poll().states) {
+                       if (st.vehicle == spec.id) at_launch = st;
+                     }
+                   });
+  vehicle = &v;
+  for (; t < 1000.0 + s.scenario.runtime.timeout_wall_s && !at_launch; t += 0.05) v.step(t);
+  ASSERT_TRUE(at_launch) << "vehicle " << spec.id.value() << " never launched";
+  EXPECT_EQ(at_launch->phase, msg::Phase::kFlying);
+  ASSERT_TRUE(v.published());
+  EXPECT_EQ(at_launch->revision, v.published()->revision);
+}
+
 /// A scenario vehicle that never starts (or is never discovered) may be sitting at its start:
 /// the others launch without it after the peer wait, but keep clear of that point.
 TEST(SwarmNegotiation, NeverHeardVehicleIsAvoidedAtItsStart) {

@@ -496,6 +496,10 @@ void Vehicle::decideLaunch(double now_wall_s) {
                  negotiator_.rescaledWaypointTimes(), launch_.launch_wall_s(), now_wall_s);
   publishTrajectory(flight_.curve(), msg::TrajectoryStatus::kCommitted);
   epoch_.observe(*published_);
+  // The body flies from now on: the heartbeat must say so before the in-flight checks of this
+  // step, which may take seconds on a loaded machine (its states showed the vehicle standing at
+  // its start meanwhile, where a peer arriving at that goal then "collided" with it).
+  syncBeacon();
   log_("info", "launching: stretch " + fmt(negotiator_.timing().factor) + ", delay " +
                    fmt(negotiator_.timing().delay_s) + " s, knot shift " +
                    fmt(negotiator_.timing().knot_shift_s) + " s, revision " +
