@@ -164,25 +164,6 @@ std::vector<roadmap::KeepOut> Negotiator::standingRegions(
   return out;
 }
 
-std::vector<roadmap::KeepOut> Negotiator::standingNow(
-    const std::vector<conflict::Obstruction>& obstructions, double now_sim_s, const Vec3& start,
-    const Vec3& goal) const {
-  std::vector<roadmap::KeepOut> out;
-  for (const conflict::Obstruction& o : obstructions) {
-    if (isObstacle(o) && o.speed_bound_mps >= kStandingSpeedMps) continue;
-    // An obstacle seen standing still is predicted standing from now on; a vehicle stands once
-    // its trajectory has ended.
-    const bool still = isObstacle(o) || o.start_sim_s + o.curve.duration() <= now_sim_s;
-    if (!still || o.binds_until_sim_s < now_sim_s) continue;
-    const roadmap::KeepOut k{o.curve.eval(o.curve.tEnd()), o.required_m * options_.keep_out_margin};
-    if ((k.centre_m - start).norm() < k.radius_m || (k.centre_m - goal).norm() < k.radius_m) {
-      continue;
-    }
-    out.push_back(k);
-  }
-  return out;
-}
-
 const conflict::Obstruction* Negotiator::pathOf(
     const std::vector<conflict::Obstruction>& obstructions, VehicleId blocker) {
   const conflict::Obstruction* path = nullptr;

@@ -526,13 +526,8 @@ void Vehicle::fly(double now_wall_s) {
         if (peer.lost) threats.lost_plans.moving.push_back(view_.trajectoryOf(peer));
       }
       if (flight_.parkedShortOfGoal(now_wall_s)) {
-        const Vec3 here = flight_.position(now_wall_s);
-        const Vec3& goal = scenario_.vehicle(id_)->goal_m;
-        threats.standing = negotiator_.standingRegions(threats.validate.moving, here, goal);
-        for (const roadmap::KeepOut& k : negotiator_.standingNow(
-                 threats.validate.moving, clock_.toSim_s(now_wall_s), here, goal)) {
-          if (!plan::insideAny(k.centre_m, threats.standing)) threats.standing.push_back(k);
-        }
+        threats.standing = negotiator_.standingRegions(
+            threats.validate.moving, flight_.position(now_wall_s), scenario_.vehicle(id_)->goal_m);
       }
       if (flight_.check(now_wall_s, threats, world_, planOptions())) {
         publishTrajectory(flight_.curve(), msg::TrajectoryStatus::kCommitted);

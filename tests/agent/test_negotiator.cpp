@@ -61,43 +61,6 @@ TEST_F(Fixture, ParkedOffThePathOrOnTheGoalIsNoRegion) {
                   .empty());
 }
 
-/// A vehicle parked away from its base path (it made way) sees what already stands anywhere:
-/// a peer parked at its goal off the base path, a stranger standing still; not a peer still
-/// flying to its goal, not one whose parked region no longer binds, not a moving obstacle, not
-/// what stands at this vehicle's own position or goal.
-TEST_F(Fixture, StandingNowIsWhatAlreadyStandsAnywhere) {
-  const Vec3 here(10, 8, 2);
-  const auto parked_off_path = conflict::makeObstruction(
-      VehicleId(2), line(Vec3(20, 8, 2), Vec3(5, 8, 2), 0.0, 20.0), 0.0, kRequired);
-  const auto still_flying = conflict::makeObstruction(
-      VehicleId(3), line(Vec3(20, 12, 2), Vec3(5, 12, 2), 0.0, 60.0), 0.0, kRequired);
-  auto released = conflict::makeObstruction(
-      VehicleId(4), line(Vec3(0, 12, 2), Vec3(15, 12, 2), 0.0, 20.0), 0.0, kRequired);
-  released.binds_until_sim_s = 25.0;
-  const auto at_my_goal =
-      conflict::makeObstruction(VehicleId(5), spline::BSpline::constant(goal), 0.0, kRequired);
-  const auto at_me =
-      conflict::makeObstruction(VehicleId(6), spline::BSpline::constant(here), 0.0, kRequired);
-  // Predicted from now, as the tracker predicts what it sees.
-  conflict::Obstruction standing_stranger = obstacle(stranger, Vec3(3, 5, 2), Vec3::Zero());
-  standing_stranger.start_sim_s = 30.0;
-  const std::vector<conflict::Obstruction> all = {
-      parked_off_path,
-      still_flying,
-      released,
-      at_my_goal,
-      at_me,
-      standing_stranger,
-      obstacle(VehicleId(kObstacleIdBit | 7u), Vec3(12, 3, 2), Vec3(0.5, 0, 0))};
-  const std::vector<roadmap::KeepOut> k = negotiator.standingNow(all, 30.0, here, goal);
-  ASSERT_EQ(k.size(), 2u);
-  EXPECT_TRUE(k[0].centre_m.isApprox(Vec3(5, 8, 2))) << "parked at its goal, off the base path";
-  EXPECT_DOUBLE_EQ(k[0].radius_m, kRequired * NegotiatorOptions{}.keep_out_margin);
-  EXPECT_TRUE(k[1].centre_m.isApprox(Vec3(3, 5, 2))) << "the stranger standing still";
-  EXPECT_TRUE(negotiator.standingRegions(all, here, goal).empty())
-      << "none of them is near the base path";
-}
-
 TEST_F(Fixture, AnObstaclesPredictedLineIsNoPathToKeepOutOf) {
   // Head-on along the base path: a vehicle's path is kept out of, an obstacle's prediction not.
   const conflict::Obstruction head_on = obstacle(stranger, Vec3(18, 0, 2), Vec3(-1, 0, 0));

@@ -95,14 +95,6 @@ class Negotiator {
   std::vector<roadmap::KeepOut> standingRegions(
       const std::vector<conflict::Obstruction>& obstructions, const Vec3& start,
       const Vec3& goal) const;
-  /// Where the obstructions already stand still at now_sim_s, anywhere: constant ones and those
-  /// whose trajectory has ended (parked at their goals), while they bind; moving obstacles and
-  /// regions around `start` or `goal` left out. A vehicle parked away from its base path (it
-  /// made way) plans its way on around these: standingRegions keeps only those near the base
-  /// path, and a resume that passed one of the others met a conflict no timing clears.
-  std::vector<roadmap::KeepOut> standingNow(const std::vector<conflict::Obstruction>& obstructions,
-                                            double now_sim_s, const Vec3& start,
-                                            const Vec3& goal) const;
   /// The path of the blocker that timing could not pass, as a chain of regions along it, once
   /// per blocker (empty afterwards, for a vehicle that stands still: standingRegions covers it,
   /// and for an obstacle, whose predicted line is no path it will fly). For a pair that swaps along
