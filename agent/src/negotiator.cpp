@@ -25,26 +25,20 @@ bool isObstacle(const conflict::Obstruction& o) { return (o.id.value() & kObstac
 }  // namespace
 
 void NegotiatorOptions::validate() const {
-  if (!(separation_m > 0.0) || !std::isfinite(separation_m)) {
-    throw std::invalid_argument("negotiation.separation_m must be positive (" +
-                                core::fmt(separation_m) + ")");
-  }
+  const auto positive = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      throw std::invalid_argument(std::string("negotiation.") + name + " must be positive (" +
+                                  core::fmt(v) + ")");
+    }
+  };
+  positive(separation_m, "separation_m");
   if (!(keep_out_margin >= 1.0) || !std::isfinite(keep_out_margin)) {
     throw std::invalid_argument("negotiation.keep_out_margin must be at least 1 (" +
                                 core::fmt(keep_out_margin) + ")");
   }
-  if (!(detour_wait_fraction > 0.0) || !std::isfinite(detour_wait_fraction)) {
-    throw std::invalid_argument("negotiation.detour_wait_fraction must be positive (" +
-                                core::fmt(detour_wait_fraction) + ")");
-  }
-  if (!(detour_gain_fraction > 0.0) || !std::isfinite(detour_gain_fraction)) {
-    throw std::invalid_argument("negotiation.detour_gain_fraction must be positive (" +
-                                core::fmt(detour_gain_fraction) + ")");
-  }
-  if (!(rescale_step_s > 0.0) || !std::isfinite(rescale_step_s)) {
-    throw std::invalid_argument("negotiation.rescale_step_s must be positive (" +
-                                core::fmt(rescale_step_s) + ")");
-  }
+  positive(detour_wait_fraction, "detour_wait_fraction");
+  positive(detour_gain_fraction, "detour_gain_fraction");
+  positive(rescale_step_s, "rescale_step_s");
   if (!(max_delay_sim_s >= 0.0) || !std::isfinite(max_delay_sim_s)) {
     throw std::invalid_argument("negotiation.max_delay_sim_s must be finite and not negative (" +
                                 core::fmt(max_delay_sim_s) + ")");
@@ -272,12 +266,17 @@ bool Negotiator::adoptIfResolves(spline::BSpline curve, std::vector<Vec3> route,
   const conflict::RescaleResult r =
       conflict::rescaleToPassAfter(curve, launch_sim_s, obstructions, rescaleOptions());
   if (!r.resolved) return false;
+  adopt(std::move(curve), std::move(route), std::move(route_times), r);
+  return true;
+}
+
+void Negotiator::adopt(spline::BSpline curve, std::vector<Vec3> route,
+                       std::vector<double> route_times, const conflict::RescaleResult& timing) {
   const std::optional<std::vector<double>> inputs = last_inputs_;
   setBase(std::move(curve), std::move(route), std::move(route_times));
-  timing_ = r;
+  timing_ = timing;
   resolved_ = true;
   last_inputs_ = inputs;
-  return true;
 }
 
 bool Negotiator::adoptIfEarlier(spline::BSpline curve, std::vector<Vec3> route,
@@ -288,11 +287,7 @@ bool Negotiator::adoptIfEarlier(spline::BSpline curve, std::vector<Vec3> route,
   const conflict::RescaleResult r =
       conflict::rescaleToPassAfter(curve, launch_sim_s, obstructions, rescaleOptions());
   if (!r.resolved || r.apply(curve).tEnd() > rescaled().tEnd() - min_gain_s) return false;
-  const std::optional<std::vector<double>> inputs = last_inputs_;
-  setBase(std::move(curve), std::move(route), std::move(route_times));
-  timing_ = r;
-  resolved_ = true;
-  last_inputs_ = inputs;
+  adopt(std::move(curve), std::move(route), std::move(route_times), r);
   keepOutOf(regions);
   return true;
 }

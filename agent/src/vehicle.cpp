@@ -189,6 +189,10 @@ void Vehicle::logDrop(const std::string& what, const std::string& why) {
 
 void Vehicle::ingest(double now_wall_s) {
   Inbox in = transport_.poll();
+  // " (writer GUID)" of sample i, when the transport names its writers.
+  const auto writerOf = [](const std::vector<std::string>& writers, std::size_t i) {
+    return i < writers.size() ? " (writer " + writers[i] + ")" : std::string();
+  };
   for (msg::Obstacle& o : membership_.screen(in, now_wall_s, clock_)) {
     in.obstacles.push_back(std::move(o));
   }
@@ -198,9 +202,9 @@ void Vehicle::ingest(double now_wall_s) {
     std::string why;
     if (!peers_.offer(t, now_wall_s, why)) {
       if (!why.empty()) {
-        const std::string writer =
-            i < in.trajectory_writers.size() ? " (writer " + in.trajectory_writers[i] + ")" : "";
-        logDrop("trajectory from vehicle " + std::to_string(t.vehicle.value()) + writer, why);
+        logDrop("trajectory from vehicle " + std::to_string(t.vehicle.value()) +
+                    writerOf(in.trajectory_writers, i),
+                why);
       }
       continue;
     }
@@ -228,9 +232,9 @@ void Vehicle::ingest(double now_wall_s) {
     const msg::VehicleState& s = in.states[i];
     std::string why;
     if (!peers_.offerState(s, in.stateReceivedWall_s(i, now_wall_s), why)) {
-      const std::string writer =
-          i < in.state_writers.size() ? " (writer " + in.state_writers[i] + ")" : "";
-      logDrop("state from vehicle " + std::to_string(s.vehicle.value()) + writer, why);
+      logDrop(
+          "state from vehicle " + std::to_string(s.vehicle.value()) + writerOf(in.state_writers, i),
+          why);
     }
   }
   const HealthReview review = health_.review(in, peers_, now_wall_s, published_.has_value());

@@ -163,6 +163,10 @@ class Negotiator {
   bool aboveSettled() const { return above_settled_; }
 
  private:
+  /// Makes `curve` (on `route`) the base path with `timing`, keeping the last rescale's inputs:
+  /// what adoptIfResolves and adoptIfEarlier do once their rescaling qualifies.
+  void adopt(spline::BSpline curve, std::vector<Vec3> route, std::vector<double> route_times,
+             const conflict::RescaleResult& timing);
   /// The rescaling search's options for this vehicle.
   conflict::RescaleOptions rescaleOptions() const;
   /// The blocker's longest moving trajectory among the obstructions (an obstacle's predicted
