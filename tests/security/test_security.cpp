@@ -337,6 +337,44 @@ TEST_F(Security, PartitionComesFromTheCertificate) {
   EXPECT_FALSE(identityMayClaim({"vehicle_2", "vehicle_3"}, two));
 }
 
+/// A writer is refused from the moment its partitions differ from those it was first discovered
+/// with, however Fast DDS reports it: a QoS change, a second discovery (this participant
+/// rejoined, or the match was still pending), a change reported before any discovery; a
+/// removal forgets nothing.
+TEST(WriterPartitionsTest, AMovedWriterStaysRefused) {
+  using swarm::dds::WriterPartitions;
+  using Event = WriterPartitions::Event;
+  const swarm::VehicleId two(2);
+  const swarm::VehicleId three(3);
+  const std::string moved = "vehicle_3, moved to vehicle_2 after discovery";
+  WriterPartitions p;
+  EXPECT_EQ(p.refusal("w", two), "(never discovered)");
+  p.report("w", Event::kDiscovered, {"vehicle_3"});
+  EXPECT_EQ(p.refusal("w", three), std::nullopt);
+  EXPECT_EQ(p.refusal("w", two), "vehicle_3");
+  p.report("w", Event::kDiscovered, {"vehicle_3"});
+  EXPECT_EQ(p.refusal("w", three), std::nullopt) << "rediscovered unchanged";
+
+  for (const Event how : {Event::kChanged, Event::kDiscovered}) {
+    WriterPartitions q;
+    q.report("w", Event::kDiscovered, {"vehicle_3"});
+    q.report("w", how, {"vehicle_2"});
+    EXPECT_EQ(q.refusal("w", two), moved);
+    EXPECT_EQ(q.refusal("w", three), moved);
+    q.report("w", Event::kRemoved, {});
+    q.report("w", Event::kDiscovered, {"vehicle_3"});
+    EXPECT_EQ(q.refusal("w", three), moved) << "moving back, or a removal, clears nothing";
+  }
+  WriterPartitions r;
+  r.report("w", Event::kDiscovered, {"vehicle_3"});
+  r.report("w", Event::kRemoved, {"vehicle_3"});
+  r.report("w", Event::kDiscovered, {"vehicle_2"});
+  EXPECT_EQ(r.refusal("w", two), moved) << "rediscovered elsewhere after its removal";
+  WriterPartitions s;
+  s.report("w", Event::kChanged, {"vehicle_2"});
+  EXPECT_NE(s.refusal("w", two), std::nullopt) << "a change reported before any discovery";
+}
+
 /// Every "key N" counter of a vehicle's closing line ("vehicle 2 arrived: ..., duplicate_writer
 /// 0, partition_mismatch 12"), by key; empty if the line is missing.
 std::map<std::string, long> closingCounters(const std::string& out) {
@@ -358,9 +396,9 @@ std::map<std::string, long> closingCounters(const std::string& out) {
 /// partition, in the default partition or in the pattern vehicle_* is refused by access control
 /// when it is created. From its own partition it reaches a secured vehicle's transport, which
 /// accepts its trajectories and states as vehicle 3's and refuses those claiming vehicle 2, also
-/// after the
-/// writer moved into vehicle 2's partition (Fast DDS does not unmatch a writer whose changed
-/// partition fails the remote check).
+/// after the writer moved into vehicle 2's partition (Fast DDS does not unmatch a writer whose
+/// changed partition fails the remote check), and after the reader rejoined the domain and
+/// discovered the moved writer afresh.
 TEST_F(Security, IdentityPublishesOnlyAsItsOwnVehicle) {
   const std::string dir = freshDir("own_partition");
   const int domain = 76;
@@ -385,7 +423,7 @@ TEST_F(Security, IdentityPublishesOnlyAsItsOwnVehicle) {
   o.domain_id = domain;
   o.security_dir = swarm() + "/vehicle_1";
   auto reader = swarm::dds::makeFastDdsTransport(o);
-  const std::string seconds = "8";
+  const std::string seconds = "10";
   auto itself = intruder(dir, "itself", domain, withStates(asVehicle3("vehicle_3", "3", seconds)));
   auto spoof = intruder(dir, "spoof", domain, withStates(asVehicle3("vehicle_3", "2", seconds)));
   auto mover =
@@ -395,6 +433,10 @@ TEST_F(Security, IdentityPublishesOnlyAsItsOwnVehicle) {
   std::map<std::string, int> mismatches_by_kind;
   int mismatches = 0;
   int moved_mismatches = 0;
+  // The reader rejoins the domain once the mover's moved samples arrive: its new participant finds
+  // the mover's writer already in vehicle 2's partition, and must not take it for vehicle 2's.
+  bool rejoined = false;
+  int duplicate_writers = 0;
   const std::vector<std::pair<std::string, ChildProcess*>> writers = {
       {"itself", itself.get()}, {"spoof", spoof.get()}, {"mover", mover.get()}};
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -403,11 +445,16 @@ TEST_F(Security, IdentityPublishesOnlyAsItsOwnVehicle) {
       const swarm::agent::Inbox in = reader->poll();
       for (const auto& t : in.trajectories) ++delivered[t.vehicle.value()];
       for (const auto& st : in.states) ++delivered_states[st.vehicle.value()];
+      duplicate_writers += static_cast<int>(in.duplicate_writers.size());
       for (const auto& m : in.partition_mismatches) {
         EXPECT_EQ(m.vehicle.value(), 2u);
         ++mismatches_by_kind[m.kind];
         ++mismatches;
         moved_mismatches += m.sender_partition == "vehicle_3, moved to vehicle_2 after discovery";
+      }
+      if (!rejoined && moved_mismatches > 0) {
+        ASSERT_TRUE(reader->rejoin());
+        rejoined = true;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
@@ -427,6 +474,8 @@ TEST_F(Security, IdentityPublishesOnlyAsItsOwnVehicle) {
   EXPECT_EQ(mismatches_by_kind.size(), 2u);
   EXPECT_GT(mismatches, 0);
   EXPECT_GT(moved_mismatches, 0) << "the mover's samples after its move are refused too";
+  EXPECT_TRUE(rejoined);
+  EXPECT_EQ(duplicate_writers, 0) << "the moved writer is never taken for vehicle 2's";
 }
 
 /// During a secured corridor5 run, vehicle 3's valid identity tries to publish as vehicle 2 in

@@ -172,23 +172,16 @@ class Mailbox {
     if (!lost) release(writer, true);
   }
   /// A remote trajectory or state writer was discovered, changed its QoS or was removed, with
-  /// `partitions`. Fast DDS reports a discovery before it matches the writer, so the partitions
-  /// are known before its first sample. Access control checks the partitions a writer is
-  /// discovered with; a later change may not be checked again (a writer that is already matched
-  /// stays matched), so a writer whose partitions change is refused from then on.
+  /// `partitions` (see WriterPartitions). Fast DDS reports a discovery before it matches the
+  /// writer, so the partitions are known before its first sample.
   void writerDiscovered(const GUID_t& writer, WriterDiscoveryInfo::DISCOVERY_STATUS status,
-                        std::vector<std::string> partitions) {
+                        const std::vector<std::string>& partitions) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (status == WriterDiscoveryInfo::REMOVED_WRITER) {
-      partitions_.erase(writer);
-      return;
-    }
-    auto [it, inserted] = partitions_.try_emplace(writer, WriterPartitions{partitions, {}});
-    if (status == WriterDiscoveryInfo::DISCOVERED_WRITER) {
-      it->second = WriterPartitions{std::move(partitions), {}};
-    } else if (inserted || it->second.names != partitions) {
-      it->second.moved_to = std::move(partitions);
-    }
+    using Event = WriterPartitions::Event;
+    const Event event = status == WriterDiscoveryInfo::DISCOVERED_WRITER ? Event::kDiscovered
+                        : status == WriterDiscoveryInfo::REMOVED_WRITER  ? Event::kRemoved
+                                                                         : Event::kChanged;
+    partitions_.report(nameOf(writer), event, partitions);
   }
   /// Moves out everything received so far; adds the wire-level deserialization failures.
   agent::Inbox drain(std::uint64_t wire_failures) {
@@ -216,37 +209,13 @@ class Mailbox {
     bool lost = false;
   };
 
-  /// The partitions a writer was discovered in, and whether they changed since.
-  struct WriterPartitions {
-    std::vector<std::string> names;
-    /// The partitions it changed to since discovery, if it did (empty: the default one).
-    std::optional<std::vector<std::string>> moved_to;
-  };
-
-  /// "a,b", or "(default partition)".
-  static std::string listOf(const std::vector<std::string>& names) {
-    std::string out;
-    for (const std::string& n : names) out += (out.empty() ? "" : ",") + n;
-    return out.empty() ? "(default partition)" : out;
-  }
-
   /// True when security is off, or `writer`'s partition binds it to `vehicle`; otherwise
   /// reports the sample as a partition mismatch.
   bool mayClaim(VehicleId vehicle, const char* kind, const GUID_t& writer) {
     if (!partitioned_) return true;
-    const auto it = partitions_.find(writer);
-    if (it != partitions_.end() && !it->second.moved_to &&
-        identityMayClaim(it->second.names, vehicle)) {
-      return true;
-    }
-    std::string names = "(never discovered)";
-    if (it != partitions_.end()) {
-      names = listOf(it->second.names);
-      if (it->second.moved_to) {
-        names += ", moved to " + listOf(*it->second.moved_to) + " after discovery";
-      }
-    }
-    inbox_.partition_mismatches.push_back({vehicle, kind, nameOf(writer), names});
+    std::optional<std::string> refusal = partitions_.refusal(nameOf(writer), vehicle);
+    if (!refusal) return true;
+    inbox_.partition_mismatches.push_back({vehicle, kind, nameOf(writer), std::move(*refusal)});
     return false;
   }
 
@@ -286,7 +255,7 @@ class Mailbox {
   std::map<GUID_t, WriterRecord> writers_;
   agent::SenderBinding binding_;
   const bool partitioned_;
-  std::map<GUID_t, WriterPartitions> partitions_;
+  WriterPartitions partitions_;
 };
 
 /// Participant listener of a secured transport: hands each remote trajectory and state writer's

@@ -114,4 +114,31 @@ bool identityMayClaim(const std::vector<std::string>& writer_partitions, Vehicle
   return writer_partitions.size() == 1 && writer_partitions.front() == vehiclePartition(vehicle);
 }
 
+void WriterPartitions::report(const std::string& writer, Event event,
+                              const std::vector<std::string>& partitions) {
+  if (event == Event::kRemoved) return;
+  const auto [it, inserted] = records_.try_emplace(writer, Record{partitions, std::nullopt});
+  if (it->second.moved_to) return;
+  if ((inserted && event != Event::kDiscovered) || it->second.names != partitions) {
+    it->second.moved_to = partitions;
+  }
+}
+
+std::optional<std::string> WriterPartitions::refusal(const std::string& writer,
+                                                     VehicleId vehicle) const {
+  const auto listOf = [](const std::vector<std::string>& names) {
+    std::string out;
+    for (const std::string& n : names) out += (out.empty() ? "" : ",") + n;
+    return out.empty() ? std::string("(default partition)") : out;
+  };
+  const auto it = records_.find(writer);
+  if (it == records_.end()) return "(never discovered)";
+  if (!it->second.moved_to) {
+    if (identityMayClaim(it->second.names, vehicle)) return std::nullopt;
+    return listOf(it->second.names);
+  }
+  return listOf(it->second.names) + ", moved to " + listOf(*it->second.moved_to) +
+         " after discovery";
+}
+
 }  // namespace swarm::dds

@@ -7,6 +7,8 @@
 
 #include <fastdds/rtps/attributes/PropertyPolicy.h>
 #include <array>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,5 +64,31 @@ std::string identityName(const std::string& dir);
 /// exactly one partition, the vehicle's own. Access control admits a writer only in the
 /// partitions its identity's permissions grant, so this binds each id to one identity.
 bool identityMayClaim(const std::vector<std::string>& writer_partitions, VehicleId vehicle);
+
+/// The partitions each remote writer (named by its GUID) was discovered in, and whether they
+/// changed since. Access control checks the partitions a writer is discovered with; a later
+/// change may not be checked again (a writer already matched stays matched), so a writer whose
+/// partitions change is refused from then on. A record outlives the writer's removal and this
+/// participant's rejoin: a GUID never changes, so a writer discovered again in other partitions
+/// (after a rejoin, or rediscovered while its match was pending) has moved too. Not thread-safe.
+class WriterPartitions {
+ public:
+  enum class Event { kDiscovered, kChanged, kRemoved };
+
+  /// Fast DDS reported `event` for `writer` with `partitions`.
+  void report(const std::string& writer, Event event, const std::vector<std::string>& partitions);
+
+  /// Empty when `writer` may speak for `vehicle`; otherwise where it was seen ("vehicle_3",
+  /// "vehicle_3, moved to vehicle_2 after discovery", "(never discovered)").
+  std::optional<std::string> refusal(const std::string& writer, VehicleId vehicle) const;
+
+ private:
+  struct Record {
+    std::vector<std::string> names;
+    /// The partitions it changed to since discovery, if it did (empty: the default one).
+    std::optional<std::vector<std::string>> moved_to;
+  };
+  std::map<std::string, Record> records_;
+};
 
 }  // namespace swarm::dds
