@@ -119,14 +119,19 @@ TEST(DdsMultiProcess, KilledPublisherIsReportedLost) {
   auto sub = probe(domain, {"--exit-after-lost", "1", "--timeout", "30"});
   auto pub = probe(domain, {"--publish", "9:1", "--liveliness-lease", "1.0", "--timeout", "30"});
   expectEvent(*sub, "trajectory", 15s);
-  const auto killed_at = std::chrono::steady_clock::now();
+  // Measured by the subscriber's own clock stamp on its "lost" event (the wall clock both
+  // processes share): reaping the killed process and this test's reading of the subscriber's
+  // output are not part of how fast the subscriber noticed.
+  const double killed_wall_s =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   pub->signal(SIGKILL);
   ASSERT_TRUE(pub->waitExit(5s).has_value());
   // Liveliness lease 1.0 s: the loss must be noticed within about 1.5 s of the kill. The bound
   // waited for is generous (machine shared); the measured delay is checked and recorded.
   const json lost = expectEvent(*sub, "lost", 5s);
-  const double delay_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count();
+  ASSERT_TRUE(lost.contains("wall_s")) << lost.dump();
+  const double delay_s = lost["wall_s"].get<double>() - killed_wall_s;
+  EXPECT_GT(delay_s, 0.0) << "noticed before the kill: " << lost.dump();
   EXPECT_EQ(lost.value("vehicle", 0), 9);
   RecordProperty("lost_detection_s", std::to_string(delay_s));
   std::printf("lost detected %.3f s after SIGKILL\n", delay_s);
