@@ -4,12 +4,13 @@
 /// is given (none, a foreign CA's, a read-only vehicle's), and reports how many readers it ever
 /// matched. Its publisher may sit in a DDS partition (--partition), and move to
 /// another a while after it matched (--move-to-partition, --move-after-s), as an identity trying to
-/// speak for another vehicle would (docs/security.md). As a listener (--listen) it reports every
-/// trajectory it receives.
+/// speak for another vehicle would (docs/security.md); with --rejoin-after-s it joins afresh
+/// while no reader matched it. As a listener (--listen) it reports every trajectory it receives.
 /// Output: one JSON object per line on stdout. Exit codes: 0 ran for --duration-s, 2 bad
 /// arguments, 3 the participant was refused, 4 a writer (or the reader) was refused.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -80,11 +81,21 @@ swarm_idl::VehicleState forgedState(std::uint32_t vehicle, std::uint32_t n) {
   return swarm::dds::toWire(s);
 }
 
-/// Publishes forged trajectories (and states on `state_topic` unless it is null) for
-/// `duration_s`; returns the exit code.
+/// What publishing wrote, across the participants a rejoin replaced.
+struct Tally {
+  int written = 0;
+  int states_written = 0;
+  int max_matched = 0;
+};
+
+/// Publishes forged trajectories (and states on `state_topic` unless it is null) until
+/// `deadline`, or until `rejoin_after_s` (> 0) passed without any reader matched (Fast DDS 2.9
+/// now and then never completes a participant's handshakes: the caller then joins afresh, as
+/// the vehicles do). Adds to `tally`; returns the exit code, or -1 to rejoin.
 int publish(Participant& p, fdds::Topic* topic, fdds::Topic* state_topic,
-            const swarm::dds::DdsOptions& options, std::uint32_t vehicle, double duration_s,
-            int period_ms, const Placement& placement) {
+            const swarm::dds::DdsOptions& options, std::uint32_t vehicle,
+            std::chrono::steady_clock::time_point deadline, double rejoin_after_s, int period_ms,
+            const Placement& placement, Tally& tally) {
   fdds::PublisherQos publisher_qos = p.participant->get_default_publisher_qos();
   if (!placement.partition.empty())
     publisher_qos.partition().push_back(placement.partition.c_str());
@@ -105,14 +116,15 @@ int publish(Participant& p, fdds::Topic* topic, fdds::Topic* state_topic,
     emit({{"event", "state_writer"}, {"created", state_writer != nullptr}});
     if (state_writer == nullptr) return 4;
   }
-  int states_written = 0;
   int max_matched = 0;
-  int written = 0;
   const auto start = std::chrono::steady_clock::now();
-  const auto deadline = start + std::chrono::duration<double>(duration_s);
   std::optional<std::chrono::steady_clock::time_point> move_at;
   bool moved = placement.move_to.empty();
   while (std::chrono::steady_clock::now() < deadline) {
+    if (rejoin_after_s > 0 && max_matched == 0 &&
+        std::chrono::steady_clock::now() - start > std::chrono::duration<double>(rejoin_after_s)) {
+      return -1;
+    }
     if (!moved && move_at && std::chrono::steady_clock::now() >= *move_at) {
       fdds::PublisherQos qos = publisher->get_qos();
       qos.partition().clear();
@@ -123,15 +135,16 @@ int publish(Participant& p, fdds::Topic* topic, fdds::Topic* state_topic,
       moved = true;
     }
     swarm::msg::Trajectory t = swarm::dds::testing::syntheticTrajectory(
-        vehicle, kForgedRevisionBase + static_cast<std::uint32_t>(written));
+        vehicle, kForgedRevisionBase + static_cast<std::uint32_t>(tally.written));
     t.start_wall_s = wallSeconds() + 1.0;
     swarm_idl::Trajectory w = swarm::dds::toWire(t);
-    written +=
+    tally.written +=
         writer->write(&w, fdds::HANDLE_NIL) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
     if (state_writer != nullptr) {
-      swarm_idl::VehicleState state = forgedState(vehicle, static_cast<std::uint32_t>(written));
-      states_written += state_writer->write(&state, fdds::HANDLE_NIL) ==
-                        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+      swarm_idl::VehicleState state =
+          forgedState(vehicle, static_cast<std::uint32_t>(tally.written));
+      tally.states_written += state_writer->write(&state, fdds::HANDLE_NIL) ==
+                              eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
     }
     fdds::PublicationMatchedStatus status;
     writer->get_publication_matched_status(status);
@@ -142,6 +155,7 @@ int publish(Participant& p, fdds::Topic* topic, fdds::Topic* state_topic,
                       std::chrono::duration<double>(placement.move_after_s));
       }
       max_matched = status.current_count;
+      tally.max_matched = std::max(tally.max_matched, max_matched);
       // Seconds from the writer's creation: discovery plus, when secured, the handshake.
       const double since_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -149,10 +163,6 @@ int publish(Participant& p, fdds::Topic* topic, fdds::Topic* state_topic,
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(period_ms));
   }
-  emit({{"event", "done"},
-        {"max_matched", max_matched},
-        {"written", written},
-        {"states_written", states_written}});
   return 0;
 }
 
@@ -218,40 +228,63 @@ int main(int argc, char** argv) {
                  "seconds from the writer's first match to the move")
       ->check(CLI::Range(0.0, 3600.0));
   app.add_flag("--listen", listen_mode, "receive trajectories instead of forging them");
+  double rejoin_after_s = 0.0;
+  app.add_option("--rejoin-after-s", rejoin_after_s,
+                 "join the domain afresh when no reader matched the writer for this long "
+                 "(0: never)")
+      ->check(CLI::Range(0.0, 3600.0));
   bool with_states = false;
   app.add_flag("--with-states", with_states,
                "also forge states claiming the vehicle, from the same publisher");
   CLI11_PARSE(app, argc, argv);
   try {
     options.validate();
-    Participant p;
-    auto* factory = fdds::DomainParticipantFactory::get_instance();
-    p.participant = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id),
-                                                swarm::dds::participantQosFor(options));
-    emit({{"event", "participant"}, {"created", p.participant != nullptr}});
-    if (p.participant == nullptr) return 3;
-    fdds::TypeSupport type(new swarm_idl::TrajectoryPubSubType());
-    fdds::Topic* topic = nullptr;
-    if (type.register_type(p.participant) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      topic = p.participant->create_topic(swarm::dds::kTrajectoryTopic, type.get_type_name(),
-                                          fdds::TOPIC_QOS_DEFAULT);
-    }
-    emit({{"event", "topic"}, {"created", topic != nullptr}});
-    if (topic == nullptr) return 4;
-    fdds::TypeSupport state_type(new swarm_idl::VehicleStatePubSubType());
-    fdds::Topic* state_topic = nullptr;
-    if (with_states && !listen_mode) {
-      if (state_type.register_type(p.participant) ==
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double>(duration_s));
+    Tally tally;
+    for (;;) {
+      Participant p;
+      auto* factory = fdds::DomainParticipantFactory::get_instance();
+      p.participant = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id),
+                                                  swarm::dds::participantQosFor(options));
+      emit({{"event", "participant"}, {"created", p.participant != nullptr}});
+      if (p.participant == nullptr) return 3;
+      fdds::TypeSupport type(new swarm_idl::TrajectoryPubSubType());
+      fdds::Topic* topic = nullptr;
+      if (type.register_type(p.participant) ==
           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-        state_topic = p.participant->create_topic(
-            swarm::dds::kStateTopic, state_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+        topic = p.participant->create_topic(swarm::dds::kTrajectoryTopic, type.get_type_name(),
+                                            fdds::TOPIC_QOS_DEFAULT);
       }
-      emit({{"event", "state_topic"}, {"created", state_topic != nullptr}});
-      if (state_topic == nullptr) return 4;
+      emit({{"event", "topic"}, {"created", topic != nullptr}});
+      if (topic == nullptr) return 4;
+      fdds::TypeSupport state_type(new swarm_idl::VehicleStatePubSubType());
+      fdds::Topic* state_topic = nullptr;
+      if (with_states && !listen_mode) {
+        if (state_type.register_type(p.participant) ==
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+          state_topic = p.participant->create_topic(
+              swarm::dds::kStateTopic, state_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+        }
+        emit({{"event", "state_topic"}, {"created", state_topic != nullptr}});
+        if (state_topic == nullptr) return 4;
+      }
+      if (listen_mode) return listen(p, topic, options, duration_s, placement.partition);
+      const int code = publish(p, topic, state_topic, options, vehicle, deadline, rejoin_after_s,
+                               period_ms, placement, tally);
+      if (code == -1) {
+        emit({{"event", "rejoin"}, {"after_s", rejoin_after_s}});
+        continue;
+      }
+      if (code == 0) {
+        emit({{"event", "done"},
+              {"max_matched", tally.max_matched},
+              {"written", tally.written},
+              {"states_written", tally.states_written}});
+      }
+      return code;
     }
-    return listen_mode
-               ? listen(p, topic, options, duration_s, placement.partition)
-               : publish(p, topic, state_topic, options, vehicle, duration_s, period_ms, placement);
   } catch (const std::invalid_argument& e) {
     std::cerr << "swarm_intruder: " << e.what() << std::endl;
     return 2;

@@ -110,14 +110,17 @@ class Security : public ::testing::Test {
 
   /// swarm_intruder arguments for vehicle 3's identity of the swarm's CA: trajectories claiming
   /// vehicle `claim` from partition `partition` for `seconds`, moving into vehicle 2's
-  /// partition after `move_after_s` seconds unless it is empty.
+  /// partition after `move_after_s` seconds unless it is empty. It joins afresh when no reader
+  /// matched it within 5 s, as an attacker would retry (Fast DDS 2.9 now and then never
+  /// completes a participant's handshakes, docs/security.md).
   static std::vector<std::string> asVehicle3(const std::string& partition, const std::string& claim,
                                              const std::string& seconds,
                                              const std::string& move_after_s = "") {
-    std::vector<std::string> args = {"--security-dir",  swarm() + "/vehicle_3",
-                                     "--partition",     partition,
-                                     "--claim-vehicle", claim,
-                                     "--duration-s",    seconds};
+    std::vector<std::string> args = {"--security-dir",   swarm() + "/vehicle_3",
+                                     "--partition",      partition,
+                                     "--claim-vehicle",  claim,
+                                     "--duration-s",     seconds,
+                                     "--rejoin-after-s", "5"};
     if (!move_after_s.empty()) {
       args.insert(args.end(), {"--move-to-partition", "vehicle_2", "--move-after-s", move_after_s});
     }
