@@ -22,8 +22,13 @@ void FlightOptions::validate() const {
   check(at_goal_m, "at_goal_m");
 }
 
-FlightSupervisor::FlightSupervisor(FlightOptions options, Vec3 goal_m, SimClock clock, LogFn log)
-    : options_(std::move(options)), goal_m_(goal_m), clock_(clock), log_(std::move(log)) {
+FlightSupervisor::FlightSupervisor(FlightOptions options, Vec3 goal_m, SimClock clock, LogFn log,
+                                   WallClock wall_now)
+    : options_(std::move(options)),
+      goal_m_(goal_m),
+      clock_(clock),
+      log_(std::move(log)),
+      wall_now_(std::move(wall_now)) {
   options_.validate();
 }
 
@@ -61,18 +66,20 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
   const plan::WorldValidity validity(world, plan);
   dirty_ = false;
   next_check_wall_s_ = now_wall_s + options_.check_period_wall_s;
-  const double t_rel = flightTime_sim_s(now_wall_s);
+  // The step may have spent a while before this check: splice from where the body is now.
+  const double begun_wall_s = wall_now_ ? wall_now_() : now_wall_s;
+  const double t_rel = flightTime_sim_s(begun_wall_s);
   const double start_sim = clock_.toSim_s(launch_wall_s_);
   plan::ReplanInput in;
   in.current = &*curve_;
   in.start_sim_s = start_sim;
   // A vehicle still hovering at its start after a launch delay changes what follows the hover.
-  in.splice_time_s =
-      std::max(t_rel + options_.replan_delay_wall_s * clock_.scale(), curve_->tBegin());
+  const double lead_wall_s = std::max(options_.replan_delay_wall_s, 1.5 * check_cost_wall_s_);
+  in.splice_time_s = std::max(t_rel + lead_wall_s * clock_.scale(), curve_->tBegin());
   in.route = route_;
   in.route_times = route_times_;
   in.goal_m = goal_m_;
-  const bool parked = parkedShortOfGoal(now_wall_s);
+  const bool parked = parkedShortOfGoal(begun_wall_s);
   const bool blocked = plan::routeBlocked(in, validity);
   std::string why = blocked ? "new static obstacle on the route" : "";
   const bool clear =
@@ -93,10 +100,11 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
   }
   if (!result.ok() && parked) {
     log_("debug", std::string("parked short of the goal, no resume yet (") +
-                      plan::toString(result.status) + ", " +
+                      plan::toString(result.status) +
+                      (result.blocker.empty() ? "" : ": " + result.blocker) + ", " +
                       std::to_string(threats.standing.size()) + " standing regions)");
   }
-  if (!result.ok() && parked && plan::insideAny(position(now_wall_s), threats.needed)) {
+  if (!result.ok() && parked && plan::insideAny(position(begun_wall_s), threats.needed)) {
     // Parked where another vehicle still has to pass: it may wait for this one to leave.
     result = plan::makeWay(in, threats.validate, threats.needed, validity, plan, options_.make_way);
     why = "parked in the way of others";
@@ -132,8 +140,19 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
                        plan::toString(result.status) + "); keeping the current one");
     }
   }
+  const double done_wall_s = wall_now_ ? wall_now_() : begun_wall_s;
+  check_cost_wall_s_ = std::max(done_wall_s - begun_wall_s, 0.5 * check_cost_wall_s_);
   if (!result.ok()) return false;
   plan::Replan* r = &result.replan;
+  if (r->splice_time_s <= flightTime_sim_s(done_wall_s)) {
+    log_("warn", "replan discarded: it took " + core::fmt(done_wall_s - begun_wall_s) +
+                     " s wall and the body has passed its splice at " +
+                     core::fmt(r->splice_time_s) + " s (at " +
+                     core::fmt(flightTime_sim_s(done_wall_s)) +
+                     " s now); checking again with a longer lead");
+    dirty_ = true;
+    return false;
+  }
   curve_ = std::move(r->curve);
   path_ = conflict::samplePath(spline::withoutKnotShift(*curve_));
   route_ = std::move(r->route);

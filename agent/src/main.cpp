@@ -124,7 +124,8 @@ int fly(const swarm::config::Scenario& scenario, swarm::VehicleId id,
   const std::string name = "vehicle_" + std::to_string(id.value());
   auto transport =
       swarm::dds::makeFastDdsTransport(swarm::agent::ddsOptionsFor(scenario, net, name));
-  swarm::agent::Vehicle vehicle(scenario, id, world, *transport, boot, swarm::cli::logLine, body);
+  swarm::agent::Vehicle vehicle(scenario, id, world, *transport, boot, swarm::cli::logLine, body,
+                                now);
   double next_body_s = 0.0;
   {
     const HeartbeatThread heartbeat(vehicle, now);

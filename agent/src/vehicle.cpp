@@ -63,7 +63,7 @@ void VehicleOptions::validate() const {
 
 Vehicle::Vehicle(const config::Scenario& scenario, VehicleId id, plan::World& world,
                  Transport& transport, double boot_time_s, LogFn log,
-                 std::optional<Vec3> resume_from)
+                 std::optional<Vec3> resume_from, WallClock wall_now)
     : scenario_(scenario),
       id_(id),
       world_(world),
@@ -81,7 +81,7 @@ Vehicle::Vehicle(const config::Scenario& scenario, VehicleId id, plan::World& wo
                   [this](const spline::BSpline& c) { return admissible(c); }),
       launch_(options_.launch, id, boot_time_s),
       obstacles_(options_.obstacles, log_),
-      flight_(options_.flight, scenario.vehicle(id)->goal_m, clock_, log_),
+      flight_(options_.flight, scenario.vehicle(id)->goal_m, clock_, log_, std::move(wall_now)),
       beacon_(transport, id, scenario.runtime.state_rate_hz, clock_) {}
 
 void Vehicle::step(double now_s) {

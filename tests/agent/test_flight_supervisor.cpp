@@ -42,6 +42,15 @@ struct Fixture : ::testing::Test {
     f.a_max_mps2 = 1.0;
     return *spline::fitTimedSpline({a, b}, f);
   }
+  /// A vehicle flying head-on from the goal, seen at `now_wall_s`, as threat and validation.
+  FlightThreats oncomingAt(double now_wall_s) const {
+    const conflict::Obstruction oncoming = conflict::makeObstruction(
+        VehicleId(2), straight(Vec3(18, 5, 2), Vec3(2, 5, 2)), clock.toSim_s(now_wall_s), 1.0);
+    FlightThreats threats;
+    threats.trigger.moving = {oncoming};
+    threats.validate.moving = {oncoming};
+    return threats;
+  }
   void launch() {
     const spline::BSpline c = straight(Vec3(2, 5, 2), Vec3(18, 5, 2));
     flight.launch(c, {Vec3(2, 5, 2), Vec3(18, 5, 2)}, {c.tBegin(), c.tEnd()}, kLaunch, kLaunch);
@@ -75,11 +84,7 @@ TEST_F(Fixture, NothingInTheWayKeepsTheTrajectory) {
 TEST_F(Fixture, OncomingThreatIsAvoidedByAReplan) {
   launch();
   const double now = kLaunch + 0.5;
-  const conflict::Obstruction oncoming = conflict::makeObstruction(
-      VehicleId(2), straight(Vec3(18, 5, 2), Vec3(2, 5, 2)), clock.toSim_s(now), 1.0);
-  FlightThreats threats;
-  threats.trigger.moving = {oncoming};
-  threats.validate.moving = {oncoming};
+  const FlightThreats threats = oncomingAt(now);
   const plan::PlanOptions opts = plan::planOptionsFor(scenario);
   ASSERT_TRUE(flight.check(now, threats, world, opts));
   const plan::WorldValidity validity(world, opts);
@@ -88,6 +93,54 @@ TEST_F(Fixture, OncomingThreatIsAvoidedByAReplan) {
   EXPECT_TRUE(flight.position(now).isApprox(straight(Vec3(2, 5, 2), Vec3(18, 5, 2)).eval(1.0)));
   EXPECT_TRUE(plan::trajectoryClear(flight.curve(), clock.toSim_s(kLaunch),
                                     flight.flightTime_sim_s(now), threats.validate, validity));
+}
+
+/// A check that takes longer than its lead (a loaded machine) computes a replan whose splice the
+/// body has already passed: it is discarded, not committed (the body would jump back), and the
+/// next check splices 1.5 times that cost ahead, so its replan keeps the flown curve until then.
+TEST_F(Fixture, AReplanComputedAfterTheBodyPassedItsSpliceIsDiscarded) {
+  std::vector<double> readings;
+  FlightSupervisor slow{{},
+                        Vec3(18, 5, 2),
+                        clock,
+                        [this](const std::string&, const std::string& l) { lines.push_back(l); },
+                        [&readings] {
+                          if (readings.empty()) {
+                            ADD_FAILURE() << "the clock is read twice per check";
+                            return 0.0;
+                          }
+                          const double t = readings.front();
+                          readings.erase(readings.begin());
+                          return t;
+                        }};
+  const spline::BSpline flown = straight(Vec3(2, 5, 2), Vec3(18, 5, 2));
+  slow.launch(flown, {Vec3(2, 5, 2), Vec3(18, 5, 2)}, {flown.tBegin(), flown.tEnd()}, kLaunch,
+              kLaunch);
+  const double now = kLaunch + 0.5;
+  const FlightThreats threats = oncomingAt(now);
+  const plan::PlanOptions opts = plan::planOptionsFor(scenario);
+
+  // Begun at 0.5 s, done at 1.5 s: the splice 0.4 s wall (0.8 s simulated) ahead of the body at
+  // 1 s simulated is behind it at 3 s.
+  readings = {now, now + 1.0};
+  EXPECT_FALSE(slow.check(now, threats, world, opts));
+  EXPECT_EQ(slow.replans(), 0);
+  EXPECT_TRUE(slow.curve().eval(10.0).isApprox(flown.eval(10.0)));
+  ASSERT_FALSE(lines.empty());
+  EXPECT_NE(lines.back().find("replan discarded"), std::string::npos) << lines.back();
+  EXPECT_TRUE(slow.checkDue(now + 1.0)) << "checked again at once";
+
+  // The next check, quick, splices 1.5 s wall (3 s simulated) ahead of the body at 3 s.
+  const double later = now + 1.0;
+  readings = {later, later};
+  ASSERT_TRUE(slow.check(later, threats, world, opts));
+  EXPECT_EQ(slow.replans(), 1);
+  for (const double t : {3.0, 4.5, 5.9}) {
+    EXPECT_TRUE(slow.curve().eval(t).isApprox(flown.eval(t), 1e-9)) << t;
+  }
+  const plan::WorldValidity validity(world, opts);
+  EXPECT_TRUE(
+      plan::trajectoryClear(slow.curve(), clock.toSim_s(kLaunch), 3.0, threats.validate, validity));
 }
 
 /// In flight, two vehicles order themselves by passesFirstInFlight on each one's samples of both

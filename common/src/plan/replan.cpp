@@ -105,8 +105,9 @@ spline::BSpline headOf(const spline::BSpline& current, double t_s) {
 ReplanResult clearedByTiming(Replan r, const ReplanInput& in, const Threats& threats,
                              const ValidityChecker& validity, const PlanOptions& plan,
                              const ReplanOptions& options) {
-  if (trajectoryClear(r.curve, in.start_sim_s, in.splice_time_s, threats, validity)) {
-    return {ReplanStatus::kOk, std::move(r)};
+  std::string blocker;
+  if (trajectoryClear(r.curve, in.start_sim_s, in.splice_time_s, threats, validity, &blocker)) {
+    return {ReplanStatus::kOk, std::move(r), {}};
   }
   ReplanInput again = in;
   again.current = &r.curve;
@@ -119,7 +120,7 @@ ReplanResult clearedByTiming(Replan r, const ReplanInput& in, const Threats& thr
       return slow;
     }
   }
-  return {ReplanStatus::kStillObstructed, {}};
+  return {ReplanStatus::kStillObstructed, {}, std::move(blocker)};
 }
 
 }  // namespace
@@ -192,8 +193,10 @@ bool trajectoryClear(const spline::BSpline& curve, double start_sim_s, double fr
   for (const conflict::Obstruction& o : threats.moving) clipped.push_back(clippedFrom(o, t0));
   const auto c = conflict::firstConflict(conflict::makeTimedCurve(piece, start_sim_s), clipped);
   if (c && why) {
-    *why = "obstruction " + std::to_string(c->with.value()) + " at t " +
-           core::fmt(c->t_sim_s - start_sim_s);
+    const double t = c->t_sim_s - start_sim_s;
+    const Vec3 at = piece.eval(std::clamp(t, piece.tBegin(), piece.tEnd()));
+    *why = "obstruction " + std::to_string(c->with.value()) + " at t " + core::fmt(t) + " (" +
+           core::fmt(at.x()) + ", " + core::fmt(at.y()) + ", " + core::fmt(at.z()) + ")";
   }
   return !c;
 }
@@ -230,7 +233,7 @@ ReplanResult spliceThrough(const ReplanInput& in, std::vector<Vec3> route,
   const double t_s = in.splice_time_s;
   const CurveState st = stateAt(*in.current, t_s);
   route.front() = st.p_m;
-  if (route.size() < 2) return {ReplanStatus::kLimitsUnreachable, {}};
+  if (route.size() < 2) return {ReplanStatus::kLimitsUnreachable, {}, {}};
   const spline::BSpline head = headOf(*in.current, t_s);
   const spline::EndState start{st.v_mps, st.a_mps2};
   for (int round = 0; round <= plan.max_densify_rounds; ++round) {
@@ -238,12 +241,12 @@ ReplanResult spliceThrough(const ReplanInput& in, std::vector<Vec3> route,
         spline::fitTimedSplineWithDurations(route, min_durations_s, plan.fit, t_s, start, {});
     // After a densification the map is why: the halved intervals only became too short to time.
     if (!tail) {
-      return {round == 0 ? ReplanStatus::kLimitsUnreachable : ReplanStatus::kSpliceNotFree, {}};
+      return {round == 0 ? ReplanStatus::kLimitsUnreachable : ReplanStatus::kSpliceNotFree, {}, {}};
     }
     const std::vector<double> times = waypointTimes(*tail);
     std::size_t bad = 0;
     if (validity.curveFree(*tail, times, &bad)) {
-      ReplanResult r{ReplanStatus::kOk, {}};
+      ReplanResult r{ReplanStatus::kOk, {}, {}};
       r.replan.curve = head.joinedWith(*tail);
       r.replan.route = route;
       r.replan.route_times = times;
@@ -256,15 +259,15 @@ ReplanResult spliceThrough(const ReplanInput& in, std::vector<Vec3> route,
     min_durations_s[bad] = h;
     min_durations_s.insert(min_durations_s.begin() + static_cast<long>(bad) + 1, h);
   }
-  return {ReplanStatus::kSpliceNotFree, {}};
+  return {ReplanStatus::kSpliceNotFree, {}, {}};
 }
 
 ReplanResult retimed(const ReplanInput& in, double factor, const ValidityChecker& validity,
                      const PlanOptions& plan, const ReplanOptions& options) {
   const double t_s = in.splice_time_s;
-  if (t_s >= in.current->tEnd()) return {ReplanStatus::kNothingAhead, {}};
+  if (t_s >= in.current->tEnd()) return {ReplanStatus::kNothingAhead, {}, {}};
   const ArcSamples s = sampleArc(*in.current, t_s, options.resample_spacing_m);
-  if (s.points.size() < 2) return {ReplanStatus::kNothingAhead, {}};
+  if (s.points.size() < 2) return {ReplanStatus::kNothingAhead, {}, {}};
   const CurveState st = stateAt(*in.current, t_s);
   const double v2 = st.v_mps.squaredNorm();
   const double ramp_m =
@@ -296,7 +299,7 @@ ReplanResult stopOnPath(const ReplanInput& in, const ValidityChecker& validity,
         headOf(*in.current, t_s).joinedWith(spline::BSpline::constant(st.p_m, t_s, t_s + 1.0));
     r.route = {st.p_m};
     r.route_times = {t_s};
-    return {ReplanStatus::kOk, std::move(r)};
+    return {ReplanStatus::kOk, std::move(r), {}};
   }
   const double brake_m = kBrakingMargin * speed * speed / (2.0 * plan.fit.a_max_mps2) +
                          st.a_mps2.norm() * speed / plan.fit.a_max_mps2;
@@ -438,7 +441,7 @@ ReplanResult avoidMoving(const ReplanInput& in, const Threats& threats,
     }
   }
   if (std::optional<Replan> d = bestDetour(in, threats, validity, plan, options)) {
-    return {ReplanStatus::kOk, std::move(*d)};
+    return {ReplanStatus::kOk, std::move(*d), {}};
   }
   ReplanResult stop = stopOnPath(in, validity, plan, options);
   if (stop.ok() &&
@@ -446,7 +449,7 @@ ReplanResult avoidMoving(const ReplanInput& in, const Threats& threats,
     stop.replan.note = "nothing else clear";
     return stop;
   }
-  return {ReplanStatus::kNoClearDetour, {}};
+  return {ReplanStatus::kNoClearDetour, {}, {}};
 }
 
 bool routeBlocked(const ReplanInput& in, const ValidityChecker& validity) {
@@ -493,7 +496,7 @@ ReplanResult avoidStatic(const ReplanInput& in, const Threats& threats,
   }
   if (route.empty()) {
     const auto whole = validity.route(w.front(), in.goal_m);
-    if (!whole) return {ReplanStatus::kRouteUnrepairable, {}};
+    if (!whole) return {ReplanStatus::kRouteUnrepairable, {}, {}};
     route = *whole;
   }
   if (departure_end > 0 && validity.routeFromStartsWithCommand()) {
@@ -547,19 +550,19 @@ ReplanResult makeWay(const ReplanInput& in, const Threats& threats,
       return fit;
     }
   }
-  return {ReplanStatus::kNoClearDetour, {}};
+  return {ReplanStatus::kNoClearDetour, {}, {}};
 }
 
 ReplanResult resumeToGoal(const ReplanInput& in, const Threats& threats,
                           const ValidityChecker& validity, const PlanOptions& plan,
                           const ReplanOptions& options) {
   const Vec3 here = stateAt(*in.current, in.splice_time_s).p_m;
-  if ((here - in.goal_m).norm() < kMinWaypointGapM) return {ReplanStatus::kAtGoal, {}};
+  if ((here - in.goal_m).norm() < kMinWaypointGapM) return {ReplanStatus::kAtGoal, {}, {}};
   const auto route = validity.route(here, in.goal_m);
-  if (!route) return {ReplanStatus::kRouteUnrepairable, {}};
+  if (!route) return {ReplanStatus::kRouteUnrepairable, {}, {}};
   std::vector<Vec3> w = *route;
   dropNearDuplicates(w);
-  if (w.size() < 2) return {ReplanStatus::kAtGoal, {}};
+  if (w.size() < 2) return {ReplanStatus::kAtGoal, {}, {}};
   ReplanResult r = spliceThrough(in, w, std::vector<double>(w.size() - 1, 0.0), validity, plan);
   if (!r.ok()) return r;
   r.replan.kind = ReplanKind::kRoadmapDetour;

@@ -4,6 +4,7 @@
 /// by a replan from a splice ahead when it is no longer clear (issue 4; the thesis's responses of
 /// §3.3–3.4, made by re-fitting from the splice, see plan/replan.h).
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,10 +46,18 @@ struct FlightThreats {
   std::vector<roadmap::KeepOut> needed;
 };
 
+/// Reads the wall clock (UNIX seconds) in the middle of a step. Empty: the step's time stands for
+/// the whole step (in-memory tests, whose time is virtual).
+using WallClock = std::function<double()>;
+
 /// One vehicle's flight. Not thread-safe: owned by the vehicle loop.
 class FlightSupervisor {
  public:
-  FlightSupervisor(FlightOptions options, Vec3 goal_m, SimClock clock, LogFn log);
+  /// `wall_now` tells how long a check took: a replan computed so slowly that the body has
+  /// already passed its splice is discarded (committing it would make the body jump), and the
+  /// next checks splice further ahead.
+  FlightSupervisor(FlightOptions options, Vec3 goal_m, SimClock clock, LogFn log,
+                   WallClock wall_now = {});
 
   /// Launches: flies `curve` (knots in simulated seconds from the launch) from launch_wall_s.
   void launch(spline::BSpline curve, std::vector<Vec3> route, std::vector<double> route_times,
@@ -98,6 +107,10 @@ class FlightSupervisor {
   double launch_wall_s_ = 0.0;
   double next_check_wall_s_ = 0.0;
   bool dirty_ = false;
+  WallClock wall_now_;
+  /// Wall seconds the slow checks took of late (the peak, halved at every check): a replan's
+  /// splice lies at least 1.5 times this ahead of the body.
+  double check_cost_wall_s_ = 0.0;
   int replans_ = 0;
 };
 

@@ -81,8 +81,10 @@ class Vehicle {
   /// `world` is this vehicle's own: new static obstacles are applied to it.
   /// `resume_from`: where the simulated body is when a vehicle process restarts mid-flight
   /// (it plans from there instead of the scenario start).
+  /// `wall_now`: the process's clock, read mid-step by the flight's checks (FlightSupervisor).
   Vehicle(const config::Scenario& scenario, VehicleId id, plan::World& world, Transport& transport,
-          double boot_time_s, LogFn log, std::optional<Vec3> resume_from = std::nullopt);
+          double boot_time_s, LogFn log, std::optional<Vec3> resume_from = std::nullopt,
+          WallClock wall_now = {});
 
   /// One iteration: drain the inbox, re-negotiate if anything changed, advance the flight,
   /// publish what is due. now_s is the wall clock, UNIX seconds.

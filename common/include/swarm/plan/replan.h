@@ -96,6 +96,8 @@ const char* toString(ReplanStatus s);
 struct ReplanResult {
   ReplanStatus status = ReplanStatus::kNoClearDetour;
   Replan replan;  ///< meaningful only when ok()
+  /// When still obstructed: what the unslowed new route met first ("obstruction 6 at t 37.2").
+  std::string blocker;
   /// True when `replan` holds a new trajectory.
   bool ok() const { return status == ReplanStatus::kOk; }
 };
