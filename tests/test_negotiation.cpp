@@ -171,7 +171,9 @@ struct Crossing : ::testing::Test {
     const auto ab = conflict::passesFirstInFlight(a, pa, ta, b, pb, tb, 1.0, tie_s);
     const auto ba = conflict::passesFirstInFlight(b, pb, tb, a, pa, ta, 1.0, tie_s);
     EXPECT_EQ(ab.has_value(), ba.has_value());
-    if (ab && ba) EXPECT_NE(*ab, *ba) << "mirror";
+    if (ab && ba) {
+      EXPECT_NE(*ab, *ba) << "mirror";
+    }
     return ab;
   }
 };

@@ -139,12 +139,15 @@ std::vector<conflict::Obstruction> PeerObstructions::inFlight(
   for (const auto& [pid, peer] : peers.peers()) {
     if (peer.trajectory.status == msg::TrajectoryStatus::kNegotiating && !peer.lost) {
       // Waiting at its start until it launches, and it will give way to flying vehicles — unless
-      // it cannot hear this one: then it may fly what it published, at its launch time.
+      // it cannot hear this one, or its launch time has come (the swarm launches together: its
+      // commit may be on the way): then it may fly what it published, at its launch time.
       conflict::Obstruction traj = trajectoryOf(peer);
       out.push_back(conflict::makeObstruction(
           pid, spline::BSpline::constant(traj.curve.eval(traj.curve.tBegin())),
           clock_.toSim_s(now_wall_s), traj.required_m));
-      if (health_.deafToMe(peer)) out.push_back(std::move(traj));
+      const bool launching = peer.trajectory.launch_wall_s + health_.clockCorrection_s(peer) <=
+                             now_wall_s + options_.give_way_wall_s;
+      if (launching || health_.deafToMe(peer)) out.push_back(std::move(traj));
       continue;
     }
     if (health_.cannotYield(peer) || ahead.count(pid)) {
@@ -187,8 +190,18 @@ std::vector<roadmap::KeepOut> PeerObstructions::stillNeeded(const PeerTable& pee
     const double from = status == msg::TrajectoryStatus::kNegotiating
                             ? t_begin
                             : t_begin + (now_sim_s - o.start_sim_s);
-    if (from >= t_end) continue;  // arrived: it stands at its goal
     const double radius = o.required_m * margin;
+    // A trajectory that ends short of the peer's goal (a stop on its path) is not the way it
+    // still has to go: from its end on to its goal, where it resumes to, is needed too. Two
+    // vehicles of a swap that both stopped at their starts, each on the other's goal, then see
+    // that they stand in the other's way and make way.
+    const config::VehicleSpec* spec = scenario_.vehicle(pid);
+    const Vec3 end = o.curve.eval(t_end);
+    if (spec && (end - spec->goal_m).norm() >= radius / 2.0) {
+      const int n = static_cast<int>(std::ceil((spec->goal_m - end).norm() / (radius / 2.0)));
+      for (int i = 0; i <= n; ++i) out.push_back({end + (spec->goal_m - end) * i / n, radius});
+    }
+    if (from >= t_end) continue;  // it stands at the end of its trajectory
     const conflict::PathSamples path = conflict::samplePath(o.curve, radius / 2.0);
     const std::size_t n = path.points.size();
     for (std::size_t i = 0; i < n; ++i) {

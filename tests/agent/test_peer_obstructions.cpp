@@ -134,6 +134,22 @@ TEST_F(StillNeeded, AFlyingPeersPathAheadAndItsGoal) {
   EXPECT_TRUE(view.stillNeeded(table, kT0 + 10.0, 1.25).empty());
 }
 
+/// A peer whose trajectory stopped short of its goal still has to go from where it stands to its
+/// goal (the scenario's): a vehicle parked there is in its way.
+TEST_F(StillNeeded, APeerParkedShortOfItsGoalNeedsTheWayOnToIt) {
+  msg::Trajectory stopped = lineOf(kT0);
+  stopped.control_points = {Vec3(0, 0, 2), Vec3(8.0 / 3, 0, 2), Vec3(16.0 / 3, 0, 2),
+                            Vec3(8, 0, 2)};
+  std::string why;
+  ASSERT_TRUE(table.offer(stopped, kT0, why)) << why;
+  const std::vector<roadmap::KeepOut> needed = view.stillNeeded(table, kT0 + 25.0, 1.25);
+  EXPECT_TRUE(plan::insideAny(Vec3(8, 0, 2), needed)) << "where it stands";
+  EXPECT_TRUE(plan::insideAny(Vec3(14, 0.5, 2), needed)) << "on to its goal";
+  EXPECT_TRUE(plan::insideAny(Vec3(20, 1.0, 2), needed)) << "its goal";
+  EXPECT_FALSE(plan::insideAny(Vec3(5, 0, 2), needed)) << "already flown";
+  EXPECT_FALSE(plan::insideAny(Vec3(14, 2.0, 2), needed)) << "beyond 1.25 x the separation";
+}
+
 /// Clock doubt is in wall seconds: at time scale 4 a vehicle covers 4 × v_max metres in each
 /// of them, and the separation from a peer whose clock is uncertain widens by that much.
 struct ClockDoubt : TwoVehicles {
