@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <string>
 #include <vector>
 
@@ -148,6 +150,28 @@ TEST_F(StillNeeded, APeerParkedShortOfItsGoalNeedsTheWayOnToIt) {
   EXPECT_TRUE(plan::insideAny(Vec3(20, 1.0, 2), needed)) << "its goal";
   EXPECT_FALSE(plan::insideAny(Vec3(5, 0, 2), needed)) << "already flown";
   EXPECT_FALSE(plan::insideAny(Vec3(14, 2.0, 2), needed)) << "beyond 1.25 x the separation";
+}
+
+/// A peer still negotiating stands at its start; once its launch time has come (within the
+/// time it takes to hear this vehicle), it may be flying what it published: the swarm launches
+/// together and its commit may be on the way.
+TEST_F(TwoVehicles, ANegotiatingPeerMayBeFlyingOnceItsLaunchTimeHasCome) {
+  msg::Trajectory t = lineOf(kT0 + 30.0);
+  t.status = msg::TrajectoryStatus::kNegotiating;
+  std::string why;
+  ASSERT_TRUE(table.offer(t, kT0, why)) << why;
+  const auto flying = [](const std::vector<conflict::Obstruction>& os) {
+    return std::count_if(os.begin(), os.end(), [](const conflict::Obstruction& o) {
+      return (o.curve.eval(o.curve.tEnd()) - Vec3(20, 0, 2)).norm() < 1e-9;
+    });
+  };
+  const std::vector<conflict::Obstruction> waiting = view.inFlight(table, kT0, true, {});
+  ASSERT_EQ(waiting.size(), 1u);
+  EXPECT_TRUE(waiting.front().curve.eval(0.0).isApprox(Vec3(0, 0, 2))) << "at its start";
+  EXPECT_EQ(flying(waiting), 0);
+  const std::vector<conflict::Obstruction> launching = view.inFlight(table, kT0 + 29.5, true, {});
+  EXPECT_EQ(launching.size(), 2u);
+  EXPECT_EQ(flying(launching), 1) << "its published flight from its launch time";
 }
 
 /// Clock doubt is in wall seconds: at time scale 4 a vehicle covers 4 × v_max metres in each
