@@ -20,7 +20,6 @@ void FlightOptions::validate() const {
   check(check_period_wall_s, "check_period_wall_s");
   check(replan_delay_wall_s, "replan_delay_wall_s");
   check(at_goal_m, "at_goal_m");
-  check(brake_margin_sim_s, "brake_margin_sim_s");
 }
 
 FlightSupervisor::FlightSupervisor(FlightOptions options, Vec3 goal_m, SimClock clock, LogFn log,
@@ -110,25 +109,6 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
     result = plan::makeWay(in, threats.validate, threats.needed, validity, plan, options_.make_way);
     why = "parked in the way of others";
   }
-  // Nothing is clear but a stop, and the conflict is further ahead than the checks to come need
-  // to brake for it: fly on (the peers' plans change meanwhile: a peer negotiating at its start
-  // launches, one flying re-routes) rather than stop now for what may never happen.
-  const bool only_braking =
-      !parked && (!result.ok() || result.replan.kind == plan::ReplanKind::kStop);
-  const double now_conflict = only_braking
-                                  ? plan::firstConflictTime(*curve_, start_sim, in.splice_time_s,
-                                                            threats.validate, validity)
-                                  : 0.0;
-  const double brake_horizon_sim_s =
-      2.0 * (options_.check_period_wall_s + lead_wall_s) * clock_.scale() +
-      options_.brake_margin_sim_s;
-  if (only_braking && !blocked && now_conflict - t_rel > brake_horizon_sim_s) {
-    log_("debug", "nothing clear but a stop (" + why + "), the conflict " +
-                      core::fmt(now_conflict - t_rel) +
-                      " s ahead is beyond the braking horizon of " +
-                      core::fmt(brake_horizon_sim_s) + " s: flying on");
-    return false;
-  }
   if (!result.ok() && !parked) {
     // Nothing is clear: brake on the path if that meets the conflict later than flying on.
     plan::ReplanResult stop = plan::stopOnPath(in, validity, plan, options_.replan);
@@ -139,6 +119,8 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
           plan::makeWay(in, threats.validate, threats.needed, validity, plan, options_.make_way);
       if (aside.ok()) stop = std::move(aside);
     }
+    const double now_conflict =
+        plan::firstConflictTime(*curve_, start_sim, in.splice_time_s, threats.validate, validity);
     // Nor brake into where a lost peer flies by its published plan while flying on keeps clear
     // of it: cut off from each other, two vehicles that both keep their agreed plans stay apart.
     const auto intoLostPlans = [&] {

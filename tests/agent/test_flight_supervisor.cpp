@@ -143,33 +143,6 @@ TEST_F(Fixture, AReplanComputedAfterTheBodyPassedItsSpliceIsDiscarded) {
       plan::trajectoryClear(slow.curve(), clock.toSim_s(kLaunch), 3.0, threats.validate, validity));
 }
 
-/// A vehicle parked on the goal for ever leaves nothing clear. While the conflict is further
-/// ahead than the braking horizon (two checks and leads, 2 × (0.2 + 0.4) × 2 s, plus 5 s:
-/// 7.4 s simulated) the vehicle flies on; once it comes within it, the vehicle brakes on its path.
-TEST_F(Fixture, NothingClearBrakesOnlyForAConflictWithinTheBrakingHorizon) {
-  launch();
-  const spline::BSpline flown = flight.curve();
-  FlightThreats threats;
-  threats.trigger.moving = {conflict::makeObstruction(
-      VehicleId(2), spline::BSpline::constant(Vec3(18, 5, 2)), clock.toSim_s(kLaunch), 1.0)};
-  threats.validate.moving = threats.trigger.moving;
-  const plan::PlanOptions opts = plan::planOptionsFor(scenario);
-  const plan::WorldValidity validity(world, opts);
-  const double arrival_conflict =
-      plan::firstConflictTime(flown, clock.toSim_s(kLaunch), 0.0, threats.validate, validity);
-  ASSERT_GT(arrival_conflict, 12.0);
-  const double far = kLaunch + 0.5;  // 1 s simulated into the flight
-  EXPECT_FALSE(flight.check(far, threats, world, opts)) << lines.back();
-  EXPECT_EQ(flight.replans(), 0);
-  EXPECT_NE(lines.back().find("beyond the braking horizon"), std::string::npos) << lines.back();
-  const double near = kLaunch + (arrival_conflict - 6.0) / 2.0;
-  ASSERT_TRUE(flight.check(near, threats, world, opts));
-  EXPECT_EQ(flight.replans(), 1);
-  EXPECT_NE(lines.back().find("stop on path"), std::string::npos) << lines.back();
-  EXPECT_TRUE(plan::trajectoryClear(flight.curve(), clock.toSim_s(kLaunch),
-                                    flight.flightTime_sim_s(near), threats.validate, validity));
-}
-
 /// In flight, two vehicles order themselves by passesFirstInFlight on each one's samples of both
 /// paths; a vehicle flying a thesis-shifted curve must sample its own path as its peers sample
 /// it (before the shift), or each side reads different meeting fractions and times.

@@ -25,9 +25,6 @@ struct FlightOptions {
   double replan_delay_wall_s = 0.4;
   /// The curve ends this close to the goal when the vehicle has arrived (not parked short).
   double at_goal_m = 0.05;
-  /// When nothing is clear, the vehicle brakes only for a conflict within two checks and leads
-  /// of it plus this (simulated seconds: the braking itself, v_max / a_max, with room to spare).
-  double brake_margin_sim_s = 5.0;
   plan::ReplanOptions replan;
   plan::MakeWayOptions make_way;
   /// Throws std::invalid_argument naming the bad field and value.
