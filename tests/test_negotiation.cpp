@@ -86,6 +86,31 @@ TEST(Rescale, LowerPriorityStretchesUntilTheConflictIsGone) {
   EXPECT_EQ(stretched.controlPoints(), low.controlPoints());
 }
 
+TEST(Rescale, NoCrawlBeyondTheStretchLimitCountsAsAResolution) {
+  // Hovering at the start cannot help (one vehicle comes by there at 35 s), and only a creep at an
+  // eighth of the speed reaches the middle after the vehicle hovering there leaves at 40 s. Such a
+  // creep would keep the vehicle in the shared space eight times as long, for others to wait on in
+  // turn: beyond max_stretch it is no resolution, and the vehicle re-routes or relaunches.
+  const auto low = fit({{5, 0, 2}, {5, 10, 2}});
+  const conflict::Obstruction by_start = conflict::makeObstruction(
+      VehicleId(1), fit({{0, 0, 2}, {10, 0, 2}}).scaledInTime(0.0, 6.2), 0.0, 1.0);
+  const conflict::Obstruction in_middle =
+      conflict::makeObstruction(VehicleId(2),
+                                spline::BSpline::constant(Vec3(5, 5, 2), 0.0, 40.0)
+                                    .joinedWith(fit({{5, 5, 2}, {15, 5, 2}}).shiftedInTime(40.0)),
+                                0.0, 1.0);
+  const conflict::RescaleResult r = conflict::rescaleToPassAfter(low, 0.0, {by_start, in_middle});
+  EXPECT_FALSE(r.resolved);
+  EXPECT_TRUE(r.blocker);
+  conflict::RescaleOptions crawl;
+  crawl.max_stretch = 100.0;
+  const conflict::RescaleResult slow =
+      conflict::rescaleToPassAfter(low, 0.0, {by_start, in_middle}, crawl);
+  ASSERT_TRUE(slow.resolved);
+  EXPECT_GT(slow.factor, conflict::RescaleOptions{}.max_stretch);
+  EXPECT_DOUBLE_EQ(slow.delay_s, 0.0);
+}
+
 TEST(Rescale, ParkedOnThePathCannotBeFixedByWaiting) {
   const auto parked = fit({{5, 8, 2}, {5, 5, 2}});
   const auto low = fit({{0, 5, 2}, {10, 5, 2}});

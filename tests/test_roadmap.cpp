@@ -190,6 +190,39 @@ TEST(KeepOut, SegmentDistanceIsExact) {
   EXPECT_FALSE(entersKeepOut({0, 0, 0}, {10, 0, 0}, {}));
 }
 
+TEST(KeepOut, ASegmentMayLeaveTheRegionItStartsInButNotGoDeeper) {
+  const std::vector<KeepOut> k = {{Vec3(0, 0, 0), 2.0}};
+  EXPECT_FALSE(entersKeepOut({1, 0, 0}, {5, 0, 0}, k));   // straight out
+  EXPECT_FALSE(entersKeepOut({1, 0, 0}, {1, 5, 0}, k));   // out sideways: never nearer than 1 m
+  EXPECT_TRUE(entersKeepOut({1, 0, 0}, {-5, 0, 0}, k));   // through the centre
+  EXPECT_TRUE(entersKeepOut({1, 0, 0}, {0.5, 3, 0}, k));  // nearer first, then out
+  // Starting outside, the radius binds as before.
+  EXPECT_TRUE(entersKeepOut({3, -3, 0}, {3, 3, 0}, {{Vec3(1.5, 0, 0), 2.0}}));
+}
+
+TEST(KeepOut, AQueryFromInsideARegionLeavesIt) {
+  Fixture f;
+  const Roadmap rm = buildRoadmap(f.bounds, f.map, f.d_safe, f.options);
+  const NodeIndex index(rm.nodes);
+  const Vec3 start(15, 5, 2), goal(1, 8.5, 2);
+  // The start stands in a region (a path kept out of before launch, where the vehicle stopped
+  // to make way): every way out starts inside it, and the query takes one that leaves it.
+  QueryOptions o;
+  o.keep_out = {{Vec3(15.5, 5, 2), 1.5}};
+  const QueryResult out = queryPath(rm, index, f.map, f.d_safe, start, goal, o);
+  ASSERT_EQ(out.status, PlanStatus::kOk) << toString(out.status);
+  const KeepOut& region = o.keep_out.front();
+  double nearest = (start - region.centre_m).norm();
+  for (std::size_t i = 1; i < out.waypoints.size(); ++i) {
+    EXPECT_FALSE(entersKeepOut(out.waypoints[i - 1], out.waypoints[i], o.keep_out)) << i;
+    for (double t = 0.0; t <= 1.0; t += 0.01) {
+      const Vec3 p = out.waypoints[i - 1] + t * (out.waypoints[i] - out.waypoints[i - 1]);
+      nearest = std::min(nearest, (p - region.centre_m).norm());
+    }
+  }
+  EXPECT_GE(nearest, (start - region.centre_m).norm() - 1e-9);
+}
+
 TEST(KeepOut, QueryGoesAroundAndKeepsTheRoadmap) {
   Fixture f;
   const Roadmap rm = buildRoadmap(f.bounds, f.map, f.d_safe, f.options);

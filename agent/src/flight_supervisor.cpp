@@ -79,6 +79,13 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
   in.route = route_;
   in.route_times = route_times_;
   in.goal_m = goal_m_;
+  if (wall_now_) {
+    // Search for at most half the time left before the body reaches the splice: what is left
+    // answers with a stop, and the replan is published before the splice is flown.
+    const double deadline_wall_s =
+        begun_wall_s + 0.5 * std::max(in.splice_time_s - t_rel, 0.0) / clock_.scale();
+    in.out_of_time = [this, deadline_wall_s] { return wall_now_() > deadline_wall_s; };
+  }
   const bool parked = parkedShortOfGoal(begun_wall_s);
   const bool blocked = plan::routeBlocked(in, validity);
   std::string why = blocked ? "new static obstacle on the route" : "";
@@ -141,6 +148,10 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
     }
   }
   const double done_wall_s = wall_now_ ? wall_now_() : begun_wall_s;
+  if (in.outOfTime()) {
+    log_("debug", "in-flight search cut short at its deadline: the check took " +
+                      core::fmt(done_wall_s - begun_wall_s) + " s wall");
+  }
   check_cost_wall_s_ = std::max(done_wall_s - begun_wall_s, 0.5 * check_cost_wall_s_);
   if (!result.ok()) return false;
   plan::Replan* r = &result.replan;

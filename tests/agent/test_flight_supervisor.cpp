@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,15 @@ struct Fixture : ::testing::Test {
     threats.trigger.moving = {oncoming};
     threats.validate.moving = {oncoming};
     return threats;
+  }
+  /// A wall clock that reads `readings` in turn and stays at the last: a check that took from
+  /// the first to the last.
+  static WallClock readOnce(std::vector<double>& readings) {
+    return [&readings] {
+      const double t = readings.front();
+      if (readings.size() > 1) readings.erase(readings.begin());
+      return t;
+    };
   }
   void launch() {
     const spline::BSpline c = straight(Vec3(2, 5, 2), Vec3(18, 5, 2));
@@ -104,15 +114,7 @@ TEST_F(Fixture, AReplanComputedAfterTheBodyPassedItsSpliceIsDiscarded) {
                         Vec3(18, 5, 2),
                         clock,
                         [this](const std::string&, const std::string& l) { lines.push_back(l); },
-                        [&readings] {
-                          if (readings.empty()) {
-                            ADD_FAILURE() << "the clock is read twice per check";
-                            return 0.0;
-                          }
-                          const double t = readings.front();
-                          readings.erase(readings.begin());
-                          return t;
-                        }};
+                        readOnce(readings)};
   const spline::BSpline flown = straight(Vec3(2, 5, 2), Vec3(18, 5, 2));
   slow.launch(flown, {Vec3(2, 5, 2), Vec3(18, 5, 2)}, {flown.tBegin(), flown.tEnd()}, kLaunch,
               kLaunch);
@@ -141,6 +143,58 @@ TEST_F(Fixture, AReplanComputedAfterTheBodyPassedItsSpliceIsDiscarded) {
   const plan::WorldValidity validity(world, opts);
   EXPECT_TRUE(
       plan::trajectoryClear(slow.curve(), clock.toSim_s(kLaunch), 3.0, threats.validate, validity));
+}
+
+/// A check on a loaded machine searches slow-downs and detours only for half the time left
+/// before the body reaches the splice: past that it answers with a stop on the path, which the
+/// body can still fly, rather than a better replan it would be discarded for finishing late.
+TEST_F(Fixture, ACheckPastItsSearchDeadlineBrakesOnThePath) {
+  std::vector<double> readings;
+  FlightSupervisor loaded{{},
+                          Vec3(18, 5, 2),
+                          clock,
+                          [this](const std::string&, const std::string& l) { lines.push_back(l); },
+                          readOnce(readings)};
+  const spline::BSpline flown = straight(Vec3(2, 5, 2), Vec3(18, 5, 2));
+  loaded.launch(flown, {Vec3(2, 5, 2), Vec3(18, 5, 2)}, {flown.tBegin(), flown.tEnd()}, kLaunch,
+                kLaunch);
+  const double now = kLaunch + 0.5;
+  const FlightThreats threats = oncomingAt(now);
+  const plan::PlanOptions opts = plan::planOptionsFor(scenario);
+
+  // The splice lies 0.4 s wall ahead; the search's deadline 0.2 s. Every reading after the first
+  // is 0.3 s on: past the deadline, before the splice.
+  readings = {now, now + 0.3};
+  ASSERT_TRUE(loaded.check(now, threats, world, opts));
+  ASSERT_EQ(loaded.replans(), 1);
+  const auto replanned = std::find_if(lines.begin(), lines.end(), [](const std::string& l) {
+    return l.find("replanned in flight") != std::string::npos;
+  });
+  ASSERT_NE(replanned, lines.end());
+  EXPECT_NE(replanned->find("stop on path"), std::string::npos) << *replanned;
+  EXPECT_NE(std::find_if(lines.begin(), lines.end(),
+                         [](const std::string& l) {
+                           return l.find("search cut short") != std::string::npos;
+                         }),
+            lines.end());
+  // It brakes to a hover on the path, short of the oncoming vehicle's reach.
+  const Vec3 rest = loaded.curve().eval(loaded.curve().tEnd());
+  EXPECT_NEAR(rest.y(), 5.0, 1e-6);
+  EXPECT_LT(rest.x(), 18.0);
+  EXPECT_TRUE(loaded.curve().eval(1.0).isApprox(flown.eval(1.0), 1e-9));
+
+  // Unhurried, the same check finds the detour.
+  FlightSupervisor idle{{},
+                        Vec3(18, 5, 2),
+                        clock,
+                        [this](const std::string&, const std::string& l) { lines.push_back(l); },
+                        [now] { return now; }};
+  idle.launch(flown, {Vec3(2, 5, 2), Vec3(18, 5, 2)}, {flown.tBegin(), flown.tEnd()}, kLaunch,
+              kLaunch);
+  lines.clear();
+  ASSERT_TRUE(idle.check(now, threats, world, opts));
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.back().find("stop on path"), std::string::npos) << lines.back();
 }
 
 /// In flight, two vehicles order themselves by passesFirstInFlight on each one's samples of both

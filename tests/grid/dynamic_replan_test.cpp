@@ -75,9 +75,10 @@ TEST(DynamicJpsHook, AvoidStaticDetoursWithDynamicJps) {
   ASSERT_TRUE(routeBlocked(in, validity));
   const ReplanResult r = avoidStatic(in, Threats{}, validity, options, ReplanOptions{});
   ASSERT_TRUE(r.ok()) << toString(r.status);
-  EXPECT_FALSE(routeBlocked(ReplanInput{&r.replan.curve, 0.0, in.splice_time_s, r.replan.route,
-                                        r.replan.route_times, goal},
-                            validity));
+  EXPECT_FALSE(routeBlocked(
+      ReplanInput{
+          &r.replan.curve, 0.0, in.splice_time_s, r.replan.route, r.replan.route_times, goal, {}},
+      validity));
   for (std::size_t i = 0; i + 1 < r.replan.route.size(); ++i) {
     EXPECT_TRUE(validity.segmentFree(r.replan.route[i], r.replan.route[i + 1])) << i;
   }

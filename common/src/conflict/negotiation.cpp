@@ -269,7 +269,10 @@ RescaleResult rescaleToPassAfter(const spline::BSpline& base, double start_sim_s
                const double elapsed = t_knot - curve.tBegin();
                if (elapsed <= 1e-9 || t_knot >= curve.tEnd()) return false;
                const double factor = r.factor * (1.0 + stepFor(required) / elapsed);
-               if ((factor - 1.0) * base.duration() > options.max_delay_s) return false;
+               if ((factor - 1.0) * base.duration() > options.max_delay_s ||
+                   factor > options.max_stretch) {
+                 return false;
+               }
                r.factor = factor;
                return true;
              });

@@ -112,6 +112,7 @@ ReplanResult clearedByTiming(Replan r, const ReplanInput& in, const Threats& thr
   ReplanInput again = in;
   again.current = &r.curve;
   for (double f : options.slow_factors) {
+    if (in.outOfTime()) break;
     ReplanResult slow = retimed(again, f, validity, plan, options);
     if (slow.ok() &&
         trajectoryClear(slow.replan.curve, in.start_sim_s, in.splice_time_s, threats, validity)) {
@@ -370,6 +371,7 @@ std::optional<Replan> bestDetour(const ReplanInput& in, const Threats& threats,
     std::optional<Replan> best;
     double best_cost = std::numeric_limits<double>::infinity();
     for (const Vec3& n : {n1, Vec3(-n1), n2, Vec3(-n2)}) {
+      if (in.outOfTime()) break;
       const double L = std::max(2.0 * D, 2.0);
       std::vector<Vec3> route{s.points.front()};
       const std::size_t ia = atArc(s, sc - L);
@@ -390,6 +392,7 @@ std::optional<Replan> bestDetour(const ReplanInput& in, const Threats& threats,
           spliceThrough(in, route, std::vector<double>(route.size() - 1, 0.0), validity, plan);
       if (!geo.ok()) continue;
       for (double f : factors) {
+        if (in.outOfTime()) break;
         std::optional<Replan> r = geo.replan;
         if (f != 1.0) {
           ReplanInput again = in;
@@ -433,6 +436,7 @@ ReplanResult avoidMoving(const ReplanInput& in, const Threats& threats,
                          const ValidityChecker& validity, const PlanOptions& plan,
                          const ReplanOptions& options) {
   for (double f : options.slow_factors) {
+    if (in.outOfTime()) break;
     ReplanResult r = retimed(in, f, validity, plan, options);
     if (r.ok() &&
         trajectoryClear(r.replan.curve, in.start_sim_s, in.splice_time_s, threats, validity)) {
@@ -440,7 +444,9 @@ ReplanResult avoidMoving(const ReplanInput& in, const Threats& threats,
       return r;
     }
   }
-  if (std::optional<Replan> d = bestDetour(in, threats, validity, plan, options)) {
+  std::optional<Replan> d;
+  if (!in.outOfTime()) d = bestDetour(in, threats, validity, plan, options);
+  if (d) {
     return {ReplanStatus::kOk, std::move(*d), {}};
   }
   ReplanResult stop = stopOnPath(in, validity, plan, options);

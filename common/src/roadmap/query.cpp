@@ -30,7 +30,8 @@ bool entersKeepOut(const Vec3& a, const Vec3& b, const std::vector<KeepOut>& kee
   const double len2 = ab.squaredNorm();
   for (const KeepOut& k : keep_out) {
     const double t = len2 > 0.0 ? std::clamp((k.centre_m - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    if ((a + t * ab - k.centre_m).squaredNorm() < k.radius_m * k.radius_m) return true;
+    const double limit2 = std::min(k.radius_m * k.radius_m, (a - k.centre_m).squaredNorm());
+    if ((a + t * ab - k.centre_m).squaredNorm() < limit2) return true;
   }
   return false;
 }

@@ -116,6 +116,10 @@ std::vector<VehicleId> rankVehicles(std::vector<RankEntry> entries, double requi
 struct RescaleOptions {
   config::RescalingMode mode = config::RescalingMode::kFastest;
   double max_delay_s = 120.0;  ///< largest extra duration accepted, simulated seconds
+  /// Largest knot stretch (fastest mode). A vehicle slowed further would crawl through the space
+  /// it shares with the others for that much longer, where each of them must wait for it in
+  /// turn; past this it hovers at its start instead (the knot shift) and flies at its speed.
+  double max_stretch = 2.0;
   double min_step_s = 0.25;    ///< smallest increment of the delay per iteration (fastest)
   double thesis_step_s = 0.5;  ///< the thesis rescaling's step δ (Ch. 4: 0.5)
   int max_iterations = 400;
@@ -192,11 +196,11 @@ std::optional<FirstConflict> firstConflict(const TimedCurve& mine,
 /// separation from every obstruction over all time, on the same path. Mode
 /// fastest: two searches, each delaying the passage of the first remaining conflict point by
 /// max(min_step, required/v̄) per step — stretching the knots about the start (slower
-/// everywhere) and shifting them all (hovering at the start, then flying at the planned speed);
-/// the one that arrives earlier wins. Mode thesis: δ = 0, step, 2·step, … added to every knot
-/// after the leading p + 1 (Ch. 4: Table 4-1's +0.5, +1.0, +1.5) until the check passes, skipping
-/// candidates `admissible` refuses. Conflicts while holding at the start or parked at the goal
-/// cannot be fixed by timing and leave the result unresolved.
+/// everywhere, up to max_stretch) and shifting them all (hovering at the start, then flying at
+/// the planned speed); the one that arrives earlier wins. Mode thesis: δ = 0, step, 2·step, … added
+/// to every knot after the leading p + 1 (Ch. 4: Table 4-1's +0.5, +1.0, +1.5) until the check
+/// passes, skipping candidates `admissible` refuses. Conflicts while holding at the start or parked
+/// at the goal cannot be fixed by timing and leave the result unresolved.
 RescaleResult rescaleToPassAfter(const spline::BSpline& base, double start_sim_s,
                                  const std::vector<Obstruction>& higher,
                                  const RescaleOptions& options = {});

@@ -9,6 +9,7 @@
 /// and `start_sim_s` places knot 0 on the vehicle's absolute simulated clock (the frame of the
 /// obstructions, see conflict::Obstruction).
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -110,6 +111,11 @@ struct ReplanInput {
   std::vector<Vec3> route;                   ///< current waypoints (interpolated by `current`)
   std::vector<double> route_times;           ///< their times on `current`
   Vec3 goal_m = Vec3::Zero();
+  /// True once the search must end: a replan finished after the body passed its splice cannot
+  /// be flown. Slow-downs and detours are tried only while it is false; a stop on the path, the
+  /// cheap answer that is left, is still tried. Empty: no limit.
+  std::function<bool()> out_of_time;
+  bool outOfTime() const { return out_of_time && out_of_time(); }
 };
 
 /// True when `curve` (from knot time from_s on) keeps every moving obstruction's distance and
