@@ -61,6 +61,17 @@ struct Fixture : ::testing::Test {
       return t;
     };
   }
+  /// A supervisor reading `wall_now`, launched at kLaunch on the straight path to the goal.
+  FlightSupervisor launchedStraight(WallClock wall_now) {
+    FlightSupervisor f{{},
+                       Vec3(18, 5, 2),
+                       clock,
+                       [this](const std::string&, const std::string& l) { lines.push_back(l); },
+                       std::move(wall_now)};
+    const spline::BSpline c = straight(Vec3(2, 5, 2), Vec3(18, 5, 2));
+    f.launch(c, {Vec3(2, 5, 2), Vec3(18, 5, 2)}, {c.tBegin(), c.tEnd()}, kLaunch, kLaunch);
+    return f;
+  }
   void launch() {
     const spline::BSpline c = straight(Vec3(2, 5, 2), Vec3(18, 5, 2));
     flight.launch(c, {Vec3(2, 5, 2), Vec3(18, 5, 2)}, {c.tBegin(), c.tEnd()}, kLaunch, kLaunch);
@@ -110,14 +121,8 @@ TEST_F(Fixture, OncomingThreatIsAvoidedByAReplan) {
 /// next check splices 1.5 times that cost ahead, so its replan keeps the flown curve until then.
 TEST_F(Fixture, AReplanComputedAfterTheBodyPassedItsSpliceIsDiscarded) {
   std::vector<double> readings;
-  FlightSupervisor slow{{},
-                        Vec3(18, 5, 2),
-                        clock,
-                        [this](const std::string&, const std::string& l) { lines.push_back(l); },
-                        readOnce(readings)};
+  FlightSupervisor slow = launchedStraight(readOnce(readings));
   const spline::BSpline flown = straight(Vec3(2, 5, 2), Vec3(18, 5, 2));
-  slow.launch(flown, {Vec3(2, 5, 2), Vec3(18, 5, 2)}, {flown.tBegin(), flown.tEnd()}, kLaunch,
-              kLaunch);
   const double now = kLaunch + 0.5;
   const FlightThreats threats = oncomingAt(now);
   const plan::PlanOptions opts = plan::planOptionsFor(scenario);
@@ -150,14 +155,8 @@ TEST_F(Fixture, AReplanComputedAfterTheBodyPassedItsSpliceIsDiscarded) {
 /// body can still fly, rather than a better replan it would be discarded for finishing late.
 TEST_F(Fixture, ACheckPastItsSearchDeadlineBrakesOnThePath) {
   std::vector<double> readings;
-  FlightSupervisor loaded{{},
-                          Vec3(18, 5, 2),
-                          clock,
-                          [this](const std::string&, const std::string& l) { lines.push_back(l); },
-                          readOnce(readings)};
+  FlightSupervisor loaded = launchedStraight(readOnce(readings));
   const spline::BSpline flown = straight(Vec3(2, 5, 2), Vec3(18, 5, 2));
-  loaded.launch(flown, {Vec3(2, 5, 2), Vec3(18, 5, 2)}, {flown.tBegin(), flown.tEnd()}, kLaunch,
-                kLaunch);
   const double now = kLaunch + 0.5;
   const FlightThreats threats = oncomingAt(now);
   const plan::PlanOptions opts = plan::planOptionsFor(scenario);
@@ -184,13 +183,7 @@ TEST_F(Fixture, ACheckPastItsSearchDeadlineBrakesOnThePath) {
   EXPECT_TRUE(loaded.curve().eval(1.0).isApprox(flown.eval(1.0), 1e-9));
 
   // Unhurried, the same check finds the detour.
-  FlightSupervisor idle{{},
-                        Vec3(18, 5, 2),
-                        clock,
-                        [this](const std::string&, const std::string& l) { lines.push_back(l); },
-                        [now] { return now; }};
-  idle.launch(flown, {Vec3(2, 5, 2), Vec3(18, 5, 2)}, {flown.tBegin(), flown.tEnd()}, kLaunch,
-              kLaunch);
+  FlightSupervisor idle = launchedStraight([now] { return now; });
   lines.clear();
   ASSERT_TRUE(idle.check(now, threats, world, opts));
   ASSERT_FALSE(lines.empty());
