@@ -17,7 +17,8 @@
 /// (k+1)-th is fixed after one computation: with n vehicles the swarm settles after at most n
 /// rounds of message propagation, and nobody republishes an unchanged trajectory.
 ///
-/// Re-routing (issue 12). Where no rescaling within max_delay_s passes everyone above, the
+/// Re-routing (issue 12). Where no rescaling within max_delay_s (and, stretching, within
+/// max_stretch: a crawl would hold everyone behind it in turn) passes everyone above, the
 /// vehicle plans a new path around the regions where vehicles stand still for ever near its
 /// path (the end of every trajectory, where its vehicle parks; holding, failed, lost and unheard
 /// vehicles) and, once per blocker, around the path of the vehicle it could not pass (two
