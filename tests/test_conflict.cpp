@@ -85,8 +85,22 @@ TEST(Conflict, RandomPairsAgreeWithDenseOracle) {
     const auto r = checkSeparation(ta, tb, 1.0);
     const double oracle = denseMin(ta, tb, 1e-3);
     EXPECT_NEAR(r.min_separation_m, oracle, 0.051);
-    if (oracle < 1.0 - 1e-3) EXPECT_TRUE(r.inConflict());
-    if (oracle > 1.0 + 1e-3) EXPECT_FALSE(r.inConflict());
+    if (oracle < 1.0 - 1e-3) {
+      EXPECT_TRUE(r.inConflict());
+    }
+    if (oracle > 1.0 + 1e-3) {
+      EXPECT_FALSE(r.inConflict());
+    }
+    // Asked for the first conflict only, the check steps by the requirement alone and stops
+    // there: the same verdict, at the same first time to within its step.
+    CheckOptions first_only;
+    first_only.first_conflict_only = true;
+    const auto f = checkSeparation(ta, tb, 1.0, first_only);
+    EXPECT_EQ(f.inConflict(), r.inConflict());
+    if (f.inConflict() && r.inConflict()) {
+      EXPECT_NEAR(*f.t_conflict_s, *r.t_conflict_s, 0.01);
+      EXPECT_LT((f.p_conflict_a - f.p_conflict_b).norm(), 1.0);
+    }
     conflicts += r.inConflict();
   }
   EXPECT_GT(conflicts, 5);

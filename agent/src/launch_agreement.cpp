@@ -55,7 +55,15 @@ bool LaunchAgreement::consider(double proposed_wall_s, double deadband_s, double
 }
 
 LaunchDecision LaunchAgreement::decide(double now_wall_s, const LaunchSituation& s) {
-  if (now_wall_s < launch_wall_s_) return LaunchDecision::kNotYet;
+  if (now_wall_s < launch_wall_s_) {
+    // Inside the guard a resolved trajectory below settled vehicles can no longer change: commit
+    // it now, so those ranked below settle on it a guard earlier (a chain of vehicles waiting
+    // each for the one above commits within one guard, not one guard and more per link). The
+    // body still hovers at its start until the launch time.
+    const bool final = frozen(now_wall_s) && s.roster_complete && !s.unheard && !holding_ &&
+                       s.resolved && s.above_settled;
+    return final ? LaunchDecision::kLaunch : LaunchDecision::kNotYet;
+  }
   const double wait_until =
       ready_wall_s_ + options_.negotiation_window_wall_s + options_.peer_wait_wall_s;
   if (!s.roster_complete && now_wall_s < wait_until) {

@@ -139,17 +139,17 @@ NegotiationRound Negotiator::rescale(const std::vector<conflict::Obstruction>& o
 }
 
 std::vector<roadmap::KeepOut> Negotiator::standingRegions(
-    const std::vector<conflict::Obstruction>& obstructions, const Vec3& start,
-    const Vec3& goal) const {
+    const std::vector<conflict::Obstruction>& obstructions, const Vec3& goal) const {
   std::vector<roadmap::KeepOut> out;
   for (const conflict::Obstruction& o : obstructions) {
     // Moving obstacles move on (their prediction ends at the world's edge or a horizon); one that
     // stands still, such as a stranger parked on the path, stays where it is while it is seen.
     if (isObstacle(o) && o.speed_bound_mps >= kStandingSpeedMps) continue;
     const roadmap::KeepOut k{o.curve.eval(o.curve.tEnd()), o.required_m * options_.keep_out_margin};
-    if ((k.centre_m - start).norm() < k.radius_m || (k.centre_m - goal).norm() < k.radius_m) {
-      continue;
-    }
+    // A region around the start stays in: the route may leave it, never go deeper into it
+    // (roadmap::entersKeepOut), so a vehicle that starts beside another's goal leaves it the
+    // way that keeps its distance once that one has parked there.
+    if ((k.centre_m - goal).norm() < k.radius_m) continue;
     const bool near_path =
         std::any_of(base_->path.points.begin(), base_->path.points.end(),
                     [&](const Vec3& p) { return (p - k.centre_m).norm() < k.radius_m; });

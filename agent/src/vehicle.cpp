@@ -358,7 +358,7 @@ bool Vehicle::reroute(const std::vector<conflict::Obstruction>& higher, double l
   const Vec3 goal = scenario_.vehicle(id_)->goal_m;
   const std::optional<VehicleId> blocker = negotiator_.timing().blocker;
   const bool grew =
-      negotiator_.keepOutOf(negotiator_.standingRegions(higher, start(), goal)) ||
+      negotiator_.keepOutOf(negotiator_.standingRegions(higher, goal)) ||
       (blocker && negotiator_.meetsHeadOn(higher, *blocker) &&
        negotiator_.keepOutOf(negotiator_.pathRegions(higher, *blocker, start(), goal)));
   if (!grew) return false;
@@ -530,8 +530,8 @@ void Vehicle::fly(double now_wall_s) {
         if (peer.lost) threats.lost_plans.moving.push_back(view_.trajectoryOf(peer));
       }
       if (flight_.parkedShortOfGoal(now_wall_s)) {
-        threats.standing = negotiator_.standingRegions(
-            threats.validate.moving, flight_.position(now_wall_s), scenario_.vehicle(id_)->goal_m);
+        threats.standing =
+            negotiator_.standingRegions(threats.validate.moving, scenario_.vehicle(id_)->goal_m);
       }
       if (flight_.check(now_wall_s, threats, world_, planOptions())) {
         publishTrajectory(flight_.curve(), msg::TrajectoryStatus::kCommitted);

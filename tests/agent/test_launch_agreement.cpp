@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <stdexcept>
+#include <vector>
 
 #include "swarm/agent/launch_agreement.h"
 
@@ -45,8 +47,31 @@ TEST(LaunchAgreement, AdoptsLaterProposalsOnlyOutsideTheGuard) {
 TEST(LaunchAgreement, LaunchesWhenResolvedAndSettled) {
   LaunchAgreement a({}, VehicleId(1), kBoot);
   a.planReady(kBoot);
-  EXPECT_EQ(a.decide(kBoot + 2.9, ready()), LaunchDecision::kNotYet);
+  LaunchSituation waiting = ready();
+  waiting.above_settled = false;
+  EXPECT_EQ(a.decide(kBoot + 2.9, waiting), LaunchDecision::kNotYet);
   EXPECT_EQ(a.decide(kBoot + 3.0, ready()), LaunchDecision::kLaunch);
+  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 3.0);
+}
+
+/// Inside the guard (from 2.0 s before a launch at 3.0 s) a resolved trajectory below settled
+/// vehicles is final: it is committed at once, the launch time unchanged, so the vehicles below
+/// settle on it a guard earlier. Before the guard, or while anything is open, it waits.
+TEST(LaunchAgreement, CommitsInsideTheGuardOnceNothingCanChange) {
+  LaunchAgreement a({}, VehicleId(1), kBoot);
+  a.planReady(kBoot);
+  EXPECT_EQ(a.decide(kBoot + 1.9, ready()), LaunchDecision::kNotYet);
+  for (const auto& open : std::vector<std::function<void(LaunchSituation&)>>{
+           [](LaunchSituation& s) { s.resolved = false; },
+           [](LaunchSituation& s) { s.above_settled = false; },
+           [](LaunchSituation& s) { s.roster_complete = false; },
+           [](LaunchSituation& s) { s.unheard = std::make_pair(VehicleId(2), VehicleId(3)); }}) {
+    LaunchSituation s = ready();
+    open(s);
+    EXPECT_EQ(a.decide(kBoot + 2.5, s), LaunchDecision::kNotYet);
+  }
+  EXPECT_EQ(a.decide(kBoot + 2.5, ready()), LaunchDecision::kLaunch);
+  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 3.0);
 }
 
 TEST(LaunchAgreement, WaitsForSilentVehiclesUntilThePeerWaitEnds) {

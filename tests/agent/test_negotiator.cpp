@@ -38,7 +38,7 @@ struct Fixture : ::testing::Test {
 
 TEST_F(Fixture, AStrangerParkedOnThePathIsARegionToGoAround) {
   const std::vector<roadmap::KeepOut> k =
-      negotiator.standingRegions({obstacle(stranger, Vec3(10, 0.3, 2), Vec3::Zero())}, start, goal);
+      negotiator.standingRegions({obstacle(stranger, Vec3(10, 0.3, 2), Vec3::Zero())}, goal);
   ASSERT_EQ(k.size(), 1u);
   EXPECT_TRUE(k[0].centre_m.isApprox(Vec3(10, 0.3, 2)));
   EXPECT_DOUBLE_EQ(k[0].radius_m, kRequired * NegotiatorOptions{}.keep_out_margin);
@@ -49,7 +49,7 @@ TEST_F(Fixture, AMovingObstacleIsLeftToTiming) {
                   .standingRegions(
                       {obstacle(stranger, Vec3(10, -5, 2), Vec3(0, 1, 0)),
                        obstacle(VehicleId(kObstacleIdBit | 4u), Vec3(12, 0, 2), Vec3(0.5, 0, 0))},
-                      start, goal)
+                      goal)
                   .empty());
 }
 
@@ -57,8 +57,23 @@ TEST_F(Fixture, ParkedOffThePathOrOnTheGoalIsNoRegion) {
   EXPECT_TRUE(negotiator
                   .standingRegions({obstacle(stranger, Vec3(10, 6, 2), Vec3::Zero()),
                                     obstacle(stranger, Vec3(19.5, 0, 2), Vec3::Zero())},
-                                   start, goal)
+                                   goal)
                   .empty());
+}
+
+/// A vehicle parked the separation below this one's start (its goal there) stays a region: the
+/// route leaves it without going nearer (roadmap::entersKeepOut), where one left out let a route
+/// dip past it at once, and timing can never pass a vehicle parked for ever
+/// (forest_crossing12's vehicle 9 relaunched until its timeout).
+TEST_F(Fixture, AVehicleParkedBesideTheStartIsARegionTheRouteLeaves) {
+  const std::vector<roadmap::KeepOut> k = negotiator.standingRegions(
+      {conflict::makeObstruction(VehicleId(2), line(Vec3(0, 10, 1), start - Vec3(0, 0, kRequired)),
+                                 0.0, kRequired)},
+      goal);
+  ASSERT_EQ(k.size(), 1u);
+  EXPECT_TRUE(k[0].centre_m.isApprox(start - Vec3(0, 0, kRequired)));
+  EXPECT_FALSE(roadmap::entersKeepOut(start, start + Vec3(1, 0, 0.5), k));
+  EXPECT_TRUE(roadmap::entersKeepOut(start, start + Vec3(1, 0, -0.5), k));
 }
 
 TEST_F(Fixture, AnObstaclesPredictedLineIsNoPathToKeepOutOf) {

@@ -32,10 +32,14 @@ SeparationReport checkSeparation(const TimedCurve& a, const TimedCurve& b, doubl
       r.t_conflict_s = t;
       r.p_conflict_a = pa;
       r.p_conflict_b = pb;
+      if (options.first_conflict_only) break;
     }
     if (t >= t1) break;
-    // Guarantee: no time in (t, t + step) has separation below max(required, min − accuracy).
-    const double target = std::max(required_m, r.min_separation_m - options.min_accuracy_m);
+    // Guarantee: no time in (t, t + step) has separation below max(required, min − accuracy)
+    // (below required alone when only the first conflict is wanted).
+    const double target = options.first_conflict_only
+                              ? required_m
+                              : std::max(required_m, r.min_separation_m - options.min_accuracy_m);
     t = std::min(t1, t + std::max(min_step, (d - target) / v_sum));
   }
   return r;

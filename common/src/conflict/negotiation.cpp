@@ -202,7 +202,14 @@ std::optional<FirstConflict> firstConflict(const TimedCurve& mine,
   std::optional<FirstConflict> first;
   for (const Obstruction& o : higher) {
     if (hullsApart(*mine.curve, o.curve, o.required_m)) continue;
-    const SeparationReport s = checkAgainst(mine, o);
+    // Only a conflict earlier than the earliest found so far matters: check up to it.
+    CheckOptions window;
+    window.from_sim_s = o.binds_from_sim_s;
+    window.until_sim_s =
+        first ? std::min(o.binds_until_sim_s, first->t_sim_s) : o.binds_until_sim_s;
+    window.first_conflict_only = true;
+    if (window.until_sim_s < window.from_sim_s) continue;
+    const SeparationReport s = checkSeparation(mine, o.timed(), o.required_m, window);
     if (s.inConflict() && (!first || *s.t_conflict_s < first->t_sim_s)) {
       first = FirstConflict{o.id, *s.t_conflict_s};
     }

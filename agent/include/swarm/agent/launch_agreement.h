@@ -49,7 +49,7 @@ struct LaunchOptions {
 
 /// What the vehicle should do now.
 enum class LaunchDecision {
-  kNotYet,         ///< before the launch time
+  kNotYet,         ///< before the launch time (and not yet final inside the guard)
   kWaitForSilent,  ///< a scenario vehicle is still silent: the launch moved a little later
   kStartHold,      ///< a vehicle others hear is unheard here: start holding (announce it)
   kHold,           ///< still holding for it
@@ -61,7 +61,9 @@ enum class LaunchDecision {
   /// the plan was timed from a launch already gone, so flying it would start it mid-way. The
   /// launch moved a little later; negotiate for it.
   kLate,
-  kLaunch,  ///< fly the negotiated trajectory now
+  /// Commit the negotiated trajectory now and fly it from the launch time: at the launch time,
+  /// or inside the guard once it is resolved and everyone ranked above has settled.
+  kLaunch,
 };
 
 /// What the decision depends on.

@@ -90,11 +90,11 @@ class Negotiator {
   /// Where the obstructions stand still for ever near this vehicle's base path: holding,
   /// failed or unheard vehicles, a lost vehicle's region, the end of every vehicle's trajectory
   /// (it parks at its goal), and obstacles seen standing still (a stranger parked on the path,
-  /// issue 15; moving obstacles are left to timing). Regions around `start` or `goal` are left
-  /// out (no path can avoid them). These are what timing cannot pass and a re-route can.
+  /// issue 15; moving obstacles are left to timing). Regions around `goal` are left out (no path
+  /// can avoid them); one around the start stays (a route leaves it without going deeper, see
+  /// roadmap::entersKeepOut). These are what timing cannot pass and a re-route can.
   std::vector<roadmap::KeepOut> standingRegions(
-      const std::vector<conflict::Obstruction>& obstructions, const Vec3& start,
-      const Vec3& goal) const;
+      const std::vector<conflict::Obstruction>& obstructions, const Vec3& goal) const;
   /// The path of the blocker that timing could not pass, as a chain of regions along it, once
   /// per blocker (empty afterwards, for a vehicle that stands still: standingRegions covers it,
   /// and for an obstacle, whose predicted line is no path it will fly). For a pair that swaps along

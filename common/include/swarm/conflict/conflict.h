@@ -49,6 +49,10 @@ struct CheckOptions {
   /// Only absolute times in [from_sim_s, until_sim_s] are checked (default: all of them).
   double from_sim_s = -std::numeric_limits<double>::infinity();
   double until_sim_s = std::numeric_limits<double>::infinity();
+  /// Only the first conflict is wanted: steps are bounded by the requirement alone, not by the
+  /// running minimum, and the check ends at the first conflict, so min_separation_m and t_min_s
+  /// are those of the part checked. The conflict guarantee is unchanged.
+  bool first_conflict_only = false;
 };
 
 /// Minimum separation of a and b over [min start, max end] (holding before and after), within
