@@ -122,7 +122,7 @@ TEST_F(Fixture, OncomingThreatIsAvoidedByAReplan) {
 TEST_F(Fixture, AReplanComputedAfterTheBodyPassedItsSpliceIsDiscarded) {
   std::vector<double> readings;
   FlightSupervisor slow = launchedStraight(readOnce(readings));
-  const spline::BSpline flown = straight(Vec3(2, 5, 2), Vec3(18, 5, 2));
+  const spline::BSpline flown = slow.curve();
   const double now = kLaunch + 0.5;
   const FlightThreats threats = oncomingAt(now);
   const plan::PlanOptions opts = plan::planOptionsFor(scenario);
@@ -156,7 +156,7 @@ TEST_F(Fixture, AReplanComputedAfterTheBodyPassedItsSpliceIsDiscarded) {
 TEST_F(Fixture, ACheckPastItsSearchDeadlineBrakesOnThePath) {
   std::vector<double> readings;
   FlightSupervisor loaded = launchedStraight(readOnce(readings));
-  const spline::BSpline flown = straight(Vec3(2, 5, 2), Vec3(18, 5, 2));
+  const spline::BSpline flown = loaded.curve();
   const double now = kLaunch + 0.5;
   const FlightThreats threats = oncomingAt(now);
   const plan::PlanOptions opts = plan::planOptionsFor(scenario);

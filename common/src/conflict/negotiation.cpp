@@ -45,6 +45,14 @@ double fractionAt(const PathSamples& p, std::size_t i) {
                              : 0.0;
 }
 
+/// The check window of the time `o` binds.
+CheckOptions bindingWindow(const Obstruction& o) {
+  CheckOptions window;
+  window.from_sim_s = o.binds_from_sim_s;
+  window.until_sim_s = o.binds_until_sim_s;
+  return window;
+}
+
 /// `o` with the binding window of `from`.
 Obstruction withBinding(Obstruction o, const Obstruction& from) {
   o.binds_from_sim_s = from.binds_from_sim_s;
@@ -191,10 +199,7 @@ Obstruction clippedFrom(const Obstruction& o, double t0) {
 }
 
 SeparationReport checkAgainst(const TimedCurve& mine, const Obstruction& o) {
-  CheckOptions window;
-  window.from_sim_s = o.binds_from_sim_s;
-  window.until_sim_s = o.binds_until_sim_s;
-  return checkSeparation(mine, o.timed(), o.required_m, window);
+  return checkSeparation(mine, o.timed(), o.required_m, bindingWindow(o));
 }
 
 std::optional<FirstConflict> firstConflict(const TimedCurve& mine,
@@ -203,10 +208,8 @@ std::optional<FirstConflict> firstConflict(const TimedCurve& mine,
   for (const Obstruction& o : higher) {
     if (hullsApart(*mine.curve, o.curve, o.required_m)) continue;
     // Only a conflict earlier than the earliest found so far matters: check up to it.
-    CheckOptions window;
-    window.from_sim_s = o.binds_from_sim_s;
-    window.until_sim_s =
-        first ? std::min(o.binds_until_sim_s, first->t_sim_s) : o.binds_until_sim_s;
+    CheckOptions window = bindingWindow(o);
+    if (first) window.until_sim_s = std::min(window.until_sim_s, first->t_sim_s);
     window.first_conflict_only = true;
     if (window.until_sim_s < window.from_sim_s) continue;
     const SeparationReport s = checkSeparation(mine, o.timed(), o.required_m, window);

@@ -329,7 +329,7 @@ std::optional<Replan> bestDetour(const ReplanInput& in, const Threats& threats,
                                  const ReplanOptions& options) {
   const spline::BSpline& cur = *in.current;
   const double t_s = in.splice_time_s;
-  if (t_s >= cur.tEnd()) return std::nullopt;
+  if (t_s >= cur.tEnd() || in.outOfTime()) return std::nullopt;
   const double t0_abs = in.start_sim_s + t_s;
   std::vector<conflict::Obstruction> clipped;
   for (const conflict::Obstruction& o : threats.moving) clipped.push_back(clippedFrom(o, t0_abs));
@@ -444,9 +444,7 @@ ReplanResult avoidMoving(const ReplanInput& in, const Threats& threats,
       return r;
     }
   }
-  std::optional<Replan> d;
-  if (!in.outOfTime()) d = bestDetour(in, threats, validity, plan, options);
-  if (d) {
+  if (std::optional<Replan> d = bestDetour(in, threats, validity, plan, options)) {
     return {ReplanStatus::kOk, std::move(*d), {}};
   }
   ReplanResult stop = stopOnPath(in, validity, plan, options);
