@@ -412,5 +412,27 @@ TEST_F(Replanning, SameObstacleOnEveryVehicleGivesTheSameDigest) {
   EXPECT_EQ(world.digest(), other.digest());
 }
 
+/// Just after lift-off the body is nearly at rest: it stops within its (millimetre) braking
+/// distance at once. It used to creep to the next path sample for up to 25 minutes, or to fail
+/// the fit, and a vehicle that stopped so sat far short of its goal past its timeout.
+TEST_F(Replanning, StopJustAfterLiftOffIsImmediate) {
+  for (double dt : {1e-3, 0.01, 0.05, 0.2, 0.5}) {
+    const double ts = curve.tBegin() + dt;
+    const ReplanResult res = stopOnPath(input(ts), validity, plan_options, options);
+    ASSERT_EQ(res.status, ReplanStatus::kOk) << dt;
+    const Replan& r = res.replan;
+    const double speed = curve.derivative(ts, 1).norm();
+    const double te = r.curve.tEnd();
+    EXPECT_LT(te - ts, 2.5) << "lift-off + " << dt << " s at " << speed << " m/s";
+    EXPECT_LT(r.curve.derivative(te, 1).norm(), 1e-9);
+    // Within the braking distance stopOnPath allows (2 v² / 2a plus the reaction to |a|).
+    const double a = scenario.limits.a_max_mps2;
+    const double brake_m = speed * speed / a + curve.derivative(ts, 2).norm() * speed / a;
+    EXPECT_LE((r.curve.eval(te) - curve.eval(ts)).norm(), brake_m + 1e-6) << dt;
+    EXPECT_LT(geometryDeviation(r), 0.02);
+    expectSplicedFrom(r, r.curve.eval(te));
+  }
+}
+
 }  // namespace
 }  // namespace swarm::plan

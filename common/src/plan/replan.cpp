@@ -305,15 +305,24 @@ ReplanResult stopOnPath(const ReplanInput& in, const ValidityChecker& validity,
   const double brake_m = kBrakingMargin * speed * speed / (2.0 * plan.fit.a_max_mps2) +
                          st.a_mps2.norm() * speed / plan.fit.a_max_mps2;
   const ArcSamples s = sampleArc(*in.current, t_s, options.resample_spacing_m / 2.0);
-  const std::size_t last =
-      std::max<std::size_t>(1, std::min(atArc(s, brake_m), s.points.size() - 1));
-  std::vector<Vec3> route(s.points.begin(), s.points.begin() + static_cast<long>(last) + 1);
-  std::vector<double> h(last);
-  for (std::size_t i = 0; i < last; ++i) {
-    // Average speed falling linearly from the flown speed to zero over the braking distance.
-    const double frac = std::min(1.0, s.arc_m[i + 1] / std::max(brake_m, 1e-3));
-    const double v = std::max(0.1 * speed, speed * (1.0 - 0.5 * frac));
-    h[i] = (s.arc_m[i + 1] - s.arc_m[i]) / v;
+  // The hover is at the braking distance along the path (or the curve's end, if nearer): a body
+  // just lifting off stops within millimetres, not at the next sample, which it would creep to.
+  const std::size_t beyond = std::min(atArc(s, brake_m), s.points.size() - 1);
+  std::vector<Vec3> route(s.points.begin(), s.points.begin() + static_cast<long>(beyond));
+  std::vector<double> arc(s.arc_m.begin(), s.arc_m.begin() + static_cast<long>(beyond));
+  if (s.arc_m[beyond] <= brake_m) {
+    route.push_back(s.points[beyond]);
+    arc.push_back(s.arc_m[beyond]);
+  } else {
+    const double w = (brake_m - s.arc_m[beyond - 1]) / (s.arc_m[beyond] - s.arc_m[beyond - 1]);
+    route.push_back(s.points[beyond - 1] + w * (s.points[beyond] - s.points[beyond - 1]));
+    arc.push_back(brake_m);
+  }
+  std::vector<double> h(route.size() - 1);
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    // Average speed falling linearly from the flown speed to half of it over the braking distance.
+    const double v = speed * (1.0 - 0.5 * std::min(1.0, arc[i + 1] / brake_m));
+    h[i] = (arc[i + 1] - arc[i]) / v;
   }
   ReplanResult fit = spliceThrough(in, route, h, validity, plan);
   if (fit.ok()) fit.replan.kind = ReplanKind::kStop;

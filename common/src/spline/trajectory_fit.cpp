@@ -54,10 +54,11 @@ std::vector<double> knotVector(const std::vector<double>& times) {
 
 /// Solves the interpolation system; keeps the sparse LU's symbolic analysis across calls with
 /// the same number of waypoints (the timing iterations only change values, not the pattern).
+/// Empty when the system is singular (times so uneven that the end conditions cannot be met).
 class InterpolationSolver {
  public:
-  BSpline solve(const std::vector<Vec3>& Q, const std::vector<double>& times, const EndState& start,
-                const EndState& end) {
+  std::optional<BSpline> solve(const std::vector<Vec3>& Q, const std::vector<double>& times,
+                               const EndState& start, const EndState& end) {
     if (Q.size() < 2 || Q.size() != times.size()) {
       throw std::invalid_argument("interpolateWaypoints: need >= 2 waypoints with one time each");
     }
@@ -96,9 +97,7 @@ class InterpolationSolver {
       analysed_size_ = m;
     }
     lu_.factorize(A);
-    if (lu_.info() != Eigen::Success) {
-      throw std::runtime_error("interpolateWaypoints: singular interpolation system");
-    }
+    if (lu_.info() != Eigen::Success) return std::nullopt;
     const Eigen::MatrixXd X = lu_.solve(rhs);
     std::vector<Vec3> ctrl(m);
     for (std::size_t i = 0; i < m; ++i) ctrl[i] = X.row(static_cast<Eigen::Index>(i)).transpose();
@@ -115,7 +114,9 @@ class InterpolationSolver {
 BSpline interpolateWaypoints(const std::vector<Vec3>& Q, const std::vector<double>& times,
                              const EndState& start, const EndState& end) {
   InterpolationSolver solver;
-  return solver.solve(Q, times, start, end);
+  std::optional<BSpline> s = solver.solve(Q, times, start, end);
+  if (!s) throw std::runtime_error("interpolateWaypoints: singular interpolation system");
+  return std::move(*s);
 }
 
 namespace {
@@ -334,10 +335,11 @@ std::optional<BSpline> stretchedSplice(const std::vector<Vec3>& waypoints, std::
   std::vector<double> times = timesOf(t0, h);
   if (!increasing(times)) return std::nullopt;
   InterpolationSolver solver;
-  BSpline s = solver.solve(waypoints, times, start, end);
+  std::optional<BSpline> s = solver.solve(waypoints, times, start, end);
+  if (!s) return std::nullopt;
   double worst = 0.0;
   for (int it = 0; it < o.max_timing_iterations; ++it) {
-    const std::vector<double> ratio = hullViolations(s, times, o, worst);
+    const std::vector<double> ratio = hullViolations(*s, times, o, worst);
     if (worst <= kStretchSettledRatio) break;
     for (std::size_t i = 0; i < h.size(); ++i) {
       if (ratio[i] > 1.0) h[i] *= 1.0 + 0.5 * (ratio[i] - 1.0);
@@ -345,16 +347,18 @@ std::optional<BSpline> stretchedSplice(const std::vector<Vec3>& waypoints, std::
     times = timesOf(t0, h);
     if (!increasing(times)) return std::nullopt;
     s = solver.solve(waypoints, times, start, end);
+    if (!s) return std::nullopt;
   }
-  hullViolations(s, times, o, worst);
+  hullViolations(*s, times, o, worst);
   for (int it = 0; worst > 1.0; ++it) {
     if (it == o.max_timing_iterations || !std::isfinite(worst)) return std::nullopt;
     for (double& hi : h) hi *= std::sqrt(worst) * (1.0 + 1e-6);
     times = timesOf(t0, h);
     if (!increasing(times)) return std::nullopt;
     s = solver.solve(waypoints, times, start, end);
+    if (!s) return std::nullopt;
     const double before = worst;
-    hullViolations(s, times, o, worst);
+    hullViolations(*s, times, o, worst);
     // The start velocity is fixed in m/s: when it points away from the route (a fast vehicle
     // turning sharply), slowing the rest down lengthens the overshoot and the bounds grow
     // without end. No slower timing can meet the limits then.
@@ -479,8 +483,9 @@ std::optional<BSpline> fitTimedSplineWithDurations(const std::vector<Vec3>& wayp
     for (std::size_t i = 0; i < h.size(); ++i) h[i] = std::max(phases[i].duration_s, min_h[i]);
     const std::vector<double> times = timesOf(t0, h);
     if (!increasing(times)) break;
-    BSpline s = solver.solve(waypoints, times, start, end);
-    const double worst = correctProfile(s, times, o, v, phases, profile);
+    std::optional<BSpline> s = solver.solve(waypoints, times, start, end);
+    if (!s) break;
+    const double worst = correctProfile(*s, times, o, v, phases, profile);
     if (!std::isfinite(worst)) break;
     // Scaled uniformly by worst (faster when below the limits) this timing just meets them.
     // Never faster than the durations asked for: the scale stays at or above each ratio.
