@@ -218,16 +218,43 @@ TEST_F(Fixture, RejectedUnknownAndSecondWriterSendersAreListedApart) {
 }
 
 TEST_F(Fixture, AVehicleHeardByTheOthersButNotByTheMonitorIsNamed) {
-  EXPECT_FALSE(rec->heardOnlyByVehicles());
+  EXPECT_FALSE(rec->heardOnlyByVehicles(kEpoch));
   // Vehicle 1 holds the trajectories of 2 and of 9 (not in the scenario); the monitor has heard
   // only vehicle 1.
   msg::VehicleState s = state(1, kEpoch, Vec3(1, 5, 2));
   s.heard = {VehicleId(2), VehicleId(9)};
   feed(s, kEpoch);
-  ASSERT_TRUE(rec->heardOnlyByVehicles());
-  EXPECT_EQ(*rec->heardOnlyByVehicles(), VehicleId(2));
+  ASSERT_TRUE(rec->heardOnlyByVehicles(kEpoch));
+  EXPECT_EQ(*rec->heardOnlyByVehicles(kEpoch), VehicleId(2));
   feed(state(2, kEpoch + 0.1, Vec3(1, 9, 2)), kEpoch + 0.1);
-  EXPECT_FALSE(rec->heardOnlyByVehicles());
+  EXPECT_FALSE(rec->heardOnlyByVehicles(kEpoch + 0.1));
+}
+
+/// Vehicle 2 rejoined the domain as a new participant the monitor never matched (a secured
+/// handshake that did not complete): the monitor heard it before, hears nothing now, and
+/// vehicle 1 still hears it. Once it has been silent for kSilentWall_s it is named.
+TEST_F(Fixture, AVehicleSilentHereButHeardByTheOthersIsNamed) {
+  const double silent = FlightRecorder::kSilentWall_s;
+  feed(state(2, kEpoch, Vec3(1, 9, 2)), kEpoch);
+  for (double t = kEpoch; t <= kEpoch + 2.0 * silent; t += 0.5) {
+    msg::VehicleState s = state(1, t, Vec3(1, 5, 2));
+    s.heard = {VehicleId(2)};
+    feed(s, t);
+    if (t <= kEpoch + silent) {
+      EXPECT_FALSE(rec->heardOnlyByVehicles(t)) << t - kEpoch;
+    } else {
+      ASSERT_TRUE(rec->heardOnlyByVehicles(t)) << t - kEpoch;
+      EXPECT_EQ(*rec->heardOnlyByVehicles(t), VehicleId(2));
+    }
+  }
+  // Silent because it arrived and left: nothing is missing.
+  msg::VehicleState arrived = state(2, kEpoch + 3.0 * silent, Vec3(1, 9, 2));
+  arrived.phase = msg::Phase::kArrived;
+  feed(arrived, kEpoch + 3.0 * silent);
+  msg::VehicleState later = state(1, kEpoch + 6.0 * silent, Vec3(1, 5, 2));
+  later.heard = {VehicleId(2)};
+  feed(later, kEpoch + 6.0 * silent);
+  EXPECT_FALSE(rec->heardOnlyByVehicles(kEpoch + 6.0 * silent));
 }
 
 TEST_F(Fixture, ClearanceAgainstGroundTruthOfEveryObstacleKind) {

@@ -319,6 +319,7 @@ void FlightRecorder::onTrajectory(const msg::Trajectory& t, const std::string& w
   if (!first_trajectory_s_) first_trajectory_s_ = now_s;
   VehicleRecord& r = vehicles_[t.vehicle];
   ++r.trajectory_messages;
+  r.last_heard_s = now_s;
   if (r.lost) {
     // Heard again: a restarted process or a healed partition.
     r.lost = false;
@@ -373,6 +374,7 @@ void FlightRecorder::onState(const msg::VehicleState& s, const std::string& writ
   }
   VehicleRecord& r = vehicles_[s.vehicle];
   ++r.state_messages;
+  r.last_heard_s = now_s;
   if (!r.samples.empty() && s.sent_wall_s <= r.samples.back().t_s) return;  // reordered or repeated
   if (!r.clock) {
     agent::ClockOffsetOptions clock;
@@ -422,12 +424,15 @@ void FlightRecorder::onState(const msg::VehicleState& s, const std::string& writ
        << '\n';
 }
 
-std::optional<VehicleId> FlightRecorder::heardOnlyByVehicles() const {
+std::optional<VehicleId> FlightRecorder::heardOnlyByVehicles(double now_s) const {
   std::vector<std::pair<VehicleId, const std::vector<VehicleId>*>> lists;
   std::set<VehicleId> known;
   for (const auto& [id, r] : vehicles_) {
-    known.insert(id);
-    if (r.last_state) lists.emplace_back(id, &r.last_state->heard);
+    const bool finished = r.last_state && (r.last_state->phase == msg::Phase::kArrived ||
+                                           r.last_state->phase == msg::Phase::kFailed);
+    const bool recent = r.last_heard_s && now_s - *r.last_heard_s <= kSilentWall_s;
+    if (finished || recent) known.insert(id);
+    if (recent && r.last_state) lists.emplace_back(id, &r.last_state->heard);
   }
   // The vehicles' own rule (agent/rejoin_policy.h); the monitor has no id of its own.
   const auto unheard = agent::heardOnlyByOthers(lists, known, expected_, std::nullopt);

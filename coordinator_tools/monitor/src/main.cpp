@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
       recorder.ingest(inbox, now);
       // A vehicle the others hear but the monitor does not: a discovery or handshake that never
       // completed. Join again as a new participant.
-      if (const auto unheard = recorder.heardOnlyByVehicles()) {
+      if (const auto unheard = recorder.heardOnlyByVehicles(now)) {
         if (rejoin.due(now, true)) {
           if (transport->rejoin()) {
             swarm::cli::logLine("warn", "vehicle " + std::to_string(unheard->value()) +

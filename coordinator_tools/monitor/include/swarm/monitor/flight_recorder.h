@@ -102,9 +102,13 @@ class FlightRecorder {
   void ingest(const agent::Inbox& in, double now_s);
   /// True once every scenario vehicle has arrived or failed.
   bool allDone() const;
-  /// A scenario vehicle some vehicle's latest state lists as heard while the monitor has
-  /// received nothing from it (a discovery or handshake with the monitor that did not complete).
-  std::optional<VehicleId> heardOnlyByVehicles() const;
+  /// A scenario vehicle some vehicle heard lately lists as heard while the monitor has received
+  /// nothing from it for kSilentWall_s (a discovery or handshake with the monitor that did not
+  /// complete, also after the vehicle rejoined as a new participant). Vehicles that have arrived
+  /// or failed are left out: nothing more is needed from them.
+  std::optional<VehicleId> heardOnlyByVehicles(double now_s) const;
+  /// Silence after which a vehicle others hear counts as unheard here: 40 beacons at 20 Hz.
+  static constexpr double kSilentWall_s = 2.0;
   Progress progress(double now_s) const;
   /// The report (see docs/recording-format.md for every field); also written as the summary
   /// line by finish().
@@ -118,6 +122,8 @@ class FlightRecorder {
     std::optional<msg::Trajectory> trajectory;
     std::optional<msg::Trajectory> first_trajectory;
     std::optional<msg::VehicleState> last_state;
+    /// Wall time of the latest accepted trajectory or state.
+    std::optional<double> last_heard_s;
     std::uint64_t trajectory_messages = 0;
     std::uint64_t state_messages = 0;
     std::uint32_t timing_revisions = 0;
