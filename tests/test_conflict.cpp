@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "swarm/conflict/conflict.h"
 #include "swarm/core/random.h"
 #include "swarm/spline/trajectory_fit.h"
@@ -113,6 +115,63 @@ TEST(Conflict, HoldsBeforeStartAndAfterEnd) {
   const auto r = checkSeparation(makeTimedCurve(a, 100), makeTimedCurve(b, 0), 1.0);
   ASSERT_TRUE(r.inConflict());
   EXPECT_GT(*r.t_conflict_s, 100.0);
+}
+
+/// Every piece holds its part of the curve (position in the box, speed within the bound), and
+/// the pieces follow each other without gap from −∞ to +∞.
+TEST(Conflict, SpacetimeBoxesHoldTheCurve) {
+  SeededRng rng(5);
+  for (int n = 0; n < 20; ++n) {
+    auto rnd = [&] { return Vec3(rng.uniform(0, 10), rng.uniform(0, 10), rng.uniform(0, 3)); };
+    const auto c = *spline::fitTimedSpline({rnd(), rnd(), rnd(), rnd()}, {});
+    const TimedCurve tc = makeTimedCurve(c, rng.uniform(-5, 5));
+    const std::vector<SpacetimeBox> boxes = spacetimeBoxes(tc);
+    ASSERT_GE(boxes.size(), 3u);
+    EXPECT_TRUE(std::isinf(boxes.front().t0_sim_s) && boxes.front().t0_sim_s < 0);
+    EXPECT_TRUE(std::isinf(boxes.back().t1_sim_s) && boxes.back().t1_sim_s > 0);
+    const spline::BSpline vel = c.derivativeCurve();
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      const SpacetimeBox& b = boxes[i];
+      if (i > 0) EXPECT_EQ(b.t0_sim_s, boxes[i - 1].t1_sim_s);
+      const double from = std::max(b.t0_sim_s, tc.beginTime() - 2.0);
+      const double to = std::min(b.t1_sim_s, tc.endTime() + 2.0);
+      for (double t = from; t <= to; t += 0.01) {
+        const Vec3 p = tc.positionAt(t);
+        EXPECT_TRUE((p.array() >= b.lo.array() - 1e-9).all() &&
+                    (p.array() <= b.hi.array() + 1e-9).all())
+            << "piece " << i << " at " << t;
+        const double u = t - tc.start_sim_s;
+        const double speed = u > c.tBegin() && u < c.tEnd() ? vel.eval(u).norm() : 0.0;
+        EXPECT_LE(speed, b.speed_bound_mps + 1e-9) << "piece " << i << " at " << t;
+      }
+    }
+  }
+}
+
+/// Two vehicles hover 1.02 m apart (required 1 m) for ten minutes; then one drifts 5 cm
+/// closer for a moment. The steps there are bounded by the pieces' speed (zero while both
+/// hover), and the short dip is still found, at its time.
+TEST(Conflict, ALongCloseHoverAndALateDip) {
+  const Vec3 p(0, 0, 2), q(1.02, 0, 2), dip(0.97, 0, 2);
+  const spline::BSpline hover_a = spline::BSpline::constant(p, 0.0, 600.0);
+  // b hovers, then at t = 600 s moves to the dip and back within 2 s (a linear spline).
+  const spline::BSpline b(1, {q, q, dip, q}, {0.0, 0.0, 600.0, 601.0, 602.0, 602.0});
+  const TimedCurve ta = makeTimedCurve(hover_a, 0.0), tb = makeTimedCurve(b, 0.0);
+  const SeparationReport r = checkSeparation(ta, tb, 1.0);
+  ASSERT_TRUE(r.inConflict());
+  EXPECT_NEAR(*r.t_conflict_s, 600.4, 0.05);
+  EXPECT_NEAR(r.min_separation_m, 0.97, 0.05);
+  CheckOptions first_only;
+  first_only.first_conflict_only = true;
+  const SeparationReport f = checkSeparation(ta, tb, 1.0, first_only);
+  ASSERT_TRUE(f.inConflict());
+  EXPECT_NEAR(*f.t_conflict_s, 600.4, 0.05);
+  // Apart by more than the requirement everywhere: no conflict, and the minimum is 1.02 m.
+  const spline::BSpline shallow(1, {q, q, Vec3(1.01, 0, 2), q},
+                                {0.0, 0.0, 600.0, 601.0, 602.0, 602.0});
+  const SeparationReport none = checkSeparation(ta, makeTimedCurve(shallow, 0.0), 1.0);
+  EXPECT_FALSE(none.inConflict());
+  EXPECT_NEAR(none.min_separation_m, 1.01, 0.05);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "swarm/agent/in_memory_bus.h"
 #include "swarm/agent/vehicle.h"
 #include "swarm/conflict/negotiation.h"
+#include "swarm/core/random.h"
 #include "swarm/spline/thesis_spline.h"
 #include "swarm/spline/trajectory_fit.h"
 
@@ -109,6 +110,39 @@ TEST(Rescale, NoCrawlBeyondTheStretchLimitCountsAsAResolution) {
   ASSERT_TRUE(slow.resolved);
   EXPECT_GT(slow.factor, conflict::RescaleOptions{}.max_stretch);
   EXPECT_DOUBLE_EQ(slow.delay_s, 0.0);
+}
+
+/// An L-shaped path and a path through the L's inner corner region: their whole boxes overlap,
+/// their spans' hulls do not, so no timing of either meets the other (checked over random
+/// shifts and stretches of both); a path that crosses the L does meet it.
+TEST(Rescale, PathsWhoseSpanHullsAreApartNeverMeetWhateverTheTiming) {
+  const auto l = fit({{0, 0, 2},
+                      {5, 0, 2},
+                      {10, 0, 2},
+                      {15, 0, 2},
+                      {20, 0, 2},
+                      {20, 5, 2},
+                      {20, 10, 2},
+                      {20, 15, 2},
+                      {20, 20, 2}});
+  const auto inside = fit({{3, 17, 2}, {12, 8, 2}});
+  const auto across = fit({{10, -5, 2}, {10, 5, 2}});
+  ASSERT_FALSE(conflict::hullsApart(l, inside, 1.0));
+  EXPECT_TRUE(conflict::neverMeet(l, inside, 1.0));
+  EXPECT_FALSE(conflict::neverMeet(l, across, 1.0));
+  SeededRng rng(3);
+  for (int i = 0; i < 40; ++i) {
+    const auto a = l.scaledInTime(0.0, rng.uniform(1.0, 3.0)).shiftedInTime(rng.uniform(-30, 30));
+    const auto b = inside.withKnotsShiftedAfterStart(rng.uniform(0.0, 20.0));
+    EXPECT_FALSE(conflict::checkSeparation(conflict::makeTimedCurve(a, 0.0),
+                                           conflict::makeTimedCurve(b, rng.uniform(-20, 20)), 1.0)
+                     .inConflict());
+  }
+  // Left out of the search: the rescaling against it is the identity, resolved at once.
+  const auto r = conflict::rescaleToPassAfter(
+      l, 0.0, {conflict::makeObstruction(VehicleId(2), inside, 0.0, 1.0)});
+  EXPECT_TRUE(r.resolved);
+  EXPECT_EQ(r.iterations, 0);
 }
 
 TEST(Rescale, ParkedOnThePathCannotBeFixedByWaiting) {

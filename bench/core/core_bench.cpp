@@ -5,7 +5,8 @@
 ///   kNN + sphere-traced edges, 1 and 2 threads) against OMPL 1.5's PRM::growRoadmap with the
 ///   same validity checker and k;
 /// - plan = query + shortening + spline fit per vehicle at 5k milestones;
-/// - conflict check of all pairs of 64 trajectories against a fixed 1 ms sampler.
+/// - conflict check of all pairs of 64 trajectories against a fixed 1 ms sampler, and the first
+///   conflict by spacetime boxes against steps under one global speed bound.
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
@@ -30,6 +31,23 @@ using Clock = std::chrono::steady_clock;
 
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+/// The check before spacetime boxes, kept as the baseline: one speed bound (the hodographs'
+/// hulls) for the whole time, steps of (d − required)/(v̄_a + v̄_b) everywhere. True on a conflict.
+bool globalBoundConflict(const swarm::conflict::TimedCurve& a, const swarm::conflict::TimedCurve& b,
+                         double required_m) {
+  const double v_sum = std::max(
+      a.curve->derivativeCurve().hullNormBound() + b.curve->derivativeCurve().hullNormBound(),
+      1e-9);
+  const double t1 = std::max(a.endTime(), b.endTime());
+  const double min_step = 1e-3 / v_sum;
+  for (double t = std::min(a.beginTime(), b.beginTime());;) {
+    const double d = (a.positionAt(t) - b.positionAt(t)).norm();
+    if (swarm::conflict::undercuts(d, required_m)) return true;
+    if (t >= t1) return false;
+    t = std::min(t1, t + std::max(min_step, (d - required_m) / v_sum));
+  }
 }
 
 /// A 60 x 60 x 12 m ruin: random boxes and pillars whose surfaces give ~90k points.
@@ -189,12 +207,38 @@ int main(int argc, char** argv) {
     }
   }
   const double naive_ms = msSince(t0);
+  // First conflicts only (what the negotiation asks): spacetime boxes against one global bound.
+  swarm::conflict::CheckOptions first_only;
+  first_only.first_conflict_only = true;
+  t0 = Clock::now();
+  int first_conflicts = 0;
+  for (std::size_t i = 0; i < timed.size(); ++i) {
+    for (std::size_t j = i + 1; j < timed.size(); ++j) {
+      first_conflicts +=
+          swarm::conflict::checkSeparation(timed[i], timed[j], s.separation_m, first_only)
+              .inConflict();
+    }
+  }
+  const double boxes_ms = msSince(t0);
+  t0 = Clock::now();
+  int global_conflicts = 0;
+  for (std::size_t i = 0; i < timed.size(); ++i) {
+    for (std::size_t j = i + 1; j < timed.size(); ++j) {
+      global_conflicts += globalBoundConflict(timed[i], timed[j], s.separation_m);
+    }
+  }
+  const double global_ms = msSince(t0);
   out["conflict_check_64"] = {{"pairs", timed.size() * (timed.size() - 1) / 2},
                               {"ours_ms", ours_ms},
                               {"conflicts", conflicts},
                               {"fixed_1ms_sampler_ms", naive_ms},
                               {"fixed_sampler_conflicts", naive_conflicts},
-                              {"sampler_over_ours", naive_ms / ours_ms}};
+                              {"sampler_over_ours", naive_ms / ours_ms},
+                              {"first_conflict_boxes_ms", boxes_ms},
+                              {"first_conflict_global_bound_ms", global_ms},
+                              {"first_conflicts", first_conflicts},
+                              {"global_bound_conflicts", global_conflicts},
+                              {"global_bound_over_boxes", global_ms / boxes_ms}};
   std::cout << out.dump(2) << std::endl;
   return 0;
 }

@@ -5,10 +5,50 @@
 
 namespace swarm::conflict {
 
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Distance between two axis-aligned boxes (0 when they overlap): a lower bound on the distance
+/// of any point of one from any point of the other.
+double boxGap(const SpacetimeBox& a, const SpacetimeBox& b) {
+  return (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(0.0).norm();
+}
+
+/// A piece where the curve stands still at p.
+SpacetimeBox hold(double t0, double t1, const Vec3& p) { return {t0, t1, p, p, 0.0}; }
+
+}  // namespace
+
 Vec3 TimedCurve::positionAt(double t_abs) const { return curve->eval(t_abs - start_sim_s); }
 
 TimedCurve makeTimedCurve(const spline::BSpline& curve, double start_sim_s) {
-  return TimedCurve{&curve, start_sim_s, curve.derivativeCurve().hullNormBound()};
+  return TimedCurve{&curve, start_sim_s};
+}
+
+std::vector<SpacetimeBox> spacetimeBoxes(const TimedCurve& c) {
+  const spline::BSpline& s = *c.curve;
+  const int p = s.degree();
+  const std::vector<Vec3>& P = s.controlPoints();
+  const std::vector<double>& U = s.knots();
+  std::vector<SpacetimeBox> out{hold(-kInf, c.beginTime(), s.eval(s.tBegin()))};
+  for (std::size_t k = static_cast<std::size_t>(p); k + 1 < P.size() + 1; ++k) {
+    if (!(U[k + 1] > U[k])) continue;
+    SpacetimeBox b{c.start_sim_s + U[k], c.start_sim_s + U[k + 1], P[k - p], P[k - p], 0.0};
+    for (std::size_t i = k - p; i <= k; ++i) {
+      b.lo = b.lo.cwiseMin(P[i]);
+      b.hi = b.hi.cwiseMax(P[i]);
+    }
+    // Hodograph control points Q_i = p·(P_{i+1} − P_i)/(u_{i+p+1} − u_{i+1}), i = k−p .. k−1.
+    for (std::size_t i = k - p; i < k; ++i) {
+      const double denom = U[i + p + 1] - U[i + 1];
+      if (denom > 0.0)
+        b.speed_bound_mps = std::max(b.speed_bound_mps, p * (P[i + 1] - P[i]).norm() / denom);
+    }
+    out.push_back(b);
+  }
+  out.push_back(hold(c.endTime(), kInf, s.eval(s.tEnd())));
+  return out;
 }
 
 SeparationReport checkSeparation(const TimedCurve& a, const TimedCurve& b, double required_m,
@@ -16,31 +56,50 @@ SeparationReport checkSeparation(const TimedCurve& a, const TimedCurve& b, doubl
   SeparationReport r;
   const double t0 = std::max(options.from_sim_s, std::min(a.beginTime(), b.beginTime()));
   const double t1 = std::max(t0, std::min(options.until_sim_s, std::max(a.endTime(), b.endTime())));
-  const double v_sum = std::max(a.speed_bound_mps + b.speed_bound_mps, 1e-9);
-  const double min_step = options.tolerance_m / v_sum;
-  r.min_separation_m = std::numeric_limits<double>::infinity();
+  const std::vector<SpacetimeBox> pa = spacetimeBoxes(a), pb = spacetimeBoxes(b);
+  const auto pieceAt = [t0](const std::vector<SpacetimeBox>& p) {
+    std::size_t i = 0;
+    while (i + 1 < p.size() && p[i].t1_sim_s <= t0) ++i;
+    return i;
+  };
+  std::size_t i = pieceAt(pa), j = pieceAt(pb);
+  r.min_separation_m = kInf;
+  // Below this separation a point matters: the requirement, or (for the minimum) the running
+  // minimum less the accuracy.
+  const auto target = [&] {
+    return options.first_conflict_only
+               ? required_m
+               : std::max(required_m, r.min_separation_m - options.min_accuracy_m);
+  };
   double t = t0;
   while (true) {
-    const Vec3 pa = a.positionAt(t);
-    const Vec3 pb = b.positionAt(t);
-    const double d = (pa - pb).norm();
-    if (d < r.min_separation_m) {
-      r.min_separation_m = d;
-      r.t_min_s = t;
+    const double e = std::min({pa[i].t1_sim_s, pb[j].t1_sim_s, t1});
+    if (!(boxGap(pa[i], pb[j]) > target())) {
+      const double v_sum = std::max(pa[i].speed_bound_mps + pb[j].speed_bound_mps, 1e-9);
+      const double min_step = options.tolerance_m / v_sum;
+      while (true) {
+        const Vec3 qa = a.positionAt(t);
+        const Vec3 qb = b.positionAt(t);
+        const double d = (qa - qb).norm();
+        if (d < r.min_separation_m) {
+          r.min_separation_m = d;
+          r.t_min_s = t;
+        }
+        if (undercuts(d, required_m) && !r.t_conflict_s) {
+          r.t_conflict_s = t;
+          r.p_conflict_a = qa;
+          r.p_conflict_b = qb;
+          if (options.first_conflict_only) return r;
+        }
+        if (t >= e) break;
+        // Guarantee: no time in (t, t + step) has separation below the target.
+        t = std::min(e, t + std::max(min_step, (d - target()) / v_sum));
+      }
     }
-    if (undercuts(d, required_m) && !r.t_conflict_s) {
-      r.t_conflict_s = t;
-      r.p_conflict_a = pa;
-      r.p_conflict_b = pb;
-      if (options.first_conflict_only) break;
-    }
-    if (t >= t1) break;
-    // Guarantee: no time in (t, t + step) has separation below max(required, min − accuracy)
-    // (below required alone when only the first conflict is wanted).
-    const double target = options.first_conflict_only
-                              ? required_m
-                              : std::max(required_m, r.min_separation_m - options.min_accuracy_m);
-    t = std::min(t1, t + std::max(min_step, (d - target) / v_sum));
+    if (e >= t1) break;
+    t = e;
+    if (pa[i].t1_sim_s <= e) ++i;
+    if (pb[j].t1_sim_s <= e) ++j;
   }
   return r;
 }

@@ -180,6 +180,37 @@ bool hullsApart(const spline::BSpline& a, const spline::BSpline& b, double requi
   return boxesApart(a_lo, a_hi, b_lo, b_hi, required_m);
 }
 
+namespace {
+
+/// The box of each window of p + 1 consecutive control points (one per span).
+std::vector<std::pair<Vec3, Vec3>> windowBoxes(const spline::BSpline& c) {
+  const std::vector<Vec3>& P = c.controlPoints();
+  const std::size_t w = static_cast<std::size_t>(c.degree()) + 1;
+  std::vector<std::pair<Vec3, Vec3>> out;
+  for (std::size_t k = 0; k + w <= P.size(); ++k) {
+    Vec3 lo = P[k], hi = P[k];
+    for (std::size_t i = k + 1; i < k + w; ++i) {
+      lo = lo.cwiseMin(P[i]);
+      hi = hi.cwiseMax(P[i]);
+    }
+    out.emplace_back(lo, hi);
+  }
+  return out;
+}
+
+}  // namespace
+
+bool neverMeet(const spline::BSpline& a, const spline::BSpline& b, double required_m) {
+  if (hullsApart(a, b, required_m)) return true;
+  const auto wa = windowBoxes(a), wb = windowBoxes(b);
+  for (const auto& [alo, ahi] : wa) {
+    for (const auto& [blo, bhi] : wb) {
+      if (!boxesApart(alo, ahi, blo, bhi, required_m)) return false;
+    }
+  }
+  return true;
+}
+
 Obstruction makeObstruction(VehicleId id, spline::BSpline curve, double start_sim_s,
                             double required_m) {
   const double bound = curve.derivativeCurve().hullNormBound();
@@ -249,8 +280,12 @@ RescaleResult search(const spline::BSpline& base, double start_sim_s,
 }  // namespace
 
 RescaleResult rescaleToPassAfter(const spline::BSpline& base, double start_sim_s,
-                                 const std::vector<Obstruction>& higher,
+                                 const std::vector<Obstruction>& all_higher,
                                  const RescaleOptions& options) {
+  std::vector<Obstruction> higher;
+  for (const Obstruction& o : all_higher) {
+    if (!neverMeet(base, o.curve, o.required_m)) higher.push_back(o);
+  }
   if (options.mode == config::RescalingMode::kThesis) {
     RescaleResult r;
     for (r.iterations = 0; r.iterations < options.max_iterations; ++r.iterations) {

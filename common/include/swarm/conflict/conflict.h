@@ -3,6 +3,7 @@
 
 #include <limits>
 #include <optional>
+#include <vector>
 
 #include "swarm/spline/bspline.h"
 
@@ -23,14 +24,26 @@ inline bool undercuts(double d_m, double required_m) {
 struct TimedCurve {
   const spline::BSpline* curve = nullptr;
   double start_sim_s = 0.0;  ///< absolute simulated time of knot time 0 (knots are seconds from it)
-  double speed_bound_mps = 0.0;  ///< upper bound on the speed, e.g. hullNormBound of C'
   Vec3 positionAt(double t_abs) const;
   double beginTime() const { return start_sim_s + curve->tBegin(); }
   double endTime() const { return start_sim_s + curve->tEnd(); }
 };
 
-/// Builds a TimedCurve with its speed bound from the derivative's convex hull.
 TimedCurve makeTimedCurve(const spline::BSpline& curve, double start_sim_s);
+
+/// One knot span of a timed curve, or its hold before the start or after the end: the curve lies
+/// in the box of the span's control points there (convex hull property) and its speed is at most
+/// the largest norm of the span's hodograph control points. Together the pieces cover all time.
+struct SpacetimeBox {
+  double t0_sim_s = 0.0;
+  double t1_sim_s = 0.0;
+  Vec3 lo = Vec3::Zero();
+  Vec3 hi = Vec3::Zero();
+  double speed_bound_mps = 0.0;
+};
+
+/// The curve's pieces in time order, from −∞ to +∞ (empty spans left out).
+std::vector<SpacetimeBox> spacetimeBoxes(const TimedCurve& c);
 
 /// Result of one pair check.
 struct SeparationReport {
@@ -51,16 +64,19 @@ struct CheckOptions {
   double until_sim_s = std::numeric_limits<double>::infinity();
   /// Only the first conflict is wanted: steps are bounded by the requirement alone, not by the
   /// running minimum, and the check ends at the first conflict, so min_separation_m and t_min_s
-  /// are those of the part checked. The conflict guarantee is unchanged.
+  /// are those of the part checked (infinite when every piece was skipped). The conflict
+  /// guarantee is unchanged.
   bool first_conflict_only = false;
 };
 
 /// Minimum separation of a and b over [min start, max end] (holding before and after), within
-/// the options' time window, and the first time it drops below required_m. Never steps over a
-/// conflict: from separation d the next possible violation is at least (d − required)/(v̄_a + v̄_b)
-/// away, and the step never falls below tolerance/(v̄_a + v̄_b), so a missed dip is shallower than
-/// the tolerance. The same rule with the running minimum keeps the reported minimum within
-/// min_accuracy_m.
+/// the options' time window, and the first time it drops below required_m. The time is split
+/// where either curve enters a new span (spacetimeBoxes). Where the two boxes lie further apart
+/// than what is looked for, the piece is skipped: no point there can come closer. Elsewhere the
+/// check never steps over a conflict: from separation d the next possible violation is at least
+/// (d − required)/(v̄_a + v̄_b) away, v̄ the pieces' speed bounds, and the step never falls below
+/// tolerance/(v̄_a + v̄_b), so a missed dip is shallower than the tolerance. The same rule with the
+/// running minimum keeps the reported minimum within min_accuracy_m.
 SeparationReport checkSeparation(const TimedCurve& a, const TimedCurve& b, double required_m,
                                  const CheckOptions& options = {});
 

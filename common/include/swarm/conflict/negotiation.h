@@ -168,7 +168,7 @@ struct Obstruction {
   double binds_from_sim_s = -std::numeric_limits<double>::infinity();
   double binds_until_sim_s = std::numeric_limits<double>::infinity();
   /// The curve as a TimedCurve (points into this object).
-  TimedCurve timed() const { return TimedCurve{&curve, start_sim_s, speed_bound_mps}; }
+  TimedCurve timed() const { return TimedCurve{&curve, start_sim_s}; }
 };
 
 /// The obstruction seen only from absolute time t0 on: its curve's part after t0 (or a hover at
@@ -201,7 +201,8 @@ std::optional<FirstConflict> firstConflict(const TimedCurve& mine,
 /// the planned speed); the one that arrives earlier wins. Mode thesis: δ = 0, step, 2·step, … added
 /// to every knot after the leading p + 1 (Ch. 4: Table 4-1's +0.5, +1.0, +1.5) until the check
 /// passes, skipping candidates `admissible` refuses. Conflicts while holding at the start or parked
-/// at the goal cannot be fixed by timing and leave the result unresolved.
+/// at the goal cannot be fixed by timing and leave the result unresolved. Obstructions that
+/// neverMeet the base are left out first.
 RescaleResult rescaleToPassAfter(const spline::BSpline& base, double start_sim_s,
                                  const std::vector<Obstruction>& higher,
                                  const RescaleOptions& options = {});
@@ -209,5 +210,11 @@ RescaleResult rescaleToPassAfter(const spline::BSpline& base, double start_sim_s
 /// True when the control-point hulls of a and b (growing as the curves hold still before and
 /// after) are farther apart than required_m, so no conflict is possible at any time.
 bool hullsApart(const spline::BSpline& a, const spline::BSpline& b, double required_m);
+
+/// True when every window of p + 1 consecutive control points of a (the hull that holds a span,
+/// whatever the knots) lies farther than required_m from every such window of b: no timing of
+/// either curve brings them into conflict. Knot rescaling moves only knots, so an obstruction
+/// that never meets the base plan is left out of its whole search.
+bool neverMeet(const spline::BSpline& a, const spline::BSpline& b, double required_m);
 
 }  // namespace swarm::conflict
