@@ -6,7 +6,8 @@
 ///   same validity checker and k;
 /// - plan = query + shortening + spline fit per vehicle at 5k milestones;
 /// - conflict check of all pairs of 64 trajectories against a fixed 1 ms sampler, and the first
-///   conflict by spacetime boxes against steps under one global speed bound.
+///   conflict by spacetime boxes against steps under one global speed bound, there and on a
+///   64-vehicle lane grid that waits and hovers side by side.
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
@@ -24,6 +25,7 @@
 #include "swarm/conflict/conflict.h"
 #include "swarm/core/random.h"
 #include "swarm/plan/pipeline.h"
+#include "swarm/spline/trajectory_fit.h"
 
 namespace {
 
@@ -239,6 +241,47 @@ int main(int argc, char** argv) {
                               {"first_conflicts", first_conflicts},
                               {"global_bound_conflicts", global_conflicts},
                               {"global_bound_over_boxes", global_ms / boxes_ms}};
+  // A swarm's case: 64 vehicles in an 8 x 8 grid of lanes 1.5 m apart cross 30 m to a grid of
+  // goals, launched 0-30 s apart; each waits at its start and hovers at its goal beside its
+  // neighbours (what the negotiation checks over and over).
+  std::vector<swarm::spline::BSpline> lanes;
+  std::vector<double> launches;
+  for (int i = 0; i < 8; ++i) {
+    for (int j = 0; j < 8; ++j) {
+      const swarm::Vec3 from(2.0, 2.0 + 1.5 * i, 1.0 + 1.5 * j);
+      const swarm::Vec3 to(32.0, 2.0 + 1.5 * ((i + 3) % 8), 1.0 + 1.5 * ((j + 5) % 8));
+      lanes.push_back(*swarm::spline::fitTimedSpline({from, (from + to) / 2.0, to}, {}));
+      launches.push_back(rng.uniform(0.0, 30.0));
+    }
+  }
+  std::vector<swarm::conflict::TimedCurve> grid;
+  for (std::size_t i = 0; i < lanes.size(); ++i) {
+    grid.push_back(swarm::conflict::makeTimedCurve(lanes[i], launches[i]));
+  }
+  t0 = Clock::now();
+  int grid_conflicts = 0;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    for (std::size_t j = i + 1; j < grid.size(); ++j) {
+      grid_conflicts +=
+          swarm::conflict::checkSeparation(grid[i], grid[j], s.separation_m, first_only)
+              .inConflict();
+    }
+  }
+  const double grid_boxes_ms = msSince(t0);
+  t0 = Clock::now();
+  int grid_global_conflicts = 0;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    for (std::size_t j = i + 1; j < grid.size(); ++j) {
+      grid_global_conflicts += globalBoundConflict(grid[i], grid[j], s.separation_m);
+    }
+  }
+  const double grid_global_ms = msSince(t0);
+  out["conflict_check_grid64"] = {{"pairs", grid.size() * (grid.size() - 1) / 2},
+                                  {"first_conflict_boxes_ms", grid_boxes_ms},
+                                  {"first_conflict_global_bound_ms", grid_global_ms},
+                                  {"first_conflicts", grid_conflicts},
+                                  {"global_bound_conflicts", grid_global_conflicts},
+                                  {"global_bound_over_boxes", grid_global_ms / grid_boxes_ms}};
   std::cout << out.dump(2) << std::endl;
   return 0;
 }
