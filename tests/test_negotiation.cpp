@@ -73,6 +73,38 @@ TEST(Rank, IsIndependentOfInputOrderAndPutsTiersFirst) {
   EXPECT_EQ(conflict::rankVehicles(e, 1.0).front(), VehicleId(3));
 }
 
+/// The cached ranking is the uncached one, round after round, also once a path changes: a
+/// re-routed vehicle's new path has a new digest and its pairs are ranked afresh.
+TEST(Rank, TheCacheGivesTheSameOrderAndFollowsAChangedPath) {
+  SeededRng rng(8);
+  std::vector<conflict::PathSamples> paths;
+  for (int i = 0; i < 12; ++i) {
+    auto rnd = [&] { return Vec3(rng.uniform(0, 12), rng.uniform(0, 12), 2.0); };
+    paths.push_back(conflict::samplePath(fit({rnd(), rnd(), rnd()})));
+  }
+  std::vector<conflict::RankEntry> e;
+  for (int i = 0; i < 12; ++i) {
+    e.push_back({VehicleId(i + 1), conflict::RankTier::kNegotiating, &paths[i]});
+  }
+  conflict::PairPriorityCache cache;
+  for (int round = 0; round < 3; ++round) {
+    EXPECT_EQ(conflict::rankVehicles(e, 1.0, &cache), conflict::rankVehicles(e, 1.0)) << round;
+  }
+  EXPECT_LE(cache.size(), 12u * 11u / 2u);
+  // Vehicle 1 re-routes: its start moves onto vehicle 2's path, so it now passes first of the
+  // two (a start on the other's path goes first).
+  const Vec3 on_path = paths[1].points[paths[1].points.size() / 2];
+  const conflict::PathSamples rerouted =
+      conflict::samplePath(fit({on_path, Vec3(on_path + Vec3(0, 0, 3)), Vec3(20, 20, 5)}));
+  EXPECT_NE(rerouted.digest, paths[0].digest);
+  e[0].path = &rerouted;
+  const auto order = conflict::rankVehicles(e, 1.0, &cache);
+  EXPECT_EQ(order, conflict::rankVehicles(e, 1.0));
+  const conflict::PairPriority now = cache.get(VehicleId(1), rerouted, VehicleId(2), paths[1], 1.0);
+  ASSERT_TRUE(now.meets);
+  EXPECT_TRUE(now.a_first);
+}
+
 TEST(Rescale, LowerPriorityStretchesUntilTheConflictIsGone) {
   const auto high = fit({{0, 5, 2}, {10, 5, 2}});
   const auto low = fit({{5, 0, 2}, {5, 10, 2}});

@@ -87,7 +87,8 @@ std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(const PeerTable
     if (health.cannotYield(peer)) tier = conflict::RankTier::kCannotYield;
     entries.push_back({pid, tier, &peer.path});
   }
-  const std::vector<VehicleId> order = conflict::rankVehicles(entries, options_.separation_m);
+  const std::vector<VehicleId> order =
+      conflict::rankVehicles(entries, options_.separation_m, &pair_cache_);
   std::vector<conflict::Obstruction> higher;
   above_settled_ = true;
   round->rank = 1;

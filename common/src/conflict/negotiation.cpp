@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "swarm/core/hash.h"
+
 namespace swarm::conflict {
 namespace {
 
@@ -76,10 +78,15 @@ PathSamples samplePath(const spline::BSpline& curve, double spacing_m) {
     s.points.push_back(p);
   }
   s.box_min = s.box_max = s.points.front();
+  Fnv1a64 h;
   for (const Vec3& p : s.points) {
     s.box_min = s.box_min.cwiseMin(p);
     s.box_max = s.box_max.cwiseMax(p);
+    h.add(p.x());
+    h.add(p.y());
+    h.add(p.z());
   }
+  s.digest = h.value();
   return s;
 }
 
@@ -121,7 +128,19 @@ std::optional<bool> passesFirstInFlight(VehicleId a, const PathSamples& pa, cons
   return t_a < t_b;
 }
 
-std::vector<VehicleId> rankVehicles(std::vector<RankEntry> entries, double required_m) {
+PairPriority PairPriorityCache::get(VehicleId a, const PathSamples& pa, VehicleId b,
+                                    const PathSamples& pb, double required_m) {
+  const Key key{a.value(), pa.digest, b.value(), pb.digest, required_m};
+  const auto it = entries_.find(key);
+  if (it != entries_.end()) return it->second;
+  if (entries_.size() >= kMaxEntries) entries_.clear();
+  const PairPriority p = pairPriority(a, pa, b, pb, required_m);
+  entries_.emplace(key, p);
+  return p;
+}
+
+std::vector<VehicleId> rankVehicles(std::vector<RankEntry> entries, double required_m,
+                                    PairPriorityCache* cache) {
   std::sort(entries.begin(), entries.end(), [](const RankEntry& x, const RankEntry& y) {
     return x.tier != y.tier ? x.tier < y.tier : x.id < y.id;
   });
@@ -140,7 +159,8 @@ std::vector<VehicleId> rankVehicles(std::vector<RankEntry> entries, double requi
         const RankEntry& a = entries[group_begin + i];
         const RankEntry& b = entries[group_begin + j];
         if (!a.path || !b.path) continue;
-        const PairPriority p = pairPriority(a.id, *a.path, b.id, *b.path, required_m);
+        const PairPriority p = cache ? cache->get(a.id, *a.path, b.id, *b.path, required_m)
+                                     : pairPriority(a.id, *a.path, b.id, *b.path, required_m);
         if (!p.meets) continue;
         (p.a_first ? yields[j][i] : yields[i][j]) = 1;
       }

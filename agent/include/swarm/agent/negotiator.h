@@ -192,6 +192,8 @@ class Negotiator {
   /// Whether each peer's path meets the base path, by peer revision (paths change only with a
   /// new revision; the cache empties with a new base).
   std::map<VehicleId, std::pair<std::uint32_t, bool>> meets_;
+  /// The ranking's pairwise rule over the whole swarm, by path digests.
+  conflict::PairPriorityCache pair_cache_;
 };
 
 }  // namespace swarm::agent

@@ -37,9 +37,11 @@
 /// most n − 1 times; like a re-route, a detour changes the geometry and the ranks once, and the
 /// argument above applies after the last one. The thesis's rescaling mode never detours.
 
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <optional>
+#include <tuple>
 #include <vector>
 
 #include "swarm/config/kinds.h"
@@ -54,6 +56,7 @@ struct PathSamples {
   std::vector<double> arc_length_m;
   Vec3 box_min = Vec3::Zero();
   Vec3 box_max = Vec3::Zero();
+  std::uint64_t digest = 0;  ///< FNV-1a of the points: equal digests, equal paths
 };
 
 /// Samples the curve's geometry every spacing_m or finer (chord length approximates arc length),
@@ -107,11 +110,29 @@ struct RankEntry {
   const PathSamples* path = nullptr;
 };
 
+/// pairPriority by the ids and path digests of both vehicles: a negotiation round ranks every
+/// pair of the swarm, and recomputes only the pairs whose paths changed since (a path changes
+/// with a re-route, not with a retiming). Bounded: it empties itself past kMaxEntries. Not
+/// thread-safe.
+class PairPriorityCache {
+ public:
+  static constexpr std::size_t kMaxEntries = 1 << 16;
+  PairPriority get(VehicleId a, const PathSamples& pa, VehicleId b, const PathSamples& pb,
+                   double required_m);
+  std::size_t size() const { return entries_.size(); }
+
+ private:
+  using Key = std::tuple<std::uint32_t, std::uint64_t, std::uint32_t, std::uint64_t, double>;
+  std::map<Key, PairPriority> entries_;
+};
+
 /// Total order, highest priority first: by tier, then inside each tier
 /// repeatedly the vehicle that no remaining vehicle must pass before
 /// (ties by id); a cycle of pairwise rules is broken by taking the remaining vehicle that must
 /// yield to the fewest others, then the lower id. Deterministic for equal input in any order.
-std::vector<VehicleId> rankVehicles(std::vector<RankEntry> entries, double required_m);
+/// `cache`, when given, serves the pairwise rule.
+std::vector<VehicleId> rankVehicles(std::vector<RankEntry> entries, double required_m,
+                                    PairPriorityCache* cache = nullptr);
 
 /// Options of the rescaling search.
 struct RescaleOptions {
