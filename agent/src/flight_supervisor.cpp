@@ -61,6 +61,18 @@ bool FlightSupervisor::parkedShortOfGoal(double now_wall_s) const {
          (curve_->eval(curve_->tEnd()) - goal_m_).norm() >= options_.at_goal_m;
 }
 
+plan::ReplanResult FlightSupervisor::clearOfTheHeard(const plan::ReplanInput& in,
+                                                     const FlightThreats& threats,
+                                                     const plan::ValidityChecker& validity,
+                                                     const plan::PlanOptions& plan) const {
+  // A lost peer's region can wall off every way on; keeping the current trajectory then ignored
+  // a live vehicle it was about to meet (swarm64: two vehicles at 0.009 m beside a lost one).
+  if (plan::trajectoryClear(*curve_, in.start_sim_s, in.splice_time_s, threats.heard, validity)) {
+    return {plan::ReplanStatus::kNoClearDetour, {}, {}};
+  }
+  return plan::avoidMoving(in, threats.heard, validity, plan, options_.replan);
+}
+
 bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
                              const plan::World& world, const plan::PlanOptions& plan) {
   const plan::WorldValidity validity(world, plan);
@@ -136,10 +148,23 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
              plan::firstConflictTime(*curve_, start_sim, in.splice_time_s, threats.lost_plans,
                                      validity);
     };
-    if (stop.ok() &&
-        plan::firstConflictTime(stop.replan.curve, start_sim, in.splice_time_s, threats.validate,
-                                validity) > now_conflict &&
-        !intoLostPlans()) {
+    const bool stop_helps = stop.ok() &&
+                            plan::firstConflictTime(stop.replan.curve, start_sim, in.splice_time_s,
+                                                    threats.validate, validity) > now_conflict &&
+                            !intoLostPlans();
+    // A stop that a vehicle heard still runs into waits for it to give way; clearing every vehicle
+    // heard, when only where lost ones may be stands in the way, does not.
+    plan::ReplanResult heard;
+    const bool someone_lost = threats.heard.moving.size() != threats.validate.moving.size();
+    if (someone_lost &&
+        (!stop_helps || !plan::trajectoryClear(stop.replan.curve, start_sim, in.splice_time_s,
+                                               threats.heard, validity))) {
+      heard = clearOfTheHeard(in, threats, validity, plan);
+    }
+    if (heard.ok()) {
+      why += "; clear of every vehicle heard, not of where lost ones may be";
+      result = std::move(heard);
+    } else if (stop_helps) {
       if (stop.replan.kind == plan::ReplanKind::kStop) stop.replan.note = "nothing clear, braking";
       result = std::move(stop);
     } else {

@@ -190,6 +190,36 @@ TEST_F(Fixture, ACheckPastItsSearchDeadlineBrakesOnThePath) {
   EXPECT_EQ(lines.back().find("stop on path"), std::string::npos) << lines.back();
 }
 
+/// A lost vehicle's region walls off the world at x = 12 (it may be anywhere there) while a
+/// vehicle heard flies head-on along the path. Nothing clears both; braking on the path waits
+/// where the oncoming vehicle arrives. The replan keeps clear of the vehicle surely there.
+TEST_F(Fixture, WhereALostRegionBlocksEveryWayTheVehiclesHeardAreStillAvoided) {
+  launch();
+  const double now = kLaunch + 0.5;
+  FlightThreats threats = oncomingAt(now);
+  threats.heard = threats.validate;
+  for (double y = 0.0; y <= 10.0; y += 0.5) {
+    for (double z = 0.0; z <= 5.0; z += 0.5) {
+      const conflict::Obstruction wall = conflict::makeObstruction(
+          VehicleId(3), spline::BSpline::constant(Vec3(12, y, z)), clock.toSim_s(now), 1.0);
+      threats.trigger.moving.push_back(wall);
+      threats.validate.moving.push_back(wall);
+    }
+  }
+  const plan::PlanOptions opts = plan::planOptionsFor(scenario);
+  const plan::WorldValidity validity(world, opts);
+  const double from = flight.flightTime_sim_s(now);
+  ASSERT_TRUE(flight.check(now, threats, world, opts));
+  EXPECT_FALSE(plan::trajectoryClear(flight.curve(), clock.toSim_s(kLaunch), from, threats.validate,
+                                     validity));
+  std::string why;
+  EXPECT_TRUE(plan::trajectoryClear(flight.curve(), clock.toSim_s(kLaunch), from, threats.heard,
+                                    validity, &why))
+      << why;
+  ASSERT_FALSE(lines.empty());
+  EXPECT_NE(lines.back().find("not of where lost ones may be"), std::string::npos) << lines.back();
+}
+
 /// In flight, two vehicles order themselves by passesFirstInFlight on each one's samples of both
 /// paths; a vehicle flying a thesis-shifted curve must sample its own path as its peers sample
 /// it (before the shift), or each side reads different meeting fractions and times.

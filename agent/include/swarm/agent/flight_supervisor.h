@@ -44,6 +44,9 @@ struct FlightThreats {
   /// Where other vehicles still have to pass (their paths ahead and their goals): a vehicle that
   /// must wait does not wait there, it makes way (plan::makeWay).
   std::vector<roadmap::KeepOut> needed;
+  /// `validate` without the lost peers (their trajectories and the regions they may be in):
+  /// when nothing clears those, the replan still keeps clear of the vehicles surely there.
+  plan::Threats heard;
 };
 
 /// Reads the wall clock (UNIX seconds) in the middle of a step. Empty: the step's time stands for
@@ -96,6 +99,11 @@ class FlightSupervisor {
   int replans() const { return replans_; }
 
  private:
+  /// When no replan clears `validate` because of a lost peer: the replan that clears
+  /// FlightThreats::heard, if the current trajectory meets a vehicle heard; else not ok.
+  plan::ReplanResult clearOfTheHeard(const plan::ReplanInput& in, const FlightThreats& threats,
+                                     const plan::ValidityChecker& validity,
+                                     const plan::PlanOptions& plan) const;
   FlightOptions options_;
   Vec3 goal_m_;
   SimClock clock_;
