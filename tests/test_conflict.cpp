@@ -132,13 +132,15 @@ TEST(Conflict, SpacetimeBoxesHoldTheCurve) {
     const spline::BSpline vel = c.derivativeCurve();
     for (std::size_t i = 0; i < boxes.size(); ++i) {
       const SpacetimeBox& b = boxes[i];
-      if (i > 0) EXPECT_EQ(b.t0_sim_s, boxes[i - 1].t1_sim_s);
+      if (i > 0) {
+        EXPECT_EQ(b.t0_sim_s, boxes[i - 1].t1_sim_s);
+      }
       const double from = std::max(b.t0_sim_s, tc.beginTime() - 2.0);
       const double to = std::min(b.t1_sim_s, tc.endTime() + 2.0);
       for (double t = from; t <= to; t += 0.01) {
         const Vec3 p = tc.positionAt(t);
-        EXPECT_TRUE((p.array() >= b.lo.array() - 1e-9).all() &&
-                    (p.array() <= b.hi.array() + 1e-9).all())
+        EXPECT_TRUE((p.array() >= b.box.lo.array() - 1e-9).all() &&
+                    (p.array() <= b.box.hi.array() + 1e-9).all())
             << "piece " << i << " at " << t;
         const double u = t - tc.start_sim_s;
         const double speed = u > c.tBegin() && u < c.tEnd() ? vel.eval(u).norm() : 0.0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <stdexcept>
 
 #include "swarm/agent/state_beacon.h"
@@ -61,16 +62,26 @@ bool FlightSupervisor::parkedShortOfGoal(double now_wall_s) const {
          (curve_->eval(curve_->tEnd()) - goal_m_).norm() >= options_.at_goal_m;
 }
 
+plan::Threats FlightThreats::heard() const {
+  std::set<VehicleId> lost;
+  for (const conflict::Obstruction& o : lost_plans.moving) lost.insert(o.id);
+  plan::Threats out;
+  for (const conflict::Obstruction& o : validate.moving) {
+    if (!lost.count(o.id)) out.moving.push_back(o);
+  }
+  return out;
+}
+
 plan::ReplanResult FlightSupervisor::clearOfTheHeard(const plan::ReplanInput& in,
-                                                     const FlightThreats& threats,
+                                                     const plan::Threats& heard,
                                                      const plan::ValidityChecker& validity,
                                                      const plan::PlanOptions& plan) const {
   // A lost peer's region can wall off every way on; keeping the current trajectory then ignored
   // a live vehicle it was about to meet (swarm64: two vehicles at 0.009 m beside a lost one).
-  if (plan::trajectoryClear(*curve_, in.start_sim_s, in.splice_time_s, threats.heard, validity)) {
+  if (plan::trajectoryClear(*curve_, in.start_sim_s, in.splice_time_s, heard, validity)) {
     return {plan::ReplanStatus::kNoClearDetour, {}, {}};
   }
-  return plan::avoidMoving(in, threats.heard, validity, plan, options_.replan);
+  return plan::avoidMoving(in, heard, validity, plan, options_.replan);
 }
 
 bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
@@ -155,11 +166,12 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
     // A stop that a vehicle heard still runs into waits for it to give way; clearing every vehicle
     // heard, when only where lost ones may be stands in the way, does not.
     plan::ReplanResult heard;
-    const bool someone_lost = threats.heard.moving.size() != threats.validate.moving.size();
-    if (someone_lost &&
-        (!stop_helps || !plan::trajectoryClear(stop.replan.curve, start_sim, in.splice_time_s,
-                                               threats.heard, validity))) {
-      heard = clearOfTheHeard(in, threats, validity, plan);
+    if (!threats.lost_plans.moving.empty()) {
+      const plan::Threats surely = threats.heard();
+      if (!stop_helps || !plan::trajectoryClear(stop.replan.curve, start_sim, in.splice_time_s,
+                                                surely, validity)) {
+        heard = clearOfTheHeard(in, surely, validity, plan);
+      }
     }
     if (heard.ok()) {
       why += "; clear of every vehicle heard, not of where lost ones may be";

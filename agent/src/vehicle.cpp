@@ -521,20 +521,13 @@ void Vehicle::fly(double now_wall_s) {
         {view_.inFlight(peers_, now_wall_s, true, ahead)},
         {},
         {},
-        view_.stillNeeded(peers_, now_wall_s, options_.negotiation.keep_out_margin),
-        {}};
+        view_.stillNeeded(peers_, now_wall_s, options_.negotiation.keep_out_margin)};
     threats.trigger.moving.insert(threats.trigger.moving.end(), obstacles.begin(), obstacles.end());
     threats.validate.moving.insert(threats.validate.moving.end(), obstacles.begin(),
                                    obstacles.end());
     try {
-      std::set<VehicleId> lost;
       for (const auto& [pid, peer] : peers_.peers()) {
-        if (!peer.lost) continue;
-        lost.insert(pid);
-        threats.lost_plans.moving.push_back(view_.trajectoryOf(peer));
-      }
-      for (const conflict::Obstruction& o : threats.validate.moving) {
-        if (!lost.count(o.id)) threats.heard.moving.push_back(o);
+        if (peer.lost) threats.lost_plans.moving.push_back(view_.trajectoryOf(peer));
       }
       if (flight_.parkedShortOfGoal(now_wall_s)) {
         threats.standing =

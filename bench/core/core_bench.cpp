@@ -52,6 +52,36 @@ bool globalBoundConflict(const swarm::conflict::TimedCurve& a, const swarm::conf
   }
 }
 
+/// The first conflict of every pair (what the negotiation asks), by spacetime boxes and by the
+/// global-bound baseline, timed in the same run.
+nlohmann::json firstConflictBoxesAgainstGlobalBound(
+    const std::vector<swarm::conflict::TimedCurve>& timed, double required_m) {
+  swarm::conflict::CheckOptions first_only;
+  first_only.first_conflict_only = true;
+  auto t0 = Clock::now();
+  int boxes = 0;
+  for (std::size_t i = 0; i < timed.size(); ++i) {
+    for (std::size_t j = i + 1; j < timed.size(); ++j) {
+      boxes +=
+          swarm::conflict::checkSeparation(timed[i], timed[j], required_m, first_only).inConflict();
+    }
+  }
+  const double boxes_ms = msSince(t0);
+  t0 = Clock::now();
+  int global = 0;
+  for (std::size_t i = 0; i < timed.size(); ++i) {
+    for (std::size_t j = i + 1; j < timed.size(); ++j) {
+      global += globalBoundConflict(timed[i], timed[j], required_m);
+    }
+  }
+  const double global_ms = msSince(t0);
+  return {{"first_conflict_boxes_ms", boxes_ms},
+          {"first_conflict_global_bound_ms", global_ms},
+          {"first_conflicts", boxes},
+          {"global_bound_conflicts", global},
+          {"global_bound_over_boxes", global_ms / boxes_ms}};
+}
+
 /// A 60 x 60 x 12 m ruin: random boxes and pillars whose surfaces give ~90k points.
 swarm::config::Scenario benchWorld(int samples) {
   swarm::config::Scenario s;
@@ -209,38 +239,13 @@ int main(int argc, char** argv) {
     }
   }
   const double naive_ms = msSince(t0);
-  // First conflicts only (what the negotiation asks): spacetime boxes against one global bound.
-  swarm::conflict::CheckOptions first_only;
-  first_only.first_conflict_only = true;
-  t0 = Clock::now();
-  int first_conflicts = 0;
-  for (std::size_t i = 0; i < timed.size(); ++i) {
-    for (std::size_t j = i + 1; j < timed.size(); ++j) {
-      first_conflicts +=
-          swarm::conflict::checkSeparation(timed[i], timed[j], s.separation_m, first_only)
-              .inConflict();
-    }
-  }
-  const double boxes_ms = msSince(t0);
-  t0 = Clock::now();
-  int global_conflicts = 0;
-  for (std::size_t i = 0; i < timed.size(); ++i) {
-    for (std::size_t j = i + 1; j < timed.size(); ++j) {
-      global_conflicts += globalBoundConflict(timed[i], timed[j], s.separation_m);
-    }
-  }
-  const double global_ms = msSince(t0);
   out["conflict_check_64"] = {{"pairs", timed.size() * (timed.size() - 1) / 2},
                               {"ours_ms", ours_ms},
                               {"conflicts", conflicts},
                               {"fixed_1ms_sampler_ms", naive_ms},
                               {"fixed_sampler_conflicts", naive_conflicts},
-                              {"sampler_over_ours", naive_ms / ours_ms},
-                              {"first_conflict_boxes_ms", boxes_ms},
-                              {"first_conflict_global_bound_ms", global_ms},
-                              {"first_conflicts", first_conflicts},
-                              {"global_bound_conflicts", global_conflicts},
-                              {"global_bound_over_boxes", global_ms / boxes_ms}};
+                              {"sampler_over_ours", naive_ms / ours_ms}};
+  out["conflict_check_64"].update(firstConflictBoxesAgainstGlobalBound(timed, s.separation_m));
   // A swarm's case: 64 vehicles in an 8 x 8 grid of lanes 1.5 m apart cross 30 m to a grid of
   // goals, launched 0-30 s apart; each waits at its start and hovers at its goal beside its
   // neighbours (what the negotiation checks over and over).
@@ -258,30 +263,8 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < lanes.size(); ++i) {
     grid.push_back(swarm::conflict::makeTimedCurve(lanes[i], launches[i]));
   }
-  t0 = Clock::now();
-  int grid_conflicts = 0;
-  for (std::size_t i = 0; i < grid.size(); ++i) {
-    for (std::size_t j = i + 1; j < grid.size(); ++j) {
-      grid_conflicts +=
-          swarm::conflict::checkSeparation(grid[i], grid[j], s.separation_m, first_only)
-              .inConflict();
-    }
-  }
-  const double grid_boxes_ms = msSince(t0);
-  t0 = Clock::now();
-  int grid_global_conflicts = 0;
-  for (std::size_t i = 0; i < grid.size(); ++i) {
-    for (std::size_t j = i + 1; j < grid.size(); ++j) {
-      grid_global_conflicts += globalBoundConflict(grid[i], grid[j], s.separation_m);
-    }
-  }
-  const double grid_global_ms = msSince(t0);
-  out["conflict_check_grid64"] = {{"pairs", grid.size() * (grid.size() - 1) / 2},
-                                  {"first_conflict_boxes_ms", grid_boxes_ms},
-                                  {"first_conflict_global_bound_ms", grid_global_ms},
-                                  {"first_conflicts", grid_conflicts},
-                                  {"global_bound_conflicts", grid_global_conflicts},
-                                  {"global_bound_over_boxes", grid_global_ms / grid_boxes_ms}};
+  out["conflict_check_grid64"] = {{"pairs", grid.size() * (grid.size() - 1) / 2}};
+  out["conflict_check_grid64"].update(firstConflictBoxesAgainstGlobalBound(grid, s.separation_m));
   std::cout << out.dump(2) << std::endl;
   return 0;
 }

@@ -197,7 +197,10 @@ TEST_F(Fixture, WhereALostRegionBlocksEveryWayTheVehiclesHeardAreStillAvoided) {
   launch();
   const double now = kLaunch + 0.5;
   FlightThreats threats = oncomingAt(now);
-  threats.heard = threats.validate;
+  const plan::Threats heard = threats.validate;
+  // Lost vehicle 3's published trajectory: it last stood in the wall.
+  threats.lost_plans.moving.push_back(conflict::makeObstruction(
+      VehicleId(3), spline::BSpline::constant(Vec3(12, 5, 2)), clock.toSim_s(now), 1.0));
   for (double y = 0.0; y <= 10.0; y += 0.5) {
     for (double z = 0.0; z <= 5.0; z += 0.5) {
       const conflict::Obstruction wall = conflict::makeObstruction(
@@ -213,8 +216,8 @@ TEST_F(Fixture, WhereALostRegionBlocksEveryWayTheVehiclesHeardAreStillAvoided) {
   EXPECT_FALSE(plan::trajectoryClear(flight.curve(), clock.toSim_s(kLaunch), from, threats.validate,
                                      validity));
   std::string why;
-  EXPECT_TRUE(plan::trajectoryClear(flight.curve(), clock.toSim_s(kLaunch), from, threats.heard,
-                                    validity, &why))
+  EXPECT_TRUE(
+      plan::trajectoryClear(flight.curve(), clock.toSim_s(kLaunch), from, heard, validity, &why))
       << why;
   ASSERT_FALSE(lines.empty());
   EXPECT_NE(lines.back().find("not of where lost ones may be"), std::string::npos) << lines.back();

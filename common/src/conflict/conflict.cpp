@@ -9,16 +9,24 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Distance between two axis-aligned boxes (0 when they overlap): a lower bound on the distance
-/// of any point of one from any point of the other.
-double boxGap(const SpacetimeBox& a, const SpacetimeBox& b) {
-  return (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(0.0).norm();
-}
-
 /// A piece where the curve stands still at p.
-SpacetimeBox hold(double t0, double t1, const Vec3& p) { return {t0, t1, p, p, 0.0}; }
+SpacetimeBox hold(double t0, double t1, const Vec3& p) { return {t0, t1, {p, p}, 0.0}; }
 
 }  // namespace
+
+double Box::gapTo(const Box& o) const {
+  return (lo - o.hi).cwiseMax(o.lo - hi).cwiseMax(0.0).norm();
+}
+
+Box controlPointBox(const spline::BSpline& c, std::size_t first, std::size_t last) {
+  const std::vector<Vec3>& P = c.controlPoints();
+  Box b{P[first], P[first]};
+  for (std::size_t i = first + 1; i < last; ++i) {
+    b.lo = b.lo.cwiseMin(P[i]);
+    b.hi = b.hi.cwiseMax(P[i]);
+  }
+  return b;
+}
 
 Vec3 TimedCurve::positionAt(double t_abs) const { return curve->eval(t_abs - start_sim_s); }
 
@@ -34,11 +42,8 @@ std::vector<SpacetimeBox> spacetimeBoxes(const TimedCurve& c) {
   std::vector<SpacetimeBox> out{hold(-kInf, c.beginTime(), s.eval(s.tBegin()))};
   for (std::size_t k = static_cast<std::size_t>(p); k + 1 < P.size() + 1; ++k) {
     if (!(U[k + 1] > U[k])) continue;
-    SpacetimeBox b{c.start_sim_s + U[k], c.start_sim_s + U[k + 1], P[k - p], P[k - p], 0.0};
-    for (std::size_t i = k - p; i <= k; ++i) {
-      b.lo = b.lo.cwiseMin(P[i]);
-      b.hi = b.hi.cwiseMax(P[i]);
-    }
+    SpacetimeBox b{c.start_sim_s + U[k], c.start_sim_s + U[k + 1], controlPointBox(s, k - p, k + 1),
+                   0.0};
     // Hodograph control points Q_i = p·(P_{i+1} − P_i)/(u_{i+p+1} − u_{i+1}), i = k−p .. k−1.
     for (std::size_t i = k - p; i < k; ++i) {
       const double denom = U[i + p + 1] - U[i + 1];
@@ -53,10 +58,15 @@ std::vector<SpacetimeBox> spacetimeBoxes(const TimedCurve& c) {
 
 SeparationReport checkSeparation(const TimedCurve& a, const TimedCurve& b, double required_m,
                                  const CheckOptions& options) {
+  return checkSeparation(a, spacetimeBoxes(a), b, spacetimeBoxes(b), required_m, options);
+}
+
+SeparationReport checkSeparation(const TimedCurve& a, const std::vector<SpacetimeBox>& pa,
+                                 const TimedCurve& b, const std::vector<SpacetimeBox>& pb,
+                                 double required_m, const CheckOptions& options) {
   SeparationReport r;
   const double t0 = std::max(options.from_sim_s, std::min(a.beginTime(), b.beginTime()));
   const double t1 = std::max(t0, std::min(options.until_sim_s, std::max(a.endTime(), b.endTime())));
-  const std::vector<SpacetimeBox> pa = spacetimeBoxes(a), pb = spacetimeBoxes(b);
   const auto pieceAt = [t0](const std::vector<SpacetimeBox>& p) {
     std::size_t i = 0;
     while (i + 1 < p.size() && p[i].t1_sim_s <= t0) ++i;
@@ -74,7 +84,7 @@ SeparationReport checkSeparation(const TimedCurve& a, const TimedCurve& b, doubl
   double t = t0;
   while (true) {
     const double e = std::min({pa[i].t1_sim_s, pb[j].t1_sim_s, t1});
-    if (!(boxGap(pa[i], pb[j]) > target())) {
+    if (!(pa[i].box.gapTo(pb[j].box) > target())) {
       const double v_sum = std::max(pa[i].speed_bound_mps + pb[j].speed_bound_mps, 1e-9);
       const double min_step = options.tolerance_m / v_sum;
       while (true) {

@@ -12,12 +12,6 @@ namespace {
 /// Arc lengths closer than this count as equal, so the id decides.
 constexpr double kArcTieM = 1e-3;
 
-bool boxesApart(const Vec3& a_min, const Vec3& a_max, const Vec3& b_min, const Vec3& b_max,
-                double margin) {
-  const Vec3 gap = (a_min - b_max).cwiseMax(b_min - a_max).cwiseMax(0.0);
-  return gap.norm() > margin;
-}
-
 /// True when p is within required_m of a sample of the path.
 bool nearPath(const Vec3& p, const PathSamples& path, double required_m) {
   for (const Vec3& q : path.points) {
@@ -93,7 +87,7 @@ PathSamples samplePath(const spline::BSpline& curve, double spacing_m) {
 PairPriority pairPriority(VehicleId a, const PathSamples& pa, VehicleId b, const PathSamples& pb,
                           double required_m) {
   PairPriority r;
-  if (boxesApart(pa.box_min, pa.box_max, pb.box_min, pb.box_max, required_m)) return r;
+  if (Box{pa.box_min, pa.box_max}.gapTo(Box{pb.box_min, pb.box_max}) > required_m) return r;
   const std::size_t ia = firstApproach(pa, pb, required_m);
   if (ia == pa.points.size()) return r;
   const std::size_t ib = firstApproach(pb, pa, required_m);
@@ -187,33 +181,18 @@ std::vector<VehicleId> rankVehicles(std::vector<RankEntry> entries, double requi
 }
 
 bool hullsApart(const spline::BSpline& a, const spline::BSpline& b, double required_m) {
-  auto box = [](const spline::BSpline& s, Vec3& lo, Vec3& hi) {
-    lo = hi = s.controlPoints().front();
-    for (const Vec3& p : s.controlPoints()) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-  };
-  Vec3 a_lo, a_hi, b_lo, b_hi;
-  box(a, a_lo, a_hi);
-  box(b, b_lo, b_hi);
-  return boxesApart(a_lo, a_hi, b_lo, b_hi, required_m);
+  const std::size_t na = a.controlPoints().size(), nb = b.controlPoints().size();
+  return controlPointBox(a, 0, na).gapTo(controlPointBox(b, 0, nb)) > required_m;
 }
 
 namespace {
 
 /// The box of each window of p + 1 consecutive control points (one per span).
-std::vector<std::pair<Vec3, Vec3>> windowBoxes(const spline::BSpline& c) {
-  const std::vector<Vec3>& P = c.controlPoints();
+std::vector<Box> windowBoxes(const spline::BSpline& c) {
   const std::size_t w = static_cast<std::size_t>(c.degree()) + 1;
-  std::vector<std::pair<Vec3, Vec3>> out;
-  for (std::size_t k = 0; k + w <= P.size(); ++k) {
-    Vec3 lo = P[k], hi = P[k];
-    for (std::size_t i = k + 1; i < k + w; ++i) {
-      lo = lo.cwiseMin(P[i]);
-      hi = hi.cwiseMax(P[i]);
-    }
-    out.emplace_back(lo, hi);
+  std::vector<Box> out;
+  for (std::size_t k = 0; k + w <= c.controlPoints().size(); ++k) {
+    out.push_back(controlPointBox(c, k, k + w));
   }
   return out;
 }
@@ -222,10 +201,10 @@ std::vector<std::pair<Vec3, Vec3>> windowBoxes(const spline::BSpline& c) {
 
 bool neverMeet(const spline::BSpline& a, const spline::BSpline& b, double required_m) {
   if (hullsApart(a, b, required_m)) return true;
-  const auto wa = windowBoxes(a), wb = windowBoxes(b);
-  for (const auto& [alo, ahi] : wa) {
-    for (const auto& [blo, bhi] : wb) {
-      if (!boxesApart(alo, ahi, blo, bhi, required_m)) return false;
+  const std::vector<Box> wa = windowBoxes(a), wb = windowBoxes(b);
+  for (const Box& x : wa) {
+    for (const Box& y : wb) {
+      if (!(x.gapTo(y) > required_m)) return false;
     }
   }
   return true;
@@ -256,6 +235,7 @@ SeparationReport checkAgainst(const TimedCurve& mine, const Obstruction& o) {
 std::optional<FirstConflict> firstConflict(const TimedCurve& mine,
                                            const std::vector<Obstruction>& higher) {
   std::optional<FirstConflict> first;
+  const std::vector<SpacetimeBox> mine_boxes = spacetimeBoxes(mine);
   for (const Obstruction& o : higher) {
     if (hullsApart(*mine.curve, o.curve, o.required_m)) continue;
     // Only a conflict earlier than the earliest found so far matters: check up to it.
@@ -263,7 +243,9 @@ std::optional<FirstConflict> firstConflict(const TimedCurve& mine,
     if (first) window.until_sim_s = std::min(window.until_sim_s, first->t_sim_s);
     window.first_conflict_only = true;
     if (window.until_sim_s < window.from_sim_s) continue;
-    const SeparationReport s = checkSeparation(mine, o.timed(), o.required_m, window);
+    const TimedCurve theirs = o.timed();
+    const SeparationReport s =
+        checkSeparation(mine, mine_boxes, theirs, spacetimeBoxes(theirs), o.required_m, window);
     if (s.inConflict() && (!first || *s.t_conflict_s < first->t_sim_s)) {
       first = FirstConflict{o.id, *s.t_conflict_s};
     }

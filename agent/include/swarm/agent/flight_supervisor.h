@@ -41,12 +41,12 @@ struct FlightThreats {
   std::vector<roadmap::KeepOut> standing;
   /// The published trajectories of lost peers: cut off, they most likely fly on by them.
   plan::Threats lost_plans;
+  /// `validate` without the lost peers (those of lost_plans): their trajectories and the regions
+  /// they may be in. When nothing clears those, a replan still keeps clear of these.
+  plan::Threats heard() const;
   /// Where other vehicles still have to pass (their paths ahead and their goals): a vehicle that
   /// must wait does not wait there, it makes way (plan::makeWay).
   std::vector<roadmap::KeepOut> needed;
-  /// `validate` without the lost peers (their trajectories and the regions they may be in):
-  /// when nothing clears those, the replan still keeps clear of the vehicles surely there.
-  plan::Threats heard;
 };
 
 /// Reads the wall clock (UNIX seconds) in the middle of a step. Empty: the step's time stands for
@@ -99,9 +99,9 @@ class FlightSupervisor {
   int replans() const { return replans_; }
 
  private:
-  /// When no replan clears `validate` because of a lost peer: the replan that clears
-  /// FlightThreats::heard, if the current trajectory meets a vehicle heard; else not ok.
-  plan::ReplanResult clearOfTheHeard(const plan::ReplanInput& in, const FlightThreats& threats,
+  /// When no replan clears `validate` because of a lost peer: the replan that clears `heard`
+  /// (FlightThreats::heard), if the current trajectory meets a vehicle heard; else not ok.
+  plan::ReplanResult clearOfTheHeard(const plan::ReplanInput& in, const plan::Threats& heard,
                                      const plan::ValidityChecker& validity,
                                      const plan::PlanOptions& plan) const;
   FlightOptions options_;

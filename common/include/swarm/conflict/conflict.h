@@ -29,16 +29,29 @@ struct TimedCurve {
   double endTime() const { return start_sim_s + curve->tEnd(); }
 };
 
+/// The curve flown from start_sim_s.
 TimedCurve makeTimedCurve(const spline::BSpline& curve, double start_sim_s);
 
+/// An axis-aligned box.
+struct Box {
+  Vec3 lo = Vec3::Zero();
+  Vec3 hi = Vec3::Zero();
+  /// Distance to `o` (0 when they overlap): no point of one is nearer any point of the other.
+  double gapTo(const Box& o) const;
+};
+
+/// The box of control points [first, last) of c. By the convex hull property it holds the curve
+/// wherever only those points act, whatever the knots: over a span, its p + 1 points; over the
+/// whole curve, all of them.
+Box controlPointBox(const spline::BSpline& c, std::size_t first, std::size_t last);
+
 /// One knot span of a timed curve, or its hold before the start or after the end: the curve lies
-/// in the box of the span's control points there (convex hull property) and its speed is at most
-/// the largest norm of the span's hodograph control points. Together the pieces cover all time.
+/// in the box of the span's control points there and its speed is at most the largest norm of
+/// the span's hodograph control points. Together the pieces cover all time.
 struct SpacetimeBox {
   double t0_sim_s = 0.0;
   double t1_sim_s = 0.0;
-  Vec3 lo = Vec3::Zero();
-  Vec3 hi = Vec3::Zero();
+  Box box;
   double speed_bound_mps = 0.0;
 };
 
@@ -79,5 +92,10 @@ struct CheckOptions {
 /// running minimum keeps the reported minimum within min_accuracy_m.
 SeparationReport checkSeparation(const TimedCurve& a, const TimedCurve& b, double required_m,
                                  const CheckOptions& options = {});
+/// The same check with each curve's spacetimeBoxes given (one curve checked against many
+/// computes its own once).
+SeparationReport checkSeparation(const TimedCurve& a, const std::vector<SpacetimeBox>& a_boxes,
+                                 const TimedCurve& b, const std::vector<SpacetimeBox>& b_boxes,
+                                 double required_m, const CheckOptions& options = {});
 
 }  // namespace swarm::conflict
