@@ -710,10 +710,13 @@ TEST(SwarmNegotiation, LateJoinerDoesNotWaitForAVehicleThatArrivedAndLeft) {
   for (std::size_t i = 0; i + 1 < s.scenario.vehicles.size(); ++i)
     s.add(s.scenario.vehicles[i], t0);
   std::optional<std::size_t> gone;  // the first to finish leaves; the late joiner comes then
+  bool others_flying = false;
   for (double now = t0; now < t0 + s.scenario.runtime.timeout_wall_s + 1.0; now += 0.05) {
     for (std::size_t i = 0; !gone && i < s.vehicles.size(); ++i) {
       if (!s.vehicles[i]->finished()) continue;
       gone = i;
+      others_flying = std::any_of(s.vehicles.begin(), s.vehicles.end(),
+                                  [](const auto& v) { return !v->finished(); });
       s.bus.leave(s.scenario.vehicles[i].id);
       s.add(s.scenario.vehicles.back(), now);
     }
@@ -726,7 +729,7 @@ TEST(SwarmNegotiation, LateJoinerDoesNotWaitForAVehicleThatArrivedAndLeft) {
     if (gone && all) break;
   }
   ASSERT_TRUE(gone);
-  ASSERT_LT(*gone + 1, s.vehicles.size() - 1) << "someone must still be flying when it left";
+  ASSERT_TRUE(others_flying) << "someone must still be flying when it left";
   EXPECT_EQ(s.vehicles.back()->phase(), msg::Phase::kArrived) << s.vehicles.back()->failureReason();
   const VehicleId left = s.scenario.vehicles[*gone].id;
   EXPECT_FALSE(anyContains(s.warnings, "vehicle " + std::to_string(left.value()) + " is heard"));

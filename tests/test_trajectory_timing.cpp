@@ -106,6 +106,26 @@ TEST(TimedFit, StraightPathNearTheBound) {
   EXPECT_GE(messageCompression(s), 50.0);
 }
 
+/// A rest ramp far shorter than its segment still ends on a timing point: da1_crop6's vehicle 6
+/// (30 m straight at v_max 0.6 m/s, a_max 1 m/s²: ramps of 0.18 m, 0.6 % of the segment) was
+/// planned at 2.22 × T* when such a ramp was dropped and the segment flew as one smooth bump.
+/// Long low-speed straights stay above the 1.10 of the 20 m case (1.13 here; 80 m at 0.6 m/s:
+/// 1.33): the cruise is one long piece whose speed bulges past the ramp's knot.
+TEST(TimedFit, AShortRestRampOnALongSegmentStillEndsOnAPoint) {
+  for (const double length : {12.0, 30.0}) {
+    FitOptions o = unitLimits();
+    o.v_max_mps = 0.6;
+    const std::vector<Vec3> w{Vec3(0, 0, 1), Vec3(length, 0, 1)};
+    const BSpline s = planned(w, o);
+    const double bound = restToRestTimeBound(length, o.v_max_mps, o.a_max_mps2);
+    std::cout << "straight " << length << " m at 0.6 m/s: " << s.duration() << " s, ratio "
+              << s.duration() / bound << "\n";
+    EXPECT_LE(s.duration(), 1.15 * bound) << length << " m";
+    expectWithinLimits(s, o, std::to_string(length) + " m");
+    EXPECT_GE(messageCompression(s), 50.0) << length << " m";
+  }
+}
+
 TEST(TimedFit, LAndZigzagPaths) {
   const FitOptions o = unitLimits();
   const std::vector<std::vector<Vec3>> paths{

@@ -408,7 +408,13 @@ std::vector<Vec3> withTimingWaypoints(const std::vector<Vec3>& w, const FitOptio
   for (std::size_t i = 0; i < n; ++i) {
     const double d = p.length_m[i];
     std::vector<double> at;
-    auto add = [&](double s) {
+    // The ramp from rest at the path's start and to rest at its end moves to the spacing when it
+    // is shorter: a ramp of v²/2a = 0.18 m on a 30 m segment (v_max 0.6 m/s) must still end on
+    // a point, or the segment is one smooth bump at a third of the speed (da1_crop6 vehicle 6:
+    // 2.22 × T*). Elsewhere a short ramp (to or from a corner speed) is left out: points that
+    // close to a corner stiffen the curve there.
+    auto add = [&](double s, bool rest_ramp = false) {
+      if (rest_ramp) s = std::clamp(s, kMinTimingSpacing * d, (1.0 - kMinTimingSpacing) * d);
       if (s < kMinTimingSpacing * d || s > (1.0 - kMinTimingSpacing) * d) return;
       for (double q : at) {
         if (std::abs(q - s) < kMinTimingSpacing * d) return;
@@ -417,8 +423,8 @@ std::vector<Vec3> withTimingWaypoints(const std::vector<Vec3>& w, const FitOptio
     };
     const double accel_end = ph[i].accel_m;
     const double brake_start = d - ph[i].brake_m;
-    add(accel_end);
-    add(brake_start);
+    add(accel_end, i == 0);
+    add(brake_start, i + 1 == n);
     add(0.5 * accel_end);
     add(0.5 * (brake_start + d));
     if (static_cast<int>(at.size()) > o.max_timing_waypoints_per_segment) {
