@@ -231,5 +231,21 @@ TEST(Scenario, ShippedScenariosLoad) {
   }
 }
 
+/// The state beacon's rate follows the swarm's size: a small swarm keeps runtime.state_rate_hz,
+/// a large one keeps each vehicle's receptions within kStateReceptionBudgetHz, and no swarm goes
+/// below three periods per peer_silence_s.
+TEST(Scenario, StateRateKeepsEachVehiclesReceptionsWithinTheBudget) {
+  const std::string dir = std::string(SWARM_SOURCE_DIR) + "/configs/scenarios/";
+  const Scenario small = loadScenario(dir + "corridor5.yaml");
+  EXPECT_DOUBLE_EQ(small.stateRateHz(), small.runtime.state_rate_hz);
+  const Scenario large = loadScenario(dir + "swarm64.yaml");
+  EXPECT_LT(large.stateRateHz(), large.runtime.state_rate_hz);
+  EXPECT_LE(large.stateRateHz() * 63.0, kStateReceptionBudgetHz + 1e-9);
+  EXPECT_GE(large.stateRateHz() * large.runtime.peer_silence_wall_s, 3.0);
+  Scenario huge = large;
+  while (huge.vehicles.size() < 400) huge.vehicles.push_back(huge.vehicles.back());
+  EXPECT_DOUBLE_EQ(huge.stateRateHz(), 3.0 / huge.runtime.peer_silence_wall_s);
+}
+
 }  // namespace
 }  // namespace swarm::config

@@ -82,7 +82,7 @@ Vehicle::Vehicle(const config::Scenario& scenario, VehicleId id, plan::World& wo
       launch_(options_.launch, id, boot_time_s),
       obstacles_(options_.obstacles, log_),
       flight_(options_.flight, scenario.vehicle(id)->goal_m, clock_, log_, std::move(wall_now)),
-      beacon_(transport, id, scenario.runtime.state_rate_hz, clock_) {}
+      beacon_(transport, id, scenario.stateRateHz(), clock_) {}
 
 void Vehicle::step(double now_s) {
   if (finished_) return;
@@ -361,7 +361,8 @@ bool Vehicle::reroute(const std::vector<conflict::Obstruction>& higher, double l
       negotiator_.keepOutOf(negotiator_.standingRegions(higher, goal)) ||
       (blocker && negotiator_.meetsHeadOn(higher, *blocker) &&
        negotiator_.keepOutOf(negotiator_.pathRegions(higher, *blocker, start(), goal)));
-  if (!grew) return false;
+  const bool retry = !grew && negotiator_.mayRetryReroute();
+  if (!grew && !retry) return false;
   const std::string around =
       std::to_string(negotiator_.keepOuts().size()) +
       " regions where vehicles or strangers stand still or vehicles fly head-on";
@@ -379,8 +380,10 @@ bool Vehicle::reroute(const std::vector<conflict::Obstruction>& higher, double l
     if (negotiator_.adoptIfResolves(std::move(*p.spline), std::move(p.waypoints),
                                     std::move(p.waypoint_times), higher, launch_sim_s)) {
       ++reroutes_;
-      log_("info", "re-routed around " + around + (margin < 1.0 ? ", keeping nearer them" : "") +
-                       ": " + fmt(negotiator_.base().length_m()) + " m, stretch " +
+      if (retry) negotiator_.retriedRerouteAdopted();
+      log_("info", std::string(retry ? "re-routed again" : "re-routed") + " around " + around +
+                       (margin < 1.0 ? ", keeping nearer them" : "") + ": " +
+                       fmt(negotiator_.base().length_m()) + " m, stretch " +
                        fmt(negotiator_.timing().factor) + ", delay " +
                        fmt(negotiator_.timing().delay_s) + " s");
       return true;

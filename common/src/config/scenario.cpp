@@ -522,6 +522,12 @@ const VehicleSpec* Scenario::vehicle(VehicleId id) const {
   return nullptr;
 }
 
+double Scenario::stateRateHz() const {
+  const double peers = static_cast<double>(std::max<std::size_t>(vehicles.size(), 2) - 1);
+  const double floor_hz = std::min(runtime.state_rate_hz, 3.0 / runtime.peer_silence_wall_s);
+  return std::max(std::min(runtime.state_rate_hz, kStateReceptionBudgetHz / peers), floor_hz);
+}
+
 void Scenario::validate() const {
   const Scenario& s = *this;
   if (name.empty()) fail(s, "name", "must not be empty", "");

@@ -133,7 +133,17 @@ struct Scenario {
   void validate() const;
   /// The vehicle with this id, or nullptr.
   const VehicleSpec* vehicle(VehicleId id) const;
+  /// The rate every vehicle announces its state at: runtime.state_rate_hz, lowered in a swarm
+  /// so large that each vehicle would receive more than kStateReceptionBudgetHz states a
+  /// second, never below three periods per runtime.peer_silence_s (the silence still tells a
+  /// lost peer).
+  double stateRateHz() const;
 };
+
+/// States per second one vehicle receives from the whole swarm at most (stateRateHz). Their
+/// traffic grows with the square of the swarm: 64 vehicles at 20 Hz on one 2-core machine
+/// delivered 80 000 states a second and spent most of their CPU in Fast DDS doing it.
+inline constexpr double kStateReceptionBudgetHz = 320.0;
 
 /// Reads and validates a scenario file: unknown keys, missing fields, wrong types and bad
 /// values all raise ScenarioError with "<file>: <field>: <problem> (<value>)".

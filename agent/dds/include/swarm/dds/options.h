@@ -33,12 +33,13 @@ struct DdsOptions {
   /// "ip:port" of a `fastdds discovery -i 0` server (server id 0 fixes its GUID prefix).
   std::string discovery_server = "127.0.0.1:11811";
   /// Participant lease: a silent participant is dropped after this long (Fast DDS: 20 s).
-  /// Long on purpose: a killed vehicle is found by its writer's liveliness (liveliness_lease_s),
-  /// so a starved receiver (33 processes on 2 cores) need not drop live peers. Dropping or
-  /// removing a participant is where Fast DDS 2.9 can abort (an assertion in
-  /// PDP::check_remote_participant_liveliness when a lease timer races the removal); the long
-  /// lease removes one cause, not the abort itself (docs/benchmarks.md, swarm32).
-  double participant_lease_s = 10.0;
+  /// Long on purpose: a killed vehicle is found by its writer's liveliness (liveliness_lease_s)
+  /// and its silent states, so a starved receiver need not drop live peers. Fast DDS 2.9 aborts
+  /// a process (an assertion in PDP::check_remote_participant_liveliness) when a remote
+  /// participant's lease timer fires while that participant is being removed, as when a vehicle
+  /// that arrived leaves: the timer fires once per lease, so the chance of the race falls with
+  /// the lease. At 10 s, one to three of 64 agents aborted per swarm64 run as the others left.
+  double participant_lease_s = 120.0;
   /// Participant announcements: often, so a participant that missed another's first
   /// announcements (loss, a late start) discovers it within a second.
   double participant_announcement_s = 2.5 / 3.0;
