@@ -12,6 +12,7 @@ add_library(swarm_vehicle
   src/peer_table.cpp
   src/rejoin_policy.cpp
   src/state_beacon.cpp
+  src/swarm_simulation.cpp
   src/vehicle.cpp
 )
 target_include_directories(swarm_vehicle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

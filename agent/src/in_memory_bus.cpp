@@ -10,7 +10,14 @@ class InMemoryBus::Endpoint : public Transport {
   void publishTrajectory(const msg::Trajectory& t) override { bus_.deliver(id_, t); }
   void publishState(const msg::VehicleState& s) override { bus_.deliver(id_, s); }
   void publishObstacle(const msg::Obstacle& o) override { bus_.deliver(id_, o); }
-  Inbox poll() override { return std::exchange(inbox_, Inbox{}); }
+  Inbox poll() override {
+    Inbox out = std::exchange(inbox_, Inbox{});
+    if (bus_.now_) {
+      const double now = bus_.now_();
+      for (double& arrived : out.state_ages_wall_s) arrived = now - arrived;
+    }
+    return out;
+  }
   bool rejoin() override {
     bus_.replayLatest();
     return true;
@@ -65,7 +72,10 @@ void InMemoryBus::deliver(VehicleId from, const msg::Trajectory& t) {
 
 void InMemoryBus::deliver(VehicleId from, const msg::VehicleState& s) {
   for (auto& [id, e] : endpoints_) {
-    if (id != from) e->inbox().states.push_back(s);
+    if (id == from) continue;
+    e->inbox().states.push_back(s);
+    // Until poll the age field holds the arrival time (poll turns it into the age).
+    if (now_) e->inbox().state_ages_wall_s.push_back(now_());
   }
 }
 

@@ -260,6 +260,15 @@ bool Negotiator::keepOutOf(const std::vector<roadmap::KeepOut>& regions) {
   return grew;
 }
 
+bool Negotiator::mayRetryReroute() const {
+  if (retried_reroutes_ >= kMaxRetriedReroutes || keep_out_.empty()) return false;
+  const std::vector<Vec3>& route = base_->route;
+  for (std::size_t i = 0; i + 1 < route.size(); ++i) {
+    if (roadmap::entersKeepOut(route[i], route[i + 1], keep_out_)) return true;
+  }
+  return false;
+}
+
 bool Negotiator::adoptIfResolves(spline::BSpline curve, std::vector<Vec3> route,
                                  std::vector<double> route_times,
                                  const std::vector<conflict::Obstruction>& obstructions,

@@ -106,6 +106,20 @@ TEST_F(Fixture, AJitteredStandingPositionIsNotANewRegion) {
   EXPECT_EQ(negotiator.keepOuts().size(), 3u);
 }
 
+/// A route kept out of regions is tried again, although none is new, while the base route still
+/// enters one; a bounded number of times, so re-routes stay finite.
+TEST_F(Fixture, AKnownRegionOnTheBasePathIsWorthRetryingABoundedNumberOfTimes) {
+  EXPECT_FALSE(negotiator.mayRetryReroute()) << "no region kept out of";
+  const double r = kRequired * NegotiatorOptions{}.keep_out_margin;
+  negotiator.keepOutOf({{Vec3(10, 6, 2), r}});
+  EXPECT_FALSE(negotiator.mayRetryReroute()) << "the base route keeps clear of it";
+  negotiator.keepOutOf({{Vec3(10, 0.5, 2), r}});
+  for (int i = 0; i < Negotiator::kMaxRetriedReroutes; ++i) {
+    EXPECT_TRUE(negotiator.mayRetryReroute()) << i;
+    negotiator.retriedRerouteAdopted();
+  }
+  EXPECT_FALSE(negotiator.mayRetryReroute()) << "the bound";
+}
 /// Vehicle 2, ranked above, crawls across the base path (0,0,2)–(20,0,2) at x = 10 (0.1 m/s,
 /// within 2 m of the path from 10 s to 50 s); the base flies there at 10 s, so waiting costs
 /// about 40 s.

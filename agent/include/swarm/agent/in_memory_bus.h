@@ -33,6 +33,11 @@ class InMemoryBus {
   /// history leaves with it), and nobody is told the vehicle was lost.
   void leave(VehicleId vehicle);
   void setFilter(Filter f) { filter_ = std::move(f); }
+  /// Stamps each state's arrival with this clock (wall seconds) and reports its age at poll, as
+  /// the DDS listener does; without one, poll time counts as arrival. A harness that steps its
+  /// vehicles at different rates (emulating a loaded machine) sets it, so a slow poller reads
+  /// the states' true arrival, not its own lateness.
+  void setClock(std::function<double()> now) { now_ = std::move(now); }
   /// A late match (a handshake completing, or an endpoint rejoining): every endpoint receives
   /// the latest trajectory of every other vehicle again, through the filter, as TRANSIENT_LOCAL
   /// delivers on matching.
@@ -50,6 +55,7 @@ class InMemoryBus {
   std::map<VehicleId, msg::Trajectory> latest_;
   std::map<std::uint32_t, msg::Obstacle> obstacles_;
   Filter filter_;
+  std::function<double()> now_;
   std::size_t published_ = 0;
 };
 

@@ -140,6 +140,15 @@ class Negotiator {
   bool keepOutOf(const std::vector<roadmap::KeepOut>& regions);
   /// Every region kept out of so far.
   const std::vector<roadmap::KeepOut>& keepOuts() const { return keep_out_; }
+  /// Whether a re-route around the regions already kept out of is worth trying although none is
+  /// new: the base route still enters one (a route around them was found while timing could
+  /// not yet pass vehicles that still moved through it, and was left; swarm64's last vehicle
+  /// relaunched for 400 s beside two parked ones), and fewer than kMaxRetriedReroutes such
+  /// retries were adopted (a bound, so re-routes stay finite: conflict/negotiation.h).
+  bool mayRetryReroute() const;
+  /// A retried re-route was adopted.
+  void retriedRerouteAdopted() { ++retried_reroutes_; }
+  static constexpr int kMaxRetriedReroutes = 4;
   /// Tries `curve` as the new base plan: adopted, with its rescaling, only when that resolves
   /// every obstruction (the project's rule, not the thesis's, which only rescales: where no timing
   /// separates two vehicles, the lower one re-routes).
@@ -189,6 +198,7 @@ class Negotiator {
   std::vector<roadmap::KeepOut> keep_out_;
   std::set<VehicleId> paths_kept_out_of_;
   std::set<VehicleId> detoured_around_;
+  int retried_reroutes_ = 0;
   /// Whether each peer's path meets the base path, by peer revision (paths change only with a
   /// new revision; the cache empties with a new base).
   std::map<VehicleId, std::pair<std::uint32_t, bool>> meets_;

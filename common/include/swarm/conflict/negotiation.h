@@ -25,8 +25,11 @@
 /// vehicles swapping along one line), as a query-time keep-out on the shared roadmap. It
 /// re-routes only when that set of regions has grown, and adopts the new path only when its
 /// rescaling resolves. The regions come from the finitely many trajectories of a finite swarm
-/// (a blocker's path is added at most once per blocker id), and each vehicle's set only grows,
-/// so every vehicle re-routes finitely often; a new path changes the geometry, so ranks may
+/// (a blocker's path is added at most once per blocker id), and each vehicle's set only grows;
+/// besides, while its path still enters a region it keeps out of (the route around them was
+/// tried while vehicles still moved through its way, and left), it tries again, adopting such a
+/// retry at most agent::Negotiator::kMaxRetriedReroutes times. So every vehicle re-routes
+/// finitely often; a new path changes the geometry, so ranks may
 /// change once per re-route, and after the last re-route of the swarm the argument above
 /// applies unchanged: negotiation still terminates.
 ///

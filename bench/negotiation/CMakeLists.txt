@@ -1,0 +1,2 @@
+add_executable(swarm_bench_negotiation main.cpp)
+target_link_libraries(swarm_bench_negotiation PRIVATE swarm_vehicle CLI11::CLI11 nlohmann_json::nlohmann_json)
