@@ -27,8 +27,9 @@ void expectAllHomeAndApart(const config::Scenario& s, const SimulationResult& r,
 
 /// swarm64 at its own time scale, every loop at full rate and then each vehicle on a loop of up
 /// to a second (one twentieth of the rate): the swarm64 real-process runs saw state delays of
-/// 0.5 s and more on 2 cores. Before the retried re-route, a vehicle beside two parked ones
-/// relaunched until its timeout.
+/// 0.5 s and more on 2 cores. Before the bus stamped state arrivals, a slow poller read its
+/// own lateness as a clock offset, widened the separation to 5 m and relaunched until its
+/// timeout.
 TEST(SwarmSimulation, Swarm64ArrivesApartOnLoopsUpToASecond) {
   const config::Scenario s = scenario("swarm64");
   for (const int ticks : {1, 10, 20}) {
