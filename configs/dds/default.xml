@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
 default.xml: one host. Builtin transports (shared memory + UDPv4), multicast
-discovery, data sharing allowed; participant lease 10 s, announcements every 0.83 s.
+discovery, data sharing allowed; participant lease 120 s, announcements every 0.83 s.
 
 Used by swarm processes through DdsOptions::profiles_file (agent/scenario configuration) and
 loadable by any Fast DDS 2.9 tool via FASTRTPS_DEFAULT_PROFILES_FILE.
@@ -22,7 +22,7 @@ dds_profiles_test checks they agree (tests/dds/dds_xml_check.cpp).
         <builtin>
           <discovery_config>
             <leaseDuration>
-              <sec>10</sec>
+              <sec>120</sec>
               <nanosec>0</nanosec>
             </leaseDuration>
             <leaseAnnouncement>

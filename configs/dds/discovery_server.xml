@@ -46,7 +46,7 @@ dds_profiles_test checks they agree (tests/dds/dds_xml_check.cpp).
               </RemoteServer>
             </discoveryServersList>
             <leaseDuration>
-              <sec>10</sec>
+              <sec>120</sec>
               <nanosec>0</nanosec>
             </leaseDuration>
             <leaseAnnouncement>

@@ -32,7 +32,7 @@ dds_profiles_test checks they agree (tests/dds/dds_xml_check.cpp).
         <builtin>
           <discovery_config>
             <leaseDuration>
-              <sec>10</sec>
+              <sec>120</sec>
               <nanosec>0</nanosec>
             </leaseDuration>
             <leaseAnnouncement>

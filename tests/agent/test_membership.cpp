@@ -200,6 +200,21 @@ TEST(MembershipOptions, ValidateNamesTheField) {
   }
 }
 
+/// A bound sender silent for the limit is named, so a new claimant may release it; one heard
+/// lately, or one that said it finished, is not.
+TEST(SenderBinding, OnlyASilentUnfinishedSenderIsNamedSilent) {
+  SenderBinding b;
+  EXPECT_FALSE(b.silentSender(VehicleId(3), 100.0, 5.0)) << "nobody bound";
+  ASSERT_TRUE(b.claim(VehicleId(3), "real"));
+  b.heard(VehicleId(3), 100.0);
+  EXPECT_FALSE(b.silentSender(VehicleId(3), 104.0, 5.0)) << "heard 4 s ago";
+  EXPECT_EQ(b.silentSender(VehicleId(3), 106.0, 5.0), "real");
+  b.heard(VehicleId(3), 105.5);
+  EXPECT_FALSE(b.silentSender(VehicleId(3), 106.0, 5.0)) << "heard again";
+  b.markFinished(VehicleId(3));
+  EXPECT_FALSE(b.silentSender(VehicleId(3), 200.0, 5.0)) << "it said it arrived";
+}
+
 TEST(SenderBinding, FirstSenderHoldsTheIdUntilItsLivelinessIsLost) {
   SenderBinding b;
   EXPECT_TRUE(b.claim(VehicleId(3), "real"));

@@ -77,6 +77,10 @@ std::string nameOf(const Id& id) {
   return out.str();
 }
 
+/// A bound participant silent this long (wall seconds) yields its vehicle id to another that
+/// claims it: five times the liveliness lease, and at least 15 states at the lowest state rate.
+constexpr double kSilentBinding_s = 5.0;
+
 /// UNIX time now, seconds (the validators' plausibility window for start times).
 double wallNow_s() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -98,6 +102,7 @@ class Mailbox {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!mayClaim(t.vehicle, "trajectory", writer)) return;
     const std::string participant = nameOf(writer.guidPrefix);
+    releaseIfSilent(t.vehicle, participant);
     if (!binding_.boundTo(t.vehicle) && !msg::validateTrajectory(t, wallNow_s()).empty()) {
       // An invalid sample binds nothing: the receiver rejects and counts it.
       deliver(std::move(t), writer, nameOf(writer));
@@ -108,6 +113,7 @@ class Mailbox {
       refuse(t.vehicle, "trajectory", writer);
       return;
     }
+    binding_.heard(t.vehicle, steadyNow_s());
     deliver(std::move(t), writer, nameOf(writer));
   }
   /// Records a decoded state, or reports it refused as pushTrajectory does.
@@ -115,10 +121,12 @@ class Mailbox {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!mayClaim(s.vehicle, "state", writer)) return;
     const bool binds = binding_.boundTo(s.vehicle) || msg::validateState(s).empty();
+    if (binds) releaseIfSilent(s.vehicle, nameOf(writer.guidPrefix));
     if (binds && !binding_.claim(s.vehicle, nameOf(writer.guidPrefix))) {
       refuse(s.vehicle, "state", writer);
       return;
     }
+    if (binds) binding_.heard(s.vehicle, steadyNow_s());
     if (binds && (s.phase == msg::Phase::kArrived || s.phase == msg::Phase::kFailed)) {
       binding_.markFinished(s.vehicle);
     }
@@ -232,12 +240,29 @@ class Mailbox {
         {vehicle, kind, nameOf(writer), binding_.boundTo(vehicle).value_or("")});
   }
 
+  /// Another participant claims `vehicle` while its bound one has been silent for
+  /// kSilentBinding_s: the bound one is released as lost (its successor's latest trajectory is
+  /// delivered), so a restarted vehicle is heard without waiting for the dead participant's lease.
+  void releaseIfSilent(VehicleId vehicle, const std::string& claimant) {
+    const std::optional<std::string> silent =
+        binding_.silentSender(vehicle, steadyNow_s(), kSilentBinding_s);
+    if (silent && *silent != claimant) releaseSender(*silent, false);
+  }
+
+  static double steadyNow_s() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+
   /// Frees the ids bound to writer's participant (see SenderBinding::release); a successor's
   /// trajectory is delivered, a vehicle without one is reported lost unless it left in order.
   /// Returns the vehicles released.
   std::set<VehicleId> release(const GUID_t& writer, bool orderly) {
+    return releaseSender(nameOf(writer.guidPrefix), orderly);
+  }
+  std::set<VehicleId> releaseSender(const std::string& participant, bool orderly) {
     std::set<VehicleId> released;
-    for (agent::SenderBinding::Release& r : binding_.release(nameOf(writer.guidPrefix), orderly)) {
+    for (agent::SenderBinding::Release& r : binding_.release(participant, orderly)) {
       released.insert(r.vehicle);
       if (r.successor) {
         GUID_t successor;

@@ -40,6 +40,25 @@ class SenderBinding {
   /// The bound sender of `vehicle` said it arrived or failed (see the class comment).
   void markFinished(VehicleId vehicle) { finished_[vehicle] = true; }
 
+  /// A sample of `vehicle` from its bound sender was accepted at now_s (any monotonic clock).
+  void heard(VehicleId vehicle, double now_s) { heard_s_[vehicle] = now_s; }
+
+  /// The sender bound to `vehicle`, when nothing of it was accepted for silence_s up to now_s
+  /// and it did not say it finished: as good as lost, so another sender's claim may release it
+  /// (release(), not orderly). Fast DDS 2.9 can miss a killed writer's liveliness loss with
+  /// several writers per participant; the dead participant then lingered until its lease
+  /// expired, and a vehicle restarted at once was refused that long (Faults, with a 120 s lease).
+  std::optional<std::string> silentSender(VehicleId vehicle, double now_s, double silence_s) const {
+    const auto bound = bound_.find(vehicle);
+    const auto heard = heard_s_.find(vehicle);
+    const auto finished = finished_.find(vehicle);
+    if (bound == bound_.end() || heard == heard_s_.end() ||
+        (finished != finished_.end() && finished->second) || now_s - heard->second <= silence_s) {
+      return std::nullopt;
+    }
+    return bound->second;
+  }
+
   /// The sender bound to `vehicle`, if any.
   std::optional<std::string> boundTo(VehicleId vehicle) const {
     const auto it = bound_.find(vehicle);
@@ -67,6 +86,7 @@ class SenderBinding {
         continue;
       }
       finished_.erase(it->first);
+      heard_s_.erase(it->first);
       Release r{it->first, std::nullopt, {}};
       const auto p = pending_.find(it->first);
       if (p != pending_.end() && p->second.sender != sender) {
@@ -93,6 +113,7 @@ class SenderBinding {
   std::map<VehicleId, std::string> bound_;
   std::map<VehicleId, Pending> pending_;
   std::map<VehicleId, bool> finished_;
+  std::map<VehicleId, double> heard_s_;  ///< last accepted sample of the bound sender
 };
 
 }  // namespace swarm::agent
