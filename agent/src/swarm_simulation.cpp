@@ -63,8 +63,10 @@ SimulationResult simulateSwarm(const config::Scenario& scenario, const Simulatio
   r.vehicles = vehicles.size();
   std::mt19937 draw(options.seed);
   std::uniform_int_distribution<int> period(1, options.max_loop_ticks);
-  for (std::size_t i = 0; i < vehicles.size(); ++i) r.loop_ticks.push_back(period(draw));
+  std::vector<int> loop_ticks;
+  for (std::size_t i = 0; i < vehicles.size(); ++i) loop_ticks.push_back(period(draw));
   std::vector<double> cpu(vehicles.size(), 0.0);
+  std::vector<Vec3> bodies(vehicles.size());
   r.min_separation_m = std::numeric_limits<double>::infinity();
   const double end = kBootWallS + scenario.runtime.timeout_wall_s;
   for (long tick = 0; now < end;
@@ -73,17 +75,17 @@ SimulationResult simulateSwarm(const config::Scenario& scenario, const Simulatio
     for (std::size_t i = 0; i < vehicles.size(); ++i) {
       vehicles[i]->heartbeat(now, 0.0);
       // Offset by the index, so slow vehicles do not all step on the same tick.
-      if ((tick + static_cast<long>(i)) % r.loop_ticks[i] == 0) {
+      if ((tick + static_cast<long>(i)) % loop_ticks[i] == 0) {
         const double t0 = threadCpu_s();
         vehicles[i]->step(now);
         cpu[i] += threadCpu_s() - t0;
       }
       all = all && vehicles[i]->finished();
     }
-    for (std::size_t i = 0; i < vehicles.size(); ++i) {
-      const Vec3 a = vehicles[i]->bodyPosition(now);
-      for (std::size_t j = i + 1; j < vehicles.size(); ++j) {
-        const double d = (a - vehicles[j]->bodyPosition(now)).norm();
+    for (std::size_t i = 0; i < vehicles.size(); ++i) bodies[i] = vehicles[i]->bodyPosition(now);
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      for (std::size_t j = i + 1; j < bodies.size(); ++j) {
+        const double d = (bodies[i] - bodies[j]).norm();
         if (d < r.min_separation_m) {
           r.min_separation_m = d;
           r.min_separation_at_s = now - kBootWallS;
@@ -97,7 +99,6 @@ SimulationResult simulateSwarm(const config::Scenario& scenario, const Simulatio
   double cpu_sum = 0.0;
   for (std::size_t i = 0; i < vehicles.size(); ++i) {
     const VehicleSummary s = vehicles[i]->summary();
-    r.summaries.push_back(s);
     cpu_sum += cpu[i];
     if (s.launch_time_s > 0.0) {
       r.last_launch_s = std::max(r.last_launch_s, s.launch_time_s - kBootWallS);

@@ -102,7 +102,8 @@ class Mailbox {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!mayClaim(t.vehicle, "trajectory", writer)) return;
     const std::string participant = nameOf(writer.guidPrefix);
-    releaseIfSilent(t.vehicle, participant);
+    const double now_s = steadySeconds(std::chrono::steady_clock::now());
+    releaseIfSilent(t.vehicle, participant, now_s);
     if (!binding_.boundTo(t.vehicle) && !msg::validateTrajectory(t, wallNow_s()).empty()) {
       // An invalid sample binds nothing: the receiver rejects and counts it.
       deliver(std::move(t), writer, nameOf(writer));
@@ -113,7 +114,7 @@ class Mailbox {
       refuse(t.vehicle, "trajectory", writer);
       return;
     }
-    binding_.heard(t.vehicle, steadyNow_s());
+    binding_.heard(t.vehicle, now_s);
     deliver(std::move(t), writer, nameOf(writer));
   }
   /// Records a decoded state, or reports it refused as pushTrajectory does.
@@ -121,18 +122,21 @@ class Mailbox {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!mayClaim(s.vehicle, "state", writer)) return;
     const bool binds = binding_.boundTo(s.vehicle) || msg::validateState(s).empty();
-    if (binds) releaseIfSilent(s.vehicle, nameOf(writer.guidPrefix));
-    if (binds && !binding_.claim(s.vehicle, nameOf(writer.guidPrefix))) {
+    const std::string participant = nameOf(writer.guidPrefix);
+    const auto arrived = std::chrono::steady_clock::now();
+    const double now_s = steadySeconds(arrived);
+    if (binds) releaseIfSilent(s.vehicle, participant, now_s);
+    if (binds && !binding_.claim(s.vehicle, participant)) {
       refuse(s.vehicle, "state", writer);
       return;
     }
-    if (binds) binding_.heard(s.vehicle, steadyNow_s());
+    if (binds) binding_.heard(s.vehicle, now_s);
     if (binds && (s.phase == msg::Phase::kArrived || s.phase == msg::Phase::kFailed)) {
       binding_.markFinished(s.vehicle);
     }
     inbox_.states.push_back(std::move(s));
     inbox_.state_writers.push_back(nameOf(writer));
-    state_arrivals_.push_back(std::chrono::steady_clock::now());
+    state_arrivals_.push_back(arrived);
   }
   /// Records a decoded obstacle.
   void pushObstacle(msg::Obstacle o, const GUID_t&) {
@@ -243,15 +247,15 @@ class Mailbox {
   /// Another participant claims `vehicle` while its bound one has been silent for
   /// kSilentBinding_s: the bound one is released as lost (its successor's latest trajectory is
   /// delivered), so a restarted vehicle is heard without waiting for the dead participant's lease.
-  void releaseIfSilent(VehicleId vehicle, const std::string& claimant) {
+  void releaseIfSilent(VehicleId vehicle, const std::string& claimant, double now_s) {
     const std::optional<std::string> silent =
-        binding_.silentSender(vehicle, steadyNow_s(), kSilentBinding_s);
+        binding_.silentSender(vehicle, now_s, kSilentBinding_s);
     if (silent && *silent != claimant) releaseSender(*silent, false);
   }
 
-  static double steadyNow_s() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-        .count();
+  /// A steady-clock time point in seconds, the binding's clock.
+  static double steadySeconds(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(t.time_since_epoch()).count();
   }
 
   /// Frees the ids bound to writer's participant (see SenderBinding::release); a successor's

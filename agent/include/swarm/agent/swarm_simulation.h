@@ -38,9 +38,7 @@ struct SimulationResult {
   double min_separation_m = 0.0;
   double min_separation_at_s = 0.0;
   std::pair<VehicleId, VehicleId> closest{VehicleId(0), VehicleId(0)};
-  double cpu_per_vehicle_s = 0.0;  ///< thread CPU of the vehicles' steps, mean
-  std::vector<int> loop_ticks;     ///< each vehicle's loop period, scenario order
-  std::vector<VehicleSummary> summaries;
+  double cpu_per_vehicle_s = 0.0;     ///< thread CPU of the vehicles' steps, mean
   std::vector<std::string> failures;  ///< "vehicle N: why" of each that did not arrive
 };
 
