@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "swarm/config/scenario.h"
@@ -136,6 +137,67 @@ struct Replanning : ::testing::Test {
   std::vector<double> route_times;
   ReplanOptions options;
 };
+
+/// Distance from p to the polyline, and the polyline's nearest point.
+std::pair<double, Vec3> toPolyline(const Vec3& p, const std::vector<Vec3>& w) {
+  std::pair<double, Vec3> best{1e300, w.front()};
+  for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+    const Vec3 ab = w[i + 1] - w[i];
+    const double u = std::clamp((p - w[i]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const Vec3 q = w[i] + u * ab;
+    if ((p - q).norm() < best.first) best = {(p - q).norm(), q};
+  }
+  return best;
+}
+
+/// A route that passes a parked vehicle's region at its edge, round a corner where its curve
+/// bulges into the region (swarm64: a resume that timing could never clear): the curve is
+/// refused, and densifying pulls it onto its route, out of the region.
+TEST_F(Replanning, ACurveMayNotBulgeIntoARegionItsRouteKeepsOutOf) {
+  const std::vector<Vec3> corner{Vec3(2, 6, 3), Vec3(8, 6, 3), Vec3(7, 10, 3)};
+  const std::optional<FittedSpline> fit = fitWaypoints(corner, plan_options);
+  ASSERT_TRUE(fit);
+  std::pair<double, Vec3> widest{0.0, Vec3::Zero()};
+  Vec3 bulge = Vec3::Zero();
+  for (double t = fit->curve.tBegin(); t < fit->curve.tEnd(); t += 0.01) {
+    const Vec3 p = fit->curve.eval(t);
+    const std::pair<double, Vec3> d = toPolyline(p, corner);
+    if (d.first > widest.first) {
+      widest = d;
+      bulge = p;
+    }
+  }
+  const double delta = widest.first;
+  ASSERT_GT(delta, 0.05);
+  // A region the route keeps out of (its edge 1 cm beyond the polyline's nearest point), that
+  // the bulge enters by more than the curve's allowance.
+  const double r = 2.0 * delta;
+  const Vec3 away = (bulge - widest.second) / delta;
+  const roadmap::KeepOut region{widest.second + away * (r + 0.01), r};
+  for (std::size_t i = 0; i + 1 < corner.size(); ++i) {
+    ASSERT_FALSE(roadmap::entersKeepOut(corner[i], corner[i + 1], {region}));
+  }
+  ASSERT_LT((bulge - region.centre_m).norm(), kCurveKeepOutFraction * r);
+  std::size_t bad = 99;
+  EXPECT_FALSE(curveKeepsOut(fit->curve, corner, fit->waypoint_times, {region},
+                             kKeepOutSampleSpacingM, &bad));
+  EXPECT_LT(bad, corner.size() - 1);
+  // A region the route itself runs through (a retimed old path) holds no curve to it.
+  const roadmap::KeepOut on_route{Vec3(5, 6, 3), 0.5};
+  EXPECT_TRUE(
+      curveKeepsOut(fit->curve, corner, fit->waypoint_times, {on_route}, kKeepOutSampleSpacingM));
+  PlanOptions around = plan_options;
+  around.query.keep_out = {region};
+  int densified = 0;
+  std::vector<Vec3> densifying = corner;
+  const std::optional<FittedSpline> safe = fitSafeSpline(densifying, world, around, &densified);
+  ASSERT_TRUE(safe);
+  EXPECT_GT(densified, 0);
+  EXPECT_TRUE(curveKeepsOut(safe->curve, densifying, safe->waypoint_times, {region},
+                            kKeepOutSampleSpacingM));
+  // Through the in-flight seam too: the world's validity holds its curves to its query's regions.
+  EXPECT_FALSE(WorldValidity(world, around).curveKeepsOut(fit->curve, corner, fit->waypoint_times));
+}
 
 TEST_F(Replanning, ThesisModeShortensInFlightOnlyPathsOfMoreThanFiveSegments) {
   // Alg. 3.1.1's rule, as planVehicle applies it before launch: a free straight line of five

@@ -151,10 +151,19 @@ std::vector<roadmap::KeepOut> Negotiator::standingRegions(
     // (roadmap::entersKeepOut), so a vehicle that starts beside another's goal leaves it the
     // way that keeps its distance once that one has parked there.
     if ((k.centre_m - goal).norm() < k.radius_m) continue;
-    const bool near_path =
-        std::any_of(base_->path.points.begin(), base_->path.points.end(),
-                    [&](const Vec3& p) { return (p - k.centre_m).norm() < k.radius_m; });
-    if (near_path) out.push_back(k);
+    out.push_back(k);
+  }
+  return out;
+}
+
+std::vector<roadmap::KeepOut> Negotiator::onBasePath(
+    const std::vector<roadmap::KeepOut>& regions) const {
+  std::vector<roadmap::KeepOut> out;
+  for (const roadmap::KeepOut& k : regions) {
+    if (std::any_of(base_->path.points.begin(), base_->path.points.end(),
+                    [&](const Vec3& p) { return (p - k.centre_m).norm() < k.radius_m; })) {
+      out.push_back(k);
+    }
   }
   return out;
 }

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -54,7 +55,10 @@ int main(int argc, char** argv) {
         std::ofstream log_file;
         swarm::agent::LogFn log;
         if (!log_dir.empty()) {
-          log_file.open(log_dir + "/" + scenario.name + "_loop" + std::to_string(k) + ".log");
+          const std::string log_path =
+              log_dir + "/" + scenario.name + "_loop" + std::to_string(k) + ".log";
+          log_file.open(log_path);
+          if (!log_file) throw std::runtime_error("cannot write the log " + log_path);
           log = [&log_file](const std::string& level, const std::string& line) {
             log_file << level << " " << line << "\n";
           };

@@ -53,12 +53,22 @@ TEST_F(Fixture, AMovingObstacleIsLeftToTiming) {
                   .empty());
 }
 
-TEST_F(Fixture, ParkedOffThePathOrOnTheGoalIsNoRegion) {
-  EXPECT_TRUE(negotiator
-                  .standingRegions({obstacle(stranger, Vec3(10, 6, 2), Vec3::Zero()),
-                                    obstacle(stranger, Vec3(19.5, 0, 2), Vec3::Zero())},
-                                   goal)
+TEST_F(Fixture, ParkedOnTheGoalIsNoRegion) {
+  EXPECT_TRUE(negotiator.standingRegions({obstacle(stranger, Vec3(19.5, 0, 2), Vec3::Zero())}, goal)
                   .empty());
+}
+
+/// One parked off the base path is a region all the same (a route around one on the path must
+/// not run into it), but only one on the base path makes a re-route worth trying.
+TEST_F(Fixture, ParkedOffThePathIsARegionButNoReasonToReRoute) {
+  const std::vector<roadmap::KeepOut> k =
+      negotiator.standingRegions({obstacle(stranger, Vec3(10, 6, 2), Vec3::Zero()),
+                                  obstacle(stranger, Vec3(10, 0.3, 2), Vec3::Zero())},
+                                 goal);
+  ASSERT_EQ(k.size(), 2u);
+  const std::vector<roadmap::KeepOut> on = negotiator.onBasePath(k);
+  ASSERT_EQ(on.size(), 1u);
+  EXPECT_TRUE(on[0].centre_m.isApprox(Vec3(10, 0.3, 2)));
 }
 
 /// A vehicle parked the separation below this one's start (its goal there) stays a region: the

@@ -41,6 +41,18 @@ TEST(SwarmSimulation, Swarm64ArrivesApartOnLoopsUpToASecond) {
   }
 }
 
+/// swarm64 at ten times real time on loops of up to a second: a second of loop is ten of flight.
+/// Vehicle 48 stopped at its start, routed around vehicle 8 parked on its way to resume, into
+/// vehicle 24 parked beside it (not on the stop's path, so not a region to route around), and
+/// never resumed.
+TEST(SwarmSimulation, Swarm64AtTenTimesRealTimeResumesAroundEveryParkedVehicle) {
+  config::Scenario s = scenario("swarm64");
+  s.runtime.time_scale = 10.0;
+  SimulationOptions o;
+  o.max_loop_ticks = 20;
+  expectAllHomeAndApart(s, simulateSwarm(s, o), "at 10x");
+}
+
 /// The standard cases of other kinds on slow loops.
 TEST(SwarmSimulation, SwapsAndCrossingsArriveApartOnSlowLoops) {
   for (const char* name : {"antipodal8_open", "antipodal24_pillar", "forest_crossing12",

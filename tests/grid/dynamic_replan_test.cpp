@@ -95,6 +95,11 @@ struct RecordingValidity final : ValidityChecker {
                  std::size_t* failed_interval) const override {
     return inner.curveFree(curve, waypoint_times, failed_interval);
   }
+  bool curveKeepsOut(const spline::BSpline& curve, const std::vector<Vec3>& route,
+                     const std::vector<double>& waypoint_times,
+                     std::size_t* failed_interval) const override {
+    return inner.curveKeepsOut(curve, route, waypoint_times, failed_interval);
+  }
   std::optional<std::vector<Vec3>> route(const Vec3& from, const Vec3& to) const override {
     return inner.route(from, to);
   }

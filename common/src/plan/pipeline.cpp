@@ -78,6 +78,46 @@ bool curveFree(const spline::BSpline& curve, const std::vector<double>& times,
   }
 }
 
+bool curveKeepsOut(const spline::BSpline& curve, const std::vector<Vec3>& route,
+                   const std::vector<double>& waypoint_times,
+                   const std::vector<roadmap::KeepOut>& keep_out, double spacing_m,
+                   std::size_t* failed_interval) {
+  if (keep_out.empty()) return true;
+  const double v_bound = std::max(curve.derivativeCurve().hullNormBound(), 1e-9);
+  const std::size_t legs = std::min(route.size(), waypoint_times.size());
+  std::vector<roadmap::KeepOut> held;
+  for (std::size_t i = 0; i + 1 < legs; ++i) {
+    const Vec3& a = route[i];
+    const Vec3& b = route[i + 1];
+    const Vec3 ab = b - a;
+    const double len2 = ab.squaredNorm();
+    held.clear();
+    for (const roadmap::KeepOut& k : keep_out) {
+      const double u = len2 > 0.0 ? std::clamp((k.centre_m - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      // A curve strays from its leg by less than the leg's length: farther regions are safe.
+      if ((a + u * ab - k.centre_m).norm() >= k.radius_m + std::sqrt(len2)) continue;
+      if (roadmap::entersKeepOut(a, b, {k})) continue;
+      held.push_back(
+          {k.centre_m, kCurveKeepOutFraction * std::min(k.radius_m, (a - k.centre_m).norm())});
+    }
+    if (held.empty()) continue;
+    const double t0 = waypoint_times[i];
+    const double t1 = waypoint_times[i + 1];
+    const double dt = spacing_m / v_bound;
+    for (double t = t0;; t = std::min(t1, t + dt)) {
+      const Vec3 p = curve.eval(t);
+      for (const roadmap::KeepOut& k : held) {
+        if ((p - k.centre_m).norm() < k.radius_m) {
+          if (failed_interval) *failed_interval = i;
+          return false;
+        }
+      }
+      if (t >= t1) break;
+    }
+  }
+  return true;
+}
+
 std::vector<double> waypointTimes(const spline::BSpline& s) {
   const auto& U = s.knots();
   std::vector<double> t{U.front()};
@@ -110,7 +150,9 @@ std::optional<FittedSpline> fitSafeSpline(std::vector<Vec3>& waypoints, const Wo
     if (!s) return std::nullopt;
     std::size_t bad = 0;
     if (curveFree(s->curve, s->waypoint_times, world.map(), world.safetyDistance(),
-                  options.curve_check_tolerance_m, &bad)) {
+                  options.curve_check_tolerance_m, &bad) &&
+        curveKeepsOut(s->curve, waypoints, s->waypoint_times, options.query.keep_out,
+                      kKeepOutSampleSpacingM, &bad)) {
       return s;
     }
     waypoints.insert(waypoints.begin() + static_cast<long>(bad) + 1,

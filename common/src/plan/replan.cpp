@@ -246,7 +246,8 @@ ReplanResult spliceThrough(const ReplanInput& in, std::vector<Vec3> route,
     }
     const std::vector<double> times = waypointTimes(*tail);
     std::size_t bad = 0;
-    if (validity.curveFree(*tail, times, &bad)) {
+    if (validity.curveFree(*tail, times, &bad) &&
+        validity.curveKeepsOut(*tail, route, times, &bad)) {
       ReplanResult r{ReplanStatus::kOk, {}, {}};
       r.replan.curve = head.joinedWith(*tail);
       r.replan.route = route;

@@ -22,6 +22,13 @@ bool WorldValidity::curveFree(const spline::BSpline& curve,
                          plan_.curve_check_tolerance_m, failed_interval);
 }
 
+bool WorldValidity::curveKeepsOut(const spline::BSpline& curve, const std::vector<Vec3>& route,
+                                  const std::vector<double>& waypoint_times,
+                                  std::size_t* failed_interval) const {
+  return plan::curveKeepsOut(curve, route, waypoint_times, plan_.query.keep_out,
+                             kKeepOutSampleSpacingM, failed_interval);
+}
+
 namespace {
 
 /// Voxels searched around a point whose own voxel is blocked, per axis and side.

@@ -87,14 +87,20 @@ class Negotiator {
   /// when round.inputs equal the last rescale's (a peer ranked below changed, or nothing did).
   NegotiationRound rescale(const std::vector<conflict::Obstruction>& obstructions,
                            double launch_sim_s, NegotiationRound round);
-  /// Where the obstructions stand still for ever near this vehicle's base path: holding,
-  /// failed or unheard vehicles, a lost vehicle's region, the end of every vehicle's trajectory
-  /// (it parks at its goal), and obstacles seen standing still (a stranger parked on the path,
-  /// issue 15; moving obstacles are left to timing). Regions around `goal` are left out (no path
-  /// can avoid them); one around the start stays (a route leaves it without going deeper, see
-  /// roadmap::entersKeepOut). These are what timing cannot pass and a re-route can.
+  /// Where the obstructions stand still for ever: holding, failed or unheard vehicles, a lost
+  /// vehicle's region, the end of every vehicle's trajectory (it parks at its goal), and
+  /// obstacles seen standing still (a stranger parked on the path, issue 15; moving obstacles
+  /// are left to timing). Regions around `goal` are left out (no path can avoid them); one around
+  /// the start stays (a route leaves it without going deeper, see roadmap::entersKeepOut). These
+  /// are what timing cannot pass and a re-route can. All of them, near the base path or not: a
+  /// route around the ones on it must not run into the others (swarm64 at 10x: a vehicle parked
+  /// short of its goal routed around one vehicle parked on its way, into another beside it, and
+  /// never resumed).
   std::vector<roadmap::KeepOut> standingRegions(
       const std::vector<conflict::Obstruction>& obstructions, const Vec3& goal) const;
+  /// The regions the base path passes through: only a new one of these makes a re-route worth
+  /// trying.
+  std::vector<roadmap::KeepOut> onBasePath(const std::vector<roadmap::KeepOut>& regions) const;
   /// The path of the blocker that timing could not pass, as a chain of regions along it, once
   /// per blocker (empty afterwards, for a vehicle that stands still: standingRegions covers it,
   /// and for an obstacle, whose predicted line is no path it will fly). For a pair that swaps along

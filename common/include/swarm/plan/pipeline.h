@@ -95,6 +95,27 @@ bool curveFree(const spline::BSpline& curve, const std::vector<double>& waypoint
                const env::ClearanceMap& map, double d_safe_m, double tolerance_m,
                std::size_t* failed_interval = nullptr);
 
+/// How far into a region its route keeps out of a curve may cut: this fraction of the radius
+/// must stay clear. The regions carry a margin for the curve's deviation from its route
+/// (agent::NegotiatorOptions::keep_out_margin, 1.25): 0.8 of the radius keeps the required
+/// distance itself.
+inline constexpr double kCurveKeepOutFraction = 0.8;
+/// Arc spacing of curveKeepsOut's samples, metres: well inside any region's radius.
+inline constexpr double kKeepOutSampleSpacingM = 0.05;
+
+/// True when, on every interval between consecutive `waypoint_times` whose leg of `route` (the
+/// waypoints the curve passes at those times) does not enter a keep-out region
+/// (roadmap::entersKeepOut), the curve keeps kCurveKeepOutFraction of the region's radius (or
+/// of the leg start's own distance, for a region the leg leaves) from its centre; otherwise
+/// the first failing interval goes to `failed_interval`. A route planned around parked vehicles
+/// can pass one at the region's edge while its curve bulges at a corner into the vehicle
+/// (swarm64: a resume that timing could never clear). Legs that enter a region (a retimed old
+/// path) are not held to it. Samples every `spacing_m` of arc at most.
+bool curveKeepsOut(const spline::BSpline& curve, const std::vector<Vec3>& route,
+                   const std::vector<double>& waypoint_times,
+                   const std::vector<roadmap::KeepOut>& keep_out, double spacing_m,
+                   std::size_t* failed_interval = nullptr);
+
 /// The waypoint times of a spline built by interpolateWaypoints (the interpolation construction
 /// and every in-flight splice): its knots without the pseudo knots and the clamped repetitions.
 std::vector<double> waypointTimes(const spline::BSpline& s);

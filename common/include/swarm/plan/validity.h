@@ -29,6 +29,17 @@ class ValidityChecker {
   /// failing interval between consecutive `waypoint_times` goes to `failed_interval`.
   virtual bool curveFree(const spline::BSpline& curve, const std::vector<double>& waypoint_times,
                          std::size_t* failed_interval = nullptr) const = 0;
+  /// plan::curveKeepsOut against the regions the routes keep out of (none by default): a curve
+  /// fitted through `route` at `waypoint_times` does not bulge into a region its legs avoid.
+  virtual bool curveKeepsOut(const spline::BSpline& curve, const std::vector<Vec3>& route,
+                             const std::vector<double>& waypoint_times,
+                             std::size_t* failed_interval = nullptr) const {
+    (void)curve;
+    (void)route;
+    (void)waypoint_times;
+    (void)failed_interval;
+    return true;
+  }
   /// A free, shortened route from `from` to `to` by the scenario's global planner (the detour
   /// query for a blocked route); nullopt when the planner finds none.
   virtual std::optional<std::vector<Vec3>> route(const Vec3& from, const Vec3& to) const = 0;
@@ -62,6 +73,9 @@ class WorldValidity final : public ValidityChecker {
   bool segmentFree(const Vec3& a, const Vec3& b) const override;
   bool curveFree(const spline::BSpline& curve, const std::vector<double>& waypoint_times,
                  std::size_t* failed_interval = nullptr) const override;
+  bool curveKeepsOut(const spline::BSpline& curve, const std::vector<Vec3>& route,
+                     const std::vector<double>& waypoint_times,
+                     std::size_t* failed_interval = nullptr) const override;
   std::optional<std::vector<Vec3>> route(const Vec3& from, const Vec3& to) const override;
   std::optional<std::vector<Vec3>> routeFrom(const Vec3& from, const Vec3& velocity_mps,
                                              const Vec3& to,
