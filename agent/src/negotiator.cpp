@@ -253,27 +253,50 @@ double Negotiator::waitCost_s() const {
   return timing_.apply(base_->curve).tEnd() - base_->curve.tEnd();
 }
 
-bool Negotiator::keepOutOf(const std::vector<roadmap::KeepOut>& regions) {
+namespace {
+
+/// Adds each region not yet in `set` (none within a tenth of its radius of it and at least as
+/// large) to `set`; true when one was added.
+bool addNew(std::vector<roadmap::KeepOut>& set, const std::vector<roadmap::KeepOut>& regions) {
   bool grew = false;
   for (const roadmap::KeepOut& k : regions) {
-    const bool known =
-        std::any_of(keep_out_.begin(), keep_out_.end(), [&](const roadmap::KeepOut& o) {
-          return (o.centre_m - k.centre_m).norm() <= kSameRegionFraction * k.radius_m &&
-                 o.radius_m >= k.radius_m - 1e-9;
-        });
+    const bool known = std::any_of(set.begin(), set.end(), [&](const roadmap::KeepOut& o) {
+      return (o.centre_m - k.centre_m).norm() <= kSameRegionFraction * k.radius_m &&
+             o.radius_m >= k.radius_m - 1e-9;
+    });
     if (!known) {
-      keep_out_.push_back(k);
+      set.push_back(k);
       grew = true;
     }
   }
   return grew;
 }
 
+}  // namespace
+
+bool Negotiator::keepOutOf(const std::vector<roadmap::KeepOut>& regions) {
+  return addNew(keep_out_, regions);
+}
+
+bool Negotiator::standIn(std::vector<roadmap::KeepOut> standing) {
+  const bool grew = addNew(standing_seen_, onBasePath(standing));
+  addNew(standing_seen_, standing);
+  standing_ = std::move(standing);
+  return grew;
+}
+
+std::vector<roadmap::KeepOut> Negotiator::keepOuts() const {
+  std::vector<roadmap::KeepOut> out = keep_out_;
+  out.insert(out.end(), standing_.begin(), standing_.end());
+  return out;
+}
+
 bool Negotiator::mayRetryReroute() const {
-  if (retried_reroutes_ >= kMaxRetriedReroutes || keep_out_.empty()) return false;
+  const std::vector<roadmap::KeepOut> regions = keepOuts();
+  if (retried_reroutes_ >= kMaxRetriedReroutes || regions.empty()) return false;
   const std::vector<Vec3>& route = base_->route;
   for (std::size_t i = 0; i + 1 < route.size(); ++i) {
-    if (roadmap::entersKeepOut(route[i], route[i + 1], keep_out_)) return true;
+    if (roadmap::entersKeepOut(route[i], route[i + 1], regions)) return true;
   }
   return false;
 }

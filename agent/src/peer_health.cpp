@@ -18,6 +18,7 @@ void PeerHealthOptions::validate() const {
     }
   };
   check(peer_silence_wall_s, 0.0, "peer_silence_wall_s");
+  check(alone_silence_factor, 1.0 - 1e-12, "alone_silence_factor");
   check(loop_stall_wall_s, 0.0, "loop_stall_wall_s");
   check(digest_grace_wall_s, 0.0, "digest_grace_wall_s");
   check(deaf_republish_wall_s, 0.0, "deaf_republish_wall_s");
@@ -100,7 +101,9 @@ HealthReview PeerHealth::review(const Inbox& in, PeerTable& peers, double now_wa
     r.republish = r.republish || published;
   }
   std::vector<VehicleId> lost_now = in.lost_vehicles;
-  for (VehicleId v : peers.silentPeers(now_wall_s, options_.peer_silence_wall_s))
+  for (VehicleId v :
+       peers.silentPeers(now_wall_s, options_.peer_silence_wall_s,
+                         options_.alone_silence_factor * options_.peer_silence_wall_s))
     lost_now.push_back(v);
   for (VehicleId lost : lost_now) {
     if (peers.markLost(lost)) {

@@ -66,12 +66,18 @@ bool PeerTable::offerState(const msg::VehicleState& s, double received_wall_s, s
   return true;
 }
 
-std::vector<VehicleId> PeerTable::silentPeers(double now_s, double silence_s) const {
+std::vector<VehicleId> PeerTable::silentPeers(double now_s, double silence_s,
+                                              double alone_silence_s) const {
+  double freshest_s = 0.0;
+  for (const auto& [id, p] : peers_) freshest_s = std::max(freshest_s, p.state_received_at_s);
   std::vector<VehicleId> out;
   for (const auto& [id, p] : peers_) {
     if (p.lost || !p.state || p.state_received_at_s == 0.0) continue;
     if (p.saidFinished()) continue;
-    if (now_s - p.state_received_at_s > silence_s) out.push_back(id);
+    if (freshest_s - p.state_received_at_s > silence_s ||
+        now_s - p.state_received_at_s > alone_silence_s) {
+      out.push_back(id);
+    }
   }
   return out;
 }

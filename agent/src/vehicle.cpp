@@ -357,9 +357,8 @@ void Vehicle::negotiate(double now_wall_s) {
 bool Vehicle::reroute(const std::vector<conflict::Obstruction>& higher, double launch_sim_s) {
   const Vec3 goal = scenario_.vehicle(id_)->goal_m;
   const std::optional<VehicleId> blocker = negotiator_.timing().blocker;
-  const std::vector<roadmap::KeepOut> standing = negotiator_.standingRegions(higher, goal);
   const bool grew =
-      negotiator_.keepOutOf(negotiator_.onBasePath(standing)) ||
+      negotiator_.standIn(negotiator_.standingRegions(higher, goal)) ||
       (blocker && negotiator_.meetsHeadOn(higher, *blocker) &&
        negotiator_.keepOutOf(negotiator_.pathRegions(higher, *blocker, start(), goal)));
   const bool retry = !grew && negotiator_.mayRetryReroute();
@@ -374,7 +373,6 @@ bool Vehicle::reroute(const std::vector<conflict::Obstruction>& higher, double l
   const double tight = std::min(1.0, kTightKeepOutMargin / options_.negotiation.keep_out_margin);
   for (const double margin : {1.0, tight}) {
     plan::PlanOptions opts = planOptions();
-    opts.query.keep_out.insert(opts.query.keep_out.end(), standing.begin(), standing.end());
     for (roadmap::KeepOut& k : opts.query.keep_out) k.radius_m *= margin;
     plan::VehiclePlan p = planRoute(opts);
     if (p.status != PlanStatus::kOk) continue;

@@ -116,6 +116,28 @@ TEST_F(Fixture, AJitteredStandingPositionIsNotANewRegion) {
   EXPECT_EQ(negotiator.keepOuts().size(), 3u);
 }
 
+/// Where others stand is kept out of only while they stand there (a peer lost for a moment and
+/// heard again stands there no more); a region seen before is no reason to re-route again, and
+/// one off the base path none at all.
+TEST_F(Fixture, StandingRegionsAreKeptOutOfWhileTheyStandAndReRouteOnlyWhenNew) {
+  const double r = kRequired * NegotiatorOptions{}.keep_out_margin;
+  const roadmap::KeepOut on{Vec3(10, 0.5, 2), r};
+  const roadmap::KeepOut off{Vec3(10, 6, 2), r};
+  EXPECT_FALSE(negotiator.standIn({off})) << "off the base path";
+  EXPECT_TRUE(negotiator.standIn({off, on}));
+  EXPECT_EQ(negotiator.keepOuts().size(), 2u);
+  EXPECT_TRUE(negotiator.mayRetryReroute());
+  EXPECT_FALSE(negotiator.standIn({}));
+  EXPECT_TRUE(negotiator.keepOuts().empty()) << "nobody stands there now";
+  EXPECT_FALSE(negotiator.mayRetryReroute());
+  EXPECT_FALSE(negotiator.standIn({on})) << "seen before";
+  EXPECT_EQ(negotiator.keepOuts().size(), 1u);
+  // A blocker's path stays kept out of, whoever stands where.
+  EXPECT_TRUE(negotiator.keepOutOf({{Vec3(5, 0, 2), r}}));
+  negotiator.standIn({});
+  EXPECT_EQ(negotiator.keepOuts().size(), 1u);
+}
+
 /// A route kept out of regions is tried again, although none is new, while the base route still
 /// enters one; a bounded number of times, so re-routes stay finite.
 TEST_F(Fixture, AKnownRegionOnTheBasePathIsWorthRetryingABoundedNumberOfTimes) {

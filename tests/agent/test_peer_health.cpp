@@ -96,11 +96,18 @@ TEST_F(Fixture, StatesThatArrivedDuringOwnStallDoNotMakeAPeerLost) {
 
 TEST_F(Fixture, SilentPeerIsLostOnceAndHeardAgain) {
   offer(2, kT0);
+  offer(3, kT0);
   Inbox in;
   state(in, 2, kT0, kT0);
+  state(in, 3, kT0, kT0);
   health.beginStep(kT0, table);
   EXPECT_FALSE(health.review(in, table, kT0, true).changed);
-  for (double t = kT0; t < kT0 + 1.5; t += 0.005) health.beginStep(t, table);
+  // Vehicle 3 goes on talking, vehicle 2 falls silent.
+  for (double t = kT0; t < kT0 + 1.5; t += 0.005) {
+    health.beginStep(t, table);
+    Inbox talk;
+    state(talk, 3, t, t);
+  }
   const HealthReview r = health.review({}, table, kT0 + 1.5, true);
   EXPECT_TRUE(r.changed);
   EXPECT_TRUE(table.peers().at(VehicleId(2)).lost);
@@ -124,6 +131,30 @@ TEST_F(Fixture, OwnStallIsNotThePeersSilence) {
   health.beginStep(kT0 + 3.0, table);
   EXPECT_FALSE(health.review({}, table, kT0 + 3.0, true).changed);
   EXPECT_FALSE(table.peers().at(VehicleId(2)).lost);
+}
+
+/// Every peer silent at once is this vehicle's own reception stalling (its transport threads
+/// starved while its loop ran: swarm64 saw thirteen peers "lost" in one millisecond) until it
+/// lasts alone_silence_factor silences; then this vehicle is cut off from all, and they are lost.
+TEST_F(Fixture, EveryPeerSilentAtOnceIsLostOnlyAfterTheLongerSilence) {
+  offer(2, kT0);
+  offer(3, kT0);
+  Inbox in;
+  state(in, 2, kT0, kT0);
+  state(in, 3, kT0 + 0.2, kT0 + 0.2);
+  const double alone_s = PeerHealthOptions{}.alone_silence_factor * 1.0;
+  double t = kT0;
+  for (; t < kT0 + alone_s - 0.1; t += 0.005) health.beginStep(t, table);
+  EXPECT_FALSE(health.review(in, table, t, true).changed);
+  EXPECT_FALSE(table.peers().at(VehicleId(2)).lost);
+  EXPECT_FALSE(table.peers().at(VehicleId(3)).lost);
+  for (; t < kT0 + alone_s + 0.1; t += 0.005) health.beginStep(t, table);
+  EXPECT_TRUE(health.review({}, table, t, true).changed);
+  EXPECT_TRUE(table.peers().at(VehicleId(2)).lost);
+  EXPECT_FALSE(table.peers().at(VehicleId(3)).lost) << "heard 0.2 s later";
+  for (; t < kT0 + alone_s + 0.3; t += 0.005) health.beginStep(t, table);
+  health.review({}, table, t, true);
+  EXPECT_TRUE(table.peers().at(VehicleId(3)).lost);
 }
 
 TEST_F(Fixture, TransportReportMakesLost) {
@@ -194,6 +225,14 @@ TEST(PeerHealthOptions, BadValuesAreNamed) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("peer_silence_wall_s"), std::string::npos);
+  }
+  o = PeerHealthOptions{};
+  o.alone_silence_factor = 0.5;  // cut off from all would be lost sooner than one alone
+  try {
+    o.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("alone_silence_factor"), std::string::npos);
   }
 }
 

@@ -139,13 +139,21 @@ class Negotiator {
                       std::vector<double> route_times,
                       const std::vector<conflict::Obstruction>& obstructions, double launch_sim_s,
                       const std::vector<roadmap::KeepOut>& regions, double min_gain_s);
-  /// Adds regions to keep out of on every later plan; true when one of them is new (a re-route
-  /// is worth trying only then, which bounds the re-routes: the regions come from a finite swarm
-  /// and from where obstacles were seen standing). A region within a tenth of its radius of a
-  /// known one at least as large is not new.
+  /// Adds regions to keep out of on every later plan (a blocker's path); true when one of them is
+  /// new (a re-route is worth trying only then, which bounds the re-routes: the regions come from
+  /// a finite swarm). A region within a tenth of its radius of a known one at least as large is
+  /// not new.
   bool keepOutOf(const std::vector<roadmap::KeepOut>& regions);
-  /// Every region kept out of so far.
-  const std::vector<roadmap::KeepOut>& keepOuts() const { return keep_out_; }
+  /// Where others stand still now (standingRegions), kept out of on later plans until the next
+  /// call replaces them: a peer marked lost for a moment under load and heard again, or a
+  /// stranger that moved on, stands there no more (swarm64: hundreds of such regions, kept for
+  /// good, left a vehicle a route that timing could not pass). True when one of them on the base
+  /// path was never seen before: every region ever seen is remembered, and only that set's
+  /// growth makes a re-route worth trying, so a peer lost and heard again at the same place
+  /// re-routes nobody twice.
+  bool standIn(std::vector<roadmap::KeepOut> standing);
+  /// Every region kept out of now: the blockers' paths and where others stand.
+  std::vector<roadmap::KeepOut> keepOuts() const;
   /// Whether a re-route around the regions already kept out of is worth trying although none is
   /// new: the base route still enters one (a route around them was found while timing could
   /// not yet pass vehicles that still moved through it, and was left; swarm64's last vehicle
@@ -202,6 +210,8 @@ class Negotiator {
   bool above_settled_ = false;
   std::optional<std::vector<double>> last_inputs_;
   std::vector<roadmap::KeepOut> keep_out_;
+  std::vector<roadmap::KeepOut> standing_;       ///< standIn's latest regions
+  std::vector<roadmap::KeepOut> standing_seen_;  ///< every region standIn was ever given
   std::set<VehicleId> paths_kept_out_of_;
   std::set<VehicleId> detoured_around_;
   int retried_reroutes_ = 0;

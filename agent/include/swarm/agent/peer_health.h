@@ -19,8 +19,12 @@ namespace swarm::agent {
 
 /// Options of a vehicle's view of its peers' health.
 struct PeerHealthOptions {
-  /// A peer whose states stop this long (wall) without saying it ended is lost.
+  /// A peer whose states stop this long (wall) before another peer's latest, without saying it
+  /// ended, is lost (PeerTable::silentPeers).
   double peer_silence_wall_s = 1.0;
+  /// When no peer at all was heard for this multiple of peer_silence_wall_s, each is lost: this
+  /// vehicle is cut off from all, or its reception stalled that long.
+  double alone_silence_factor = 3.0;
   /// A gap between two steps longer than this (wall seconds; the loop runs every 5 ms) is a
   /// stall of this vehicle, not silence of its peers.
   double loop_stall_wall_s = 0.1;

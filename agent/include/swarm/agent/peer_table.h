@@ -63,9 +63,14 @@ class PeerTable {
   /// Marks a peer lost; returns true when it was known and not yet lost.
   bool markLost(VehicleId id);
 
-  /// Peers not yet lost whose states stopped more than silence_s ago without their last state
-  /// saying they arrived or failed (a process that ended in order says so first).
-  std::vector<VehicleId> silentPeers(double now_s, double silence_s) const;
+  /// Peers not yet lost whose states stopped without their last state saying they arrived or
+  /// failed (a process that ended in order says so first): more than silence_s before the
+  /// freshest state of any peer, or more than alone_silence_s before now. Silence is measured
+  /// against the others because a vehicle whose own reception stalls (a loaded machine: its
+  /// transport threads starved while its loop ran) hears every peer stop at once; only when
+  /// nobody is heard for alone_silence_s (cut off from all, or the last one left died) does the
+  /// clock alone decide.
+  std::vector<VehicleId> silentPeers(double now_s, double silence_s, double alone_silence_s) const;
   /// This vehicle was not listening for gap_s (its own loop stalled): that time does not count
   /// as the peers' silence.
   void forgiveSilence(double gap_s);

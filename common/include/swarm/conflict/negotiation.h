@@ -19,19 +19,20 @@
 ///
 /// Re-routing (issue 12). Where no rescaling within max_delay_s (and, stretching, within
 /// max_stretch: a crawl would hold everyone behind it in turn) passes everyone above, the
-/// vehicle plans a new path around the regions where vehicles stand still for ever near its
-/// path (the end of every trajectory, where its vehicle parks; holding, failed, lost and unheard
-/// vehicles) and, once per blocker, around the path of the vehicle it could not pass (two
-/// vehicles swapping along one line), as a query-time keep-out on the shared roadmap. It
-/// re-routes only when that set of regions has grown, and adopts the new path only when its
-/// rescaling resolves. The regions come from the finitely many trajectories of a finite swarm
-/// (a blocker's path is added at most once per blocker id), and each vehicle's set only grows;
-/// besides, while its path still enters a region it keeps out of (the route around them was
-/// tried while vehicles still moved through its way, and left), it tries again, adopting such a
-/// retry at most agent::Negotiator::kMaxRetriedReroutes times. So every vehicle re-routes
-/// finitely often; a new path changes the geometry, so ranks may
-/// change once per re-route, and after the last re-route of the swarm the argument above
-/// applies unchanged: negotiation still terminates.
+/// vehicle plans a new path around the regions where vehicles stand still now (the end of
+/// every trajectory, where its vehicle parks; holding, failed, lost and unheard vehicles) and,
+/// once per blocker, around the path of the vehicle it could not pass (two vehicles swapping
+/// along one line), as a query-time keep-out on the shared roadmap. It re-routes only when a
+/// region on its path was never seen before or a blocker's path is new, and adopts the new path
+/// only when its rescaling resolves. Regions where someone stood and stands no longer (a peer
+/// lost for a moment and heard again) are no longer kept out of, but stay seen. The regions come
+/// from the finitely many trajectories of a finite swarm (a blocker's path is added at most once
+/// per blocker id), and the set of regions ever seen only grows; besides, while its path still
+/// enters a region it keeps out of (the route around them was tried while vehicles still moved
+/// through its way, and left), it tries again, adopting such a retry at most
+/// agent::Negotiator::kMaxRetriedReroutes times. So every vehicle re-routes finitely often; a
+/// new path changes the geometry, so ranks may change once per re-route, and after the last
+/// re-route of the swarm the argument above applies unchanged: negotiation still terminates.
 ///
 /// Detours. Where the rescaling resolves but waits for a vehicle above longer than a fraction of
 /// the vehicle's own flight (agent::NegotiatorOptions::detour_wait_fraction), it plans once per
