@@ -94,8 +94,28 @@ std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(const PeerTable
   round->rank = 1;
   round->ranked = order.size();
   const double now_sim_s = view.clock().toSim_s(now_wall_s);
+  bool below = false;
   for (VehicleId v : order) {
-    if (v == self_) break;
+    if (v == self_) {
+      below = true;
+      continue;
+    }
+    if (below) {
+      // A peer ranked below gives way in time, but while it waits it stands at its start, and
+      // about to launch it no longer changes: the in-flight check sees it so from the first
+      // step after launch (PeerObstructions::waiting), so the launch must too. Without this a
+      // vehicle launched past a start it had not kept clear of and braked at once (swarm64:
+      // slowed 3x right after launch, arriving 40 s late).
+      const Peer& peer = peers.peers().at(v);
+      const bool launching = view.launching(peer, now_wall_s);
+      round->inputs.insert(round->inputs.end(),
+                           {-static_cast<double>(v.value()),
+                            launching ? static_cast<double>(peer.trajectory.revision) : -1.0});
+      for (const conflict::Obstruction& o : view.waiting(peer, now_wall_s, false)) {
+        higher.push_back(conflict::clippedFrom(o, now_sim_s));
+      }
+      continue;
+    }
     ++round->rank;
     const Peer& peer = peers.peers().at(v);
     const bool settled = peer.lost || peer.trajectory.status != msg::TrajectoryStatus::kNegotiating;
@@ -146,6 +166,8 @@ std::vector<roadmap::KeepOut> Negotiator::standingRegions(
     // Moving obstacles move on (their prediction ends at the world's edge or a horizon); one that
     // stands still, such as a stranger parked on the path, stays where it is while it is seen.
     if (isObstacle(o) && o.speed_bound_mps >= kStandingSpeedMps) continue;
+    // A waiting peer's start binds only until its launch time: it stands there for a while.
+    if (std::isfinite(o.binds_until_sim_s)) continue;
     const roadmap::KeepOut k{o.curve.eval(o.curve.tEnd()), o.required_m * options_.keep_out_margin};
     // A region around the start stays in: the route may leave it, never go deeper into it
     // (roadmap::entersKeepOut), so a vehicle that starts beside another's goal leaves it the

@@ -133,21 +133,37 @@ std::set<VehicleId> PeerObstructions::aheadInFlight(const PeerTable& peers,
   return ahead;
 }
 
+std::vector<conflict::Obstruction> PeerObstructions::waiting(const Peer& peer, double now_wall_s,
+                                                             bool until_it_leaves) const {
+  std::vector<conflict::Obstruction> out;
+  if (peer.trajectory.status != msg::TrajectoryStatus::kNegotiating || peer.lost) return out;
+  // Waiting at its start, and it will give way to flying vehicles — unless it cannot hear this
+  // one, or its launch time has come (the swarm launches together: its commit may be on the
+  // way): then it may fly what it published, which holds at its start until it leaves.
+  conflict::Obstruction traj = trajectoryOf(peer);
+  conflict::Obstruction start = conflict::makeObstruction(
+      peer.trajectory.vehicle, spline::BSpline::constant(traj.curve.eval(traj.curve.tBegin())),
+      clock_.toSim_s(now_wall_s), traj.required_m);
+  if (!until_it_leaves) {
+    start.binds_until_sim_s =
+        clock_.toSim_s(peer.trajectory.launch_wall_s + health_.clockCorrection_s(peer));
+  }
+  out.push_back(std::move(start));
+  if (launching(peer, now_wall_s) || health_.deafToMe(peer)) out.push_back(std::move(traj));
+  return out;
+}
+
+bool PeerObstructions::launching(const Peer& peer, double now_wall_s) const {
+  return peer.trajectory.launch_wall_s + health_.clockCorrection_s(peer) <=
+         now_wall_s + options_.give_way_wall_s;
+}
+
 std::vector<conflict::Obstruction> PeerObstructions::inFlight(
     const PeerTable& peers, double now_wall_s, bool all, const std::set<VehicleId>& ahead) const {
   std::vector<conflict::Obstruction> out;
   for (const auto& [pid, peer] : peers.peers()) {
     if (peer.trajectory.status == msg::TrajectoryStatus::kNegotiating && !peer.lost) {
-      // Waiting at its start until it launches, and it will give way to flying vehicles — unless
-      // it cannot hear this one, or its launch time has come (the swarm launches together: its
-      // commit may be on the way): then it may fly what it published, at its launch time.
-      conflict::Obstruction traj = trajectoryOf(peer);
-      out.push_back(conflict::makeObstruction(
-          pid, spline::BSpline::constant(traj.curve.eval(traj.curve.tBegin())),
-          clock_.toSim_s(now_wall_s), traj.required_m));
-      const bool launching = peer.trajectory.launch_wall_s + health_.clockCorrection_s(peer) <=
-                             now_wall_s + options_.give_way_wall_s;
-      if (launching || health_.deafToMe(peer)) out.push_back(std::move(traj));
+      for (conflict::Obstruction& o : waiting(peer, now_wall_s, true)) out.push_back(std::move(o));
       continue;
     }
     if (health_.cannotYield(peer) || ahead.count(pid)) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include <string>
 #include <vector>
@@ -172,6 +173,32 @@ TEST_F(TwoVehicles, ANegotiatingPeerMayBeFlyingOnceItsLaunchTimeHasCome) {
   const std::vector<conflict::Obstruction> launching = view.inFlight(table, kT0 + 29.5, true, {});
   EXPECT_EQ(launching.size(), 2u);
   EXPECT_EQ(flying(launching), 1) << "its published flight from its launch time";
+}
+
+/// A vehicle planning its launch sees a waiting peer's start until the peer's launch time (one
+/// whose goal it is, in a swap, arrives later); one in flight until the peer leaves (its launch
+/// time may still move while it waits for others), so the launch plans around the start for at
+/// least as long as its first flight check will.
+TEST_F(TwoVehicles, AWaitingPeersStartBindsUntilItsLaunchTimeOrUntilItLeaves) {
+  msg::Trajectory t = lineOf(kT0 + 30.0);
+  t.status = msg::TrajectoryStatus::kNegotiating;
+  std::string why;
+  ASSERT_TRUE(table.offer(t, kT0, why)) << why;
+  const Peer& peer = table.peers().at(VehicleId(2));
+  const std::vector<conflict::Obstruction> planning = view.waiting(peer, kT0, false);
+  ASSERT_EQ(planning.size(), 1u);
+  EXPECT_TRUE(planning.front().curve.eval(0.0).isApprox(Vec3(0, 0, 2)));
+  EXPECT_DOUBLE_EQ(planning.front().binds_until_sim_s, view.clock().toSim_s(kT0 + 30.0));
+  const std::vector<conflict::Obstruction> flying = view.waiting(peer, kT0, true);
+  ASSERT_EQ(flying.size(), 1u);
+  EXPECT_FALSE(std::isfinite(flying.front().binds_until_sim_s));
+  EXPECT_FALSE(view.launching(peer, kT0));
+  EXPECT_TRUE(view.launching(peer, kT0 + 29.5));
+  EXPECT_EQ(view.waiting(peer, kT0 + 29.5, false).size(), 2u) << "and its published flight";
+  t.status = msg::TrajectoryStatus::kCommitted;
+  t.revision = 2;
+  ASSERT_TRUE(table.offer(t, kT0, why)) << why;
+  EXPECT_TRUE(view.waiting(table.peers().at(VehicleId(2)), kT0, false).empty()) << "it left";
 }
 
 /// Clock doubt is in wall seconds: at time scale 4 a vehicle covers 4 × v_max metres in each

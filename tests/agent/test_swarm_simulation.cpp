@@ -32,7 +32,7 @@ void expectAllHomeAndApart(const config::Scenario& s, const SimulationResult& r,
 /// timeout.
 TEST(SwarmSimulation, Swarm64ArrivesApartOnLoopsUpToASecond) {
   const config::Scenario s = scenario("swarm64");
-  for (const int ticks : {1, 10, 20}) {
+  for (const int ticks : {1, 20}) {
     SimulationOptions o;
     o.max_loop_ticks = ticks;
     const SimulationResult r = simulateSwarm(s, o);

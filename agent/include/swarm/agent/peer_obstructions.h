@@ -55,6 +55,17 @@ class PeerObstructions {
   std::vector<conflict::Obstruction> lostRegion(const Peer& peer, double now_wall_s) const;
   /// The peer's trajectory, and its lost region when it is lost.
   std::vector<conflict::Obstruction> of(const Peer& peer, double now_wall_s) const;
+  /// A negotiating peer as one about to launch or flying sees it: standing at its start (until it
+  /// leaves, for a vehicle in flight: its launch time may still move while it waits for others;
+  /// until its launch time, for one planning its launch: a vehicle whose goal is that start, in
+  /// a swap, arrives later, and its own flight checks see the start until the peer leaves), and
+  /// flying what it published (holding at its start until it leaves) once its launch time is
+  /// within give_way_wall_s (its commit may be on the way, and it no longer changes) or when it
+  /// cannot hear this vehicle. Empty for a peer that is not negotiating or is lost.
+  std::vector<conflict::Obstruction> waiting(const Peer& peer, double now_wall_s,
+                                             bool until_it_leaves) const;
+  /// The peer's launch time is within give_way_wall_s of now (on this vehicle's clock).
+  bool launching(const Peer& peer, double now_wall_s) const;
   /// Scenario vehicles never heard of may sit at their scenario start (not started, or not yet
   /// discovered): each start blocked, at the distrust separation.
   std::vector<conflict::Obstruction> unheardStarts(const PeerTable& peers, double now_wall_s) const;
