@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "swarm/core/random.h"
 #include "swarm/spline/bspline.h"
@@ -109,8 +112,6 @@ TEST(TimedFit, StraightPathNearTheBound) {
 /// A rest ramp far shorter than its segment still ends on a timing point: da1_crop6's vehicle 6
 /// (30 m straight at v_max 0.6 m/s, a_max 1 m/s²: ramps of 0.18 m, 0.6 % of the segment) was
 /// planned at 2.22 × T* when such a ramp was dropped and the segment flew as one smooth bump.
-/// Long low-speed straights stay above the 1.10 of the 20 m case (1.13 here; 80 m at 0.6 m/s:
-/// 1.33): the cruise is one long piece whose speed bulges past the ramp's knot.
 TEST(TimedFit, AShortRestRampOnALongSegmentStillEndsOnAPoint) {
   for (const double length : {12.0, 30.0}) {
     FitOptions o = unitLimits();
@@ -123,6 +124,29 @@ TEST(TimedFit, AShortRestRampOnALongSegmentStillEndsOnAPoint) {
     EXPECT_LE(s.duration(), 1.15 * bound) << length << " m";
     expectWithinLimits(s, o, std::to_string(length) + " m");
     EXPECT_GE(messageCompression(s), 50.0) << length << " m";
+  }
+}
+
+/// Straights whose cruise is long against their ramps fly within 1.10 × T* (issue 12): a second
+/// timing point one ramp after each rest ramp lets the curve leave the ramp's acceleration before
+/// the long cruise piece, which alone bulged in speed and was scaled down to meet the limits
+/// (80 m at 0.6 m/s: 1.46 × T*; 30 m at 1 m/s: 1.15). Shorter straights, mostly ramps, stay at
+/// 1.10–1.22 (12 m at 1 m/s: 1.13).
+TEST(TimedFit, LongStraightsFlyNearTheBound) {
+  const std::vector<std::pair<double, double>> cases{{0.6, 12.0}, {0.6, 30.0}, {0.6, 80.0},
+                                                     {1.0, 20.0}, {1.0, 50.0}, {1.0, 80.0},
+                                                     {2.0, 50.0}, {2.0, 80.0}};
+  for (const auto& [v, length] : cases) {
+    FitOptions o = unitLimits();
+    o.v_max_mps = v;
+    const std::vector<Vec3> w{Vec3(0, 0, 1), Vec3(length, 0, 1)};
+    const BSpline s = planned(w, o);
+    const double ratio = s.duration() / restToRestTimeBound(length, v, o.a_max_mps2);
+    const std::string what = std::to_string(length) + " m at " + std::to_string(v) + " m/s";
+    std::cout << "straight " << what << ": ratio " << ratio << "\n";
+    EXPECT_LE(ratio, 1.10) << what;
+    expectWithinLimits(s, o, what);
+    EXPECT_GE(messageCompression(s), 50.0) << what;
   }
 }
 

@@ -25,6 +25,10 @@ constexpr double kSpliceBrakeShare = 0.5;
 constexpr double kCornerAccelShare = 0.25;
 /// Timing waypoints are not placed closer than this share of the segment to another point.
 constexpr double kMinTimingSpacing = 1e-2;
+/// The points that end a rest ramp at the path's ends keep this far (metres) from other points.
+constexpr double kMinRestRampSpacingM = 0.05;
+/// A cruise at least this many ramps long gets a second point after its rest ramp.
+constexpr double kLongCruiseRamps = 30.0;
 /// Bytes of the published trajectory: per control point (3 doubles) and per knot.
 constexpr double kBytesPerControlPoint = 24.0;
 constexpr double kBytesPerKnot = 8.0;
@@ -408,23 +412,36 @@ std::vector<Vec3> withTimingWaypoints(const std::vector<Vec3>& w, const FitOptio
   for (std::size_t i = 0; i < n; ++i) {
     const double d = p.length_m[i];
     std::vector<double> at;
-    // The ramp from rest at the path's start and to rest at its end moves to the spacing when it
-    // is shorter: a ramp of v²/2a = 0.18 m on a 30 m segment (v_max 0.6 m/s) must still end on
-    // a point, or the segment is one smooth bump at a third of the speed (da1_crop6 vehicle 6:
-    // 2.22 × T*). Elsewhere a short ramp (to or from a corner speed) is left out: points that
-    // close to a corner stiffen the curve there.
+    // The ramp from rest at the path's start and to rest at its end ends on a point, however
+    // short: a ramp of v²/2a = 0.18 m on a 30 m segment (v_max 0.6 m/s) that no point ends leaves
+    // the segment one smooth bump at a third of the speed (da1_crop6 vehicle 6: 2.22 × T*).
+    // Points there keep kMinRestRampSpacingM apart, not a share of the segment. Before a cruise
+    // of kLongCruiseRamps ramps or more a second point lies one ramp on: the piece between the
+    // two takes the curve from the ramp's acceleration to the cruise, which the long cruise
+    // piece alone did with a bulge in speed that the limits then scaled down (80 m at 0.6 m/s:
+    // 1.46 × T*, now 1.01). Elsewhere a short ramp (to or from a corner speed) is left out:
+    // points that close to a corner stiffen the curve there.
+    const double rest_spacing = std::min(kMinRestRampSpacingM, kMinTimingSpacing * d);
     auto add = [&](double s, bool rest_ramp = false) {
-      if (rest_ramp) s = std::clamp(s, kMinTimingSpacing * d, (1.0 - kMinTimingSpacing) * d);
-      if (s < kMinTimingSpacing * d || s > (1.0 - kMinTimingSpacing) * d) return;
+      const double spacing = rest_ramp ? rest_spacing : kMinTimingSpacing * d;
+      if (rest_ramp) s = std::clamp(s, spacing, d - spacing);
+      if (s < spacing || s > d - spacing) return;
       for (double q : at) {
-        if (std::abs(q - s) < kMinTimingSpacing * d) return;
+        if (std::abs(q - s) < spacing) return;
       }
       at.push_back(s);
     };
     const double accel_end = ph[i].accel_m;
     const double brake_start = d - ph[i].brake_m;
+    const double cruise_m = d - ph[i].accel_m - ph[i].brake_m;
     add(accel_end, i == 0);
     add(brake_start, i + 1 == n);
+    if (i == 0 && cruise_m >= kLongCruiseRamps * accel_end) {
+      add(2.0 * std::max(accel_end, rest_spacing), true);
+    }
+    if (i + 1 == n && cruise_m >= kLongCruiseRamps * ph[i].brake_m) {
+      add(d - 2.0 * std::max(ph[i].brake_m, rest_spacing), true);
+    }
     add(0.5 * accel_end);
     add(0.5 * (brake_start + d));
     if (static_cast<int>(at.size()) > o.max_timing_waypoints_per_segment) {
