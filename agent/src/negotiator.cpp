@@ -91,6 +91,7 @@ std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(const PeerTable
       conflict::rankVehicles(entries, options_.separation_m, &pair_cache_);
   std::vector<conflict::Obstruction> higher;
   above_settled_ = true;
+  unsettled_above_.reset();
   round->rank = 1;
   round->ranked = order.size();
   const double now_sim_s = view.clock().toSim_s(now_wall_s);
@@ -119,7 +120,10 @@ std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(const PeerTable
     ++round->rank;
     const Peer& peer = peers.peers().at(v);
     const bool settled = peer.lost || peer.trajectory.status != msg::TrajectoryStatus::kNegotiating;
-    above_settled_ = above_settled_ && (settled || !meets(v, peer));
+    if (above_settled_ && !settled && meets(v, peer)) {
+      above_settled_ = false;
+      unsettled_above_ = v;
+    }
     const double separation = health.separationFrom(peer, options_.separation_m, 1.0);
     round->inputs.insert(
         round->inputs.end(),

@@ -431,6 +431,16 @@ plan::PlanOptions Vehicle::planOptions() const {
   return opts;
 }
 
+void Vehicle::logWaitingFor(std::optional<VehicleId> above, double now_wall_s) {
+  if (!above || above == waiting_for_) return;
+  if (!waiting_since_wall_s_) waiting_since_wall_s_ = now_wall_s;
+  if (now_wall_s - *waiting_since_wall_s_ < kLongWaitForAbove_wall_s) return;
+  waiting_for_ = above;
+  log_("info", "waiting " + fmt(now_wall_s - *waiting_since_wall_s_) + " s to launch: vehicle " +
+                   std::to_string(above->value()) +
+                   ", ranked above and meeting this path, still negotiates");
+}
+
 void Vehicle::decideLaunch(double now_wall_s) {
   const double launch_before = launch_.launch_wall_s();
   LaunchSituation situation;
@@ -448,6 +458,7 @@ void Vehicle::decideLaunch(double now_wall_s) {
                        where(scenario_.vehicle(v)->start_m));
     }
   };
+  if (d != LaunchDecision::kWaitForAbove) waiting_since_wall_s_.reset();
   switch (d) {
     case LaunchDecision::kNotYet:
     case LaunchDecision::kHold:
@@ -487,6 +498,7 @@ void Vehicle::decideLaunch(double now_wall_s) {
     case LaunchDecision::kWaitForAbove:
       logLaunchedWithout();
       if (launch_.launch_wall_s() != launch_before) negotiation_dirty_ = true;
+      logWaitingFor(negotiator_.unsettledAbove(), now_wall_s);
       return;
     case LaunchDecision::kLate:
       log_("info", "ready " + fmt(now_wall_s - launch_before) +

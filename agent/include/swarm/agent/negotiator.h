@@ -184,6 +184,8 @@ class Negotiator {
   /// waits only for those its trajectory can meet (paths apart never conflict, whatever the
   /// timing), so independent groups launch in parallel.
   bool aboveSettled() const { return above_settled_; }
+  /// The highest-ranked vehicle above whose path meets this one's and which still negotiates.
+  std::optional<VehicleId> unsettledAbove() const { return unsettled_above_; }
 
  private:
   /// Makes `curve` (on `route`) the base path with `timing`, keeping the last rescale's inputs:
@@ -208,6 +210,7 @@ class Negotiator {
   conflict::RescaleResult timing_;
   bool resolved_ = false;
   bool above_settled_ = false;
+  std::optional<VehicleId> unsettled_above_;
   std::optional<std::vector<double>> last_inputs_;
   std::vector<roadmap::KeepOut> keep_out_;
   std::vector<roadmap::KeepOut> standing_;       ///< standIn's latest regions

@@ -135,6 +135,11 @@ class Vehicle {
   void republish();
   /// Publishes a stationary trajectory at the start with status kHolding.
   void publishHolding();
+  /// Logs, once per vehicle named, that the launch waits for `above` (still negotiating) once
+  /// the wait has lasted kLongWaitForAbove_wall_s: a launch put off that long is worth knowing
+  /// why (swarm64: a vehicle never launched and its log said nothing for nine minutes).
+  void logWaitingFor(std::optional<VehicleId> above, double now_wall_s);
+  static constexpr double kLongWaitForAbove_wall_s = 10.0;
   void publishTrajectory(const spline::BSpline& curve, msg::TrajectoryStatus status);
   /// Tells the beacon the phase, the body's motion and the facts a state carries.
   void syncBeacon();
@@ -178,6 +183,9 @@ class Vehicle {
   int rejoins_ = 0;
   int reroutes_ = 0;
   std::set<VehicleId> launched_without_;  ///< silent vehicles this one launched without
+  /// Since when this vehicle waits to launch for a vehicle above, and the last one it named.
+  std::optional<double> waiting_since_wall_s_;
+  std::optional<VehicleId> waiting_for_;
 };
 
 }  // namespace swarm::agent
