@@ -183,11 +183,20 @@ TEST(Query, StatusValuesForImpossibleQueries) {
 
 TEST(KeepOut, SegmentDistanceIsExact) {
   const std::vector<KeepOut> k = {{Vec3(5, 1, 0), 1.0}};
-  EXPECT_TRUE(entersKeepOut({0, 0, 0}, {10, 0, 0}, {{Vec3(5, 0.99, 0), 1.0}}));
+  EXPECT_TRUE(entersKeepOut({0, 0, 0}, {10, 0, 0}, KeepOut{Vec3(5, 0.99, 0), 1.0}));
   EXPECT_FALSE(entersKeepOut({0, 0, 0}, {10, 0, 0}, k));  // exactly 1 m away: not inside
-  EXPECT_FALSE(entersKeepOut({0, 0, 0}, {3, 0, 0}, {{Vec3(4.5, 0, 0), 1.0}}));
-  EXPECT_TRUE(entersKeepOut({0, 0, 0}, {3.6, 0, 0}, {{Vec3(4.5, 0, 0), 1.0}}));
-  EXPECT_FALSE(entersKeepOut({0, 0, 0}, {10, 0, 0}, {}));
+  EXPECT_FALSE(entersKeepOut({0, 0, 0}, {3, 0, 0}, KeepOut{Vec3(4.5, 0, 0), 1.0}));
+  EXPECT_TRUE(entersKeepOut({0, 0, 0}, {3.6, 0, 0}, KeepOut{Vec3(4.5, 0, 0), 1.0}));
+  EXPECT_FALSE(entersKeepOut({0, 0, 0}, {10, 0, 0}, std::vector<KeepOut>{}));
+  EXPECT_TRUE(entersKeepOut({0, 0, 0}, {10, 0, 0}, {k.front(), KeepOut{Vec3(5, 0.5, 0), 1.0}}))
+      << "any of them";
+}
+
+TEST(KeepOut, TheNearestPointOfASegmentIsClampedToItsEnds) {
+  EXPECT_TRUE(closestOnSegment({0, 0, 0}, {10, 0, 0}, {4, 3, 0}).isApprox(Vec3(4, 0, 0)));
+  EXPECT_TRUE(closestOnSegment({0, 0, 0}, {10, 0, 0}, {-2, 1, 0}).isApprox(Vec3(0, 0, 0)));
+  EXPECT_TRUE(closestOnSegment({0, 0, 0}, {10, 0, 0}, {12, -1, 5}).isApprox(Vec3(10, 0, 0)));
+  EXPECT_TRUE(closestOnSegment({1, 1, 1}, {1, 1, 1}, {5, 5, 5}).isApprox(Vec3(1, 1, 1)));
 }
 
 TEST(KeepOut, ASegmentMayLeaveTheRegionItStartsInButNotGoDeeper) {
@@ -197,7 +206,7 @@ TEST(KeepOut, ASegmentMayLeaveTheRegionItStartsInButNotGoDeeper) {
   EXPECT_TRUE(entersKeepOut({1, 0, 0}, {-5, 0, 0}, k));   // through the centre
   EXPECT_TRUE(entersKeepOut({1, 0, 0}, {0.5, 3, 0}, k));  // nearer first, then out
   // Starting outside, the radius binds as before.
-  EXPECT_TRUE(entersKeepOut({3, -3, 0}, {3, 3, 0}, {{Vec3(1.5, 0, 0), 2.0}}));
+  EXPECT_TRUE(entersKeepOut({3, -3, 0}, {3, 3, 0}, KeepOut{Vec3(1.5, 0, 0), 2.0}));
 }
 
 TEST(KeepOut, AQueryFromInsideARegionLeavesIt) {

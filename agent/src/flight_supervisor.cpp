@@ -21,6 +21,10 @@ void FlightOptions::validate() const {
   check(check_period_wall_s, "check_period_wall_s");
   check(replan_delay_wall_s, "replan_delay_wall_s");
   check(at_goal_m, "at_goal_m");
+  if (!(max_delay_sim_s >= 0.0) || !std::isfinite(max_delay_sim_s)) {
+    throw std::invalid_argument("flight: max_delay_sim_s must be finite and not negative (" +
+                                core::fmt(max_delay_sim_s) + ")");
+  }
 }
 
 FlightSupervisor::FlightSupervisor(FlightOptions options, Vec3 goal_m, SimClock clock, LogFn log,
@@ -41,6 +45,7 @@ void FlightSupervisor::launch(spline::BSpline curve, std::vector<Vec3> route,
   route_ = std::move(route);
   route_times_ = std::move(route_times);
   launch_wall_s_ = launch_wall_s;
+  latest_end_s_ = curve_->tEnd() + options_.max_delay_sim_s;
   next_check_wall_s_ = now_wall_s + options_.check_period_wall_s;
 }
 
@@ -102,6 +107,7 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
   in.route = route_;
   in.route_times = route_times_;
   in.goal_m = goal_m_;
+  in.latest_end_s = latest_end_s_;
   if (wall_now_) {
     // Search for at most half the time left before the body reaches the splice: what is left
     // answers with a stop, and the replan is published before the splice is flown.
@@ -202,6 +208,9 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
     return false;
   }
   curve_ = std::move(r->curve);
+  if (r->kind != plan::ReplanKind::kTimeScaled && r->kind != plan::ReplanKind::kDetour) {
+    latest_end_s_ = curve_->tEnd() + options_.max_delay_sim_s;
+  }
   path_ = conflict::samplePath(spline::withoutKnotShift(*curve_));
   route_ = std::move(r->route);
   route_times_ = std::move(r->route_times);

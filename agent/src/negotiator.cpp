@@ -107,11 +107,13 @@ std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(const PeerTable
       // step after launch (PeerObstructions::waiting), so the launch must too. Without this a
       // vehicle launched past a start it had not kept clear of and braked at once (swarm64:
       // slowed 3x right after launch, arriving 40 s late).
+      // Its start binds until its launch time, so that time is an input too.
       const Peer& peer = peers.peers().at(v);
       const bool launching = view.launching(peer, now_wall_s);
       round->inputs.insert(round->inputs.end(),
                            {-static_cast<double>(v.value()),
-                            launching ? static_cast<double>(peer.trajectory.revision) : -1.0});
+                            launching ? static_cast<double>(peer.trajectory.revision) : -1.0,
+                            peer.trajectory.launch_wall_s + health.clockCorrection_s(peer)});
       for (const conflict::Obstruction& o : view.waiting(peer, now_wall_s, false)) {
         higher.push_back(conflict::clippedFrom(o, now_sim_s));
       }
@@ -281,20 +283,21 @@ double Negotiator::waitCost_s() const {
 
 namespace {
 
-/// Adds each region not yet in `set` (none within a tenth of its radius of it and at least as
-/// large) to `set`; true when one was added.
+/// Adds k to `set` unless a known region lies within a tenth of its radius and is at least as
+/// large; true when it was added.
+bool addIfNew(std::vector<roadmap::KeepOut>& set, const roadmap::KeepOut& k) {
+  const bool known = std::any_of(set.begin(), set.end(), [&](const roadmap::KeepOut& o) {
+    return (o.centre_m - k.centre_m).norm() <= kSameRegionFraction * k.radius_m &&
+           o.radius_m >= k.radius_m - 1e-9;
+  });
+  if (!known) set.push_back(k);
+  return !known;
+}
+
+/// Adds each region not yet in `set` (addIfNew); true when one was added.
 bool addNew(std::vector<roadmap::KeepOut>& set, const std::vector<roadmap::KeepOut>& regions) {
   bool grew = false;
-  for (const roadmap::KeepOut& k : regions) {
-    const bool known = std::any_of(set.begin(), set.end(), [&](const roadmap::KeepOut& o) {
-      return (o.centre_m - k.centre_m).norm() <= kSameRegionFraction * k.radius_m &&
-             o.radius_m >= k.radius_m - 1e-9;
-    });
-    if (!known) {
-      set.push_back(k);
-      grew = true;
-    }
-  }
+  for (const roadmap::KeepOut& k : regions) grew = addIfNew(set, k) || grew;
   return grew;
 }
 
@@ -305,8 +308,10 @@ bool Negotiator::keepOutOf(const std::vector<roadmap::KeepOut>& regions) {
 }
 
 bool Negotiator::standIn(std::vector<roadmap::KeepOut> standing) {
-  const bool grew = addNew(standing_seen_, onBasePath(standing));
-  addNew(standing_seen_, standing);
+  bool grew = false;
+  for (const roadmap::KeepOut& k : standing) {
+    if (addIfNew(standing_seen_, k) && !onBasePath({k}).empty()) grew = true;
+  }
   standing_ = std::move(standing);
   return grew;
 }

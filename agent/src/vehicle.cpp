@@ -42,6 +42,7 @@ VehicleOptions VehicleOptions::fromScenario(const config::Scenario& scenario) {
   o.launch.peer_wait_wall_s = rt.peer_wait_wall_s;
   o.flight.check_period_wall_s = rt.check_period_wall_s;
   o.flight.replan_delay_wall_s = rt.replan_delay_wall_s;
+  o.flight.max_delay_sim_s = rt.max_delay_sim_s;
   o.obstructions.give_way_wall_s = 2.0 * rt.check_period_wall_s + rt.replan_delay_wall_s;
   o.validate();
   return o;

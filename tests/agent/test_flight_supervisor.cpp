@@ -190,6 +190,67 @@ TEST_F(Fixture, ACheckPastItsSearchDeadlineBrakesOnThePath) {
   EXPECT_EQ(lines.back().find("stop on path"), std::string::npos) << lines.back();
 }
 
+/// Giving way in flight is pairwise, and vehicles can give way in a ring: each slows for the
+/// next, which slows for the next, and at every check the one it gives way to meets it again
+/// (antipodal24_pillar once: four vehicles slowed by 1.25 at every check until their arrivals
+/// lay a day ahead). Here a crossing vehicle, too wide to pass beside, is re-timed at every
+/// check to reach the crossing when this one does. Slow-downs stop once they would arrive
+/// later than max_delay_sim_s after the launch's arrival: then the vehicle brakes on its path,
+/// short of the crossing.
+TEST_F(Fixture, GivingWayInARingSlowsByAtMostTheMaxDelayThenBrakes) {
+  const plan::PlanOptions opts = plan::planOptionsFor(scenario);
+  const plan::WorldValidity validity(world, opts);
+  const auto crossingAt = [&](const FlightSupervisor& f, double now_wall_s) {
+    // When this vehicle's curve reaches x = 10 (x grows along it), on the simulated clock.
+    double lo = f.flightTime_sim_s(now_wall_s), hi = f.curve().tEnd();
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (f.curve().eval(mid).x() < 10.0 ? lo : hi) = mid;
+    }
+    const spline::BSpline across = straight(Vec3(10, 0, 2), Vec3(10, 10, 2));
+    const double at_sim_s = clock.toSim_s(kLaunch) + lo;
+    FlightThreats threats;
+    threats.trigger.moving = {
+        conflict::makeObstruction(VehicleId(2), across, at_sim_s - across.tEnd() / 2.0, 3.0)};
+    threats.validate = threats.trigger;
+    return threats;
+  };
+  const auto flyRing = [&](double max_delay_sim_s, double* latest_end_s) {
+    FlightOptions o;
+    o.max_delay_sim_s = max_delay_sim_s;
+    FlightSupervisor f{o, Vec3(18, 5, 2), clock,
+                       [this](const std::string&, const std::string& l) { lines.push_back(l); }};
+    const spline::BSpline c = straight(Vec3(2, 5, 2), Vec3(18, 5, 2));
+    f.launch(c, {Vec3(2, 5, 2), Vec3(18, 5, 2)}, {c.tBegin(), c.tEnd()}, kLaunch, kLaunch);
+    *latest_end_s = 0.0;
+    for (int k = 0; k < 16; ++k) {
+      const double now = kLaunch + 0.5 + 0.2 * k;
+      const FlightThreats threats = crossingAt(f, now);
+      f.check(now, threats, world, opts);
+      *latest_end_s = std::max(*latest_end_s, f.curve().tEnd());
+      if (f.curve().eval(f.curve().tEnd()).x() < 10.0) {
+        // Braked short of the crossing: clear of the crossing vehicle for ever.
+        EXPECT_TRUE(plan::trajectoryClear(f.curve(), clock.toSim_s(kLaunch),
+                                          f.flightTime_sim_s(now), threats.validate, validity));
+        return true;
+      }
+    }
+    return false;
+  };
+  const double arrival_s = straight(Vec3(2, 5, 2), Vec3(18, 5, 2)).tEnd();
+  double latest_end_s = 0.0;
+  ASSERT_FALSE(flyRing(1e6, &latest_end_s)) << "without the bound the ring slows on";
+  EXPECT_GT(latest_end_s, arrival_s + 1000.0) << "the ring delays by more than a thousand seconds";
+  lines.clear();
+  ASSERT_TRUE(flyRing(30.0, &latest_end_s)) << "with it the vehicle brakes on its path";
+  EXPECT_LE(latest_end_s, arrival_s + 30.0 + 1e-9);
+  EXPECT_NE(std::find_if(lines.begin(), lines.end(),
+                         [](const std::string& l) {
+                           return l.find("past the latest arrival") != std::string::npos;
+                         }),
+            lines.end());
+}
+
 /// A lost vehicle's region walls off the world at x = 12 (it may be anywhere there) while a
 /// vehicle heard flies head-on along the path. Nothing clears both; braking on the path waits
 /// where the oncoming vehicle arrives. The replan keeps clear of the vehicle surely there.
@@ -268,6 +329,14 @@ TEST(FlightOptions, BadValuesAreNamed) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("check_period_wall_s"), std::string::npos);
+  }
+  FlightOptions d;
+  d.max_delay_sim_s = -1.0;
+  try {
+    d.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_delay_sim_s"), std::string::npos);
   }
 }
 

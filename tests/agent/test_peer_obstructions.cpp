@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "swarm/agent/negotiator.h"
 #include "swarm/agent/peer_obstructions.h"
 #include "swarm/plan/replan.h"
 
@@ -199,6 +200,34 @@ TEST_F(TwoVehicles, AWaitingPeersStartBindsUntilItsLaunchTimeOrUntilItLeaves) {
   t.revision = 2;
   ASSERT_TRUE(table.offer(t, kT0, why)) << why;
   EXPECT_TRUE(view.waiting(table.peers().at(VehicleId(2)), kT0, false).empty()) << "it left";
+}
+
+/// A negotiation round is skipped when its inputs are the last round's. A waiting peer ranked
+/// below stands at its start until its launch time, so when only that time moves the round runs
+/// again: the start now binds for a different span.
+TEST_F(TwoVehicles, ARoundRunsAgainWhenOnlyAWaitingPeerBelowMovesItsLaunch) {
+  Negotiator negotiator{NegotiatorOptions{}, VehicleId(1)};
+  const spline::BSpline mine = flight(Vec3(0, 5, 2), Vec3(20, 5, 2), 0.0, 20.0);
+  negotiator.setBase(mine, {Vec3(0, 5, 2), Vec3(20, 5, 2)}, {0.0, 20.0});
+  msg::Trajectory t = lineOf(kT0 + 30.0);
+  t.status = msg::TrajectoryStatus::kNegotiating;
+  std::string why;
+  ASSERT_TRUE(table.offer(t, kT0, why)) << why;
+  const auto round = [&] {
+    NegotiationRound r;
+    const std::vector<conflict::Obstruction> above =
+        negotiator.obstructionsAbove(table, health, view, kT0, &r);
+    return negotiator.rescale(above, kT0 + 10.0, r);
+  };
+  const NegotiationRound first = round();
+  ASSERT_EQ(first.rank, 1u) << "vehicle 2 is ranked below";
+  EXPECT_FALSE(first.skipped);
+  EXPECT_TRUE(round().skipped) << "nothing changed";
+  t.launch_wall_s = kT0 + 40.0;
+  t.revision = 2;
+  ASSERT_TRUE(table.offer(t, kT0, why)) << why;
+  EXPECT_FALSE(round().skipped) << "its start binds ten seconds longer";
+  EXPECT_TRUE(round().skipped);
 }
 
 /// Clock doubt is in wall seconds: at time scale 4 a vehicle covers 4 × v_max metres in each

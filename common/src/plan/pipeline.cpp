@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "swarm/spline/thesis_spline.h"
 
@@ -83,27 +84,28 @@ bool curveKeepsOut(const spline::BSpline& curve, const std::vector<Vec3>& route,
                    const std::vector<roadmap::KeepOut>& keep_out, double spacing_m,
                    std::size_t* failed_interval) {
   if (keep_out.empty()) return true;
-  const double v_bound = std::max(curve.derivativeCurve().hullNormBound(), 1e-9);
+  std::optional<double> v_bound;  // computed once a leg has a region to hold
   const std::size_t legs = std::min(route.size(), waypoint_times.size());
   std::vector<roadmap::KeepOut> held;
   for (std::size_t i = 0; i + 1 < legs; ++i) {
     const Vec3& a = route[i];
     const Vec3& b = route[i + 1];
-    const Vec3 ab = b - a;
-    const double len2 = ab.squaredNorm();
+    const double leg_m = (b - a).norm();
     held.clear();
     for (const roadmap::KeepOut& k : keep_out) {
-      const double u = len2 > 0.0 ? std::clamp((k.centre_m - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
       // A curve strays from its leg by less than the leg's length: farther regions are safe.
-      if ((a + u * ab - k.centre_m).norm() >= k.radius_m + std::sqrt(len2)) continue;
-      if (roadmap::entersKeepOut(a, b, {k})) continue;
+      if ((roadmap::closestOnSegment(a, b, k.centre_m) - k.centre_m).norm() >= k.radius_m + leg_m ||
+          roadmap::entersKeepOut(a, b, k)) {
+        continue;
+      }
       held.push_back(
           {k.centre_m, kCurveKeepOutFraction * std::min(k.radius_m, (a - k.centre_m).norm())});
     }
     if (held.empty()) continue;
+    if (!v_bound) v_bound = std::max(curve.derivativeCurve().hullNormBound(), 1e-9);
     const double t0 = waypoint_times[i];
     const double t1 = waypoint_times[i + 1];
-    const double dt = spacing_m / v_bound;
+    const double dt = spacing_m / *v_bound;
     for (double t = t0;; t = std::min(t1, t + dt)) {
       const Vec3 p = curve.eval(t);
       for (const roadmap::KeepOut& k : held) {

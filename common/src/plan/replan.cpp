@@ -445,22 +445,28 @@ std::optional<Replan> bestDetour(const ReplanInput& in, const Threats& threats,
 ReplanResult avoidMoving(const ReplanInput& in, const Threats& threats,
                          const ValidityChecker& validity, const PlanOptions& plan,
                          const ReplanOptions& options) {
+  bool too_late = false;
   for (double f : options.slow_factors) {
     if (in.outOfTime()) break;
     ReplanResult r = retimed(in, f, validity, plan, options);
+    if (r.ok() && r.replan.curve.tEnd() > in.latest_end_s) {
+      too_late = true;  // slower factors arrive later still
+      break;
+    }
     if (r.ok() &&
         trajectoryClear(r.replan.curve, in.start_sim_s, in.splice_time_s, threats, validity)) {
       r.replan.note = "slowed by " + core::fmt(f);
       return r;
     }
   }
-  if (std::optional<Replan> d = bestDetour(in, threats, validity, plan, options)) {
-    return {ReplanStatus::kOk, std::move(*d), {}};
-  }
+  std::optional<Replan> d = bestDetour(in, threats, validity, plan, options);
+  if (d && d->curve.tEnd() <= in.latest_end_s) return {ReplanStatus::kOk, std::move(*d), {}};
+  too_late = too_late || d.has_value();
   ReplanResult stop = stopOnPath(in, validity, plan, options);
   if (stop.ok() &&
       trajectoryClear(stop.replan.curve, in.start_sim_s, in.splice_time_s, threats, validity)) {
-    stop.replan.note = "nothing else clear";
+    stop.replan.note =
+        too_late ? "slowing further would arrive past the latest arrival" : "nothing else clear";
     return stop;
   }
   return {ReplanStatus::kNoClearDetour, {}, {}};

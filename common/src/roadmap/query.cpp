@@ -25,15 +25,20 @@ std::vector<std::pair<std::uint32_t, double>> visibleNodes(const Roadmap& rm,
 
 }  // namespace
 
-bool entersKeepOut(const Vec3& a, const Vec3& b, const std::vector<KeepOut>& keep_out) {
+Vec3 closestOnSegment(const Vec3& a, const Vec3& b, const Vec3& p) {
   const Vec3 ab = b - a;
   const double len2 = ab.squaredNorm();
-  for (const KeepOut& k : keep_out) {
-    const double t = len2 > 0.0 ? std::clamp((k.centre_m - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    const double limit2 = std::min(k.radius_m * k.radius_m, (a - k.centre_m).squaredNorm());
-    if ((a + t * ab - k.centre_m).squaredNorm() < limit2) return true;
-  }
-  return false;
+  return a + (len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0) * ab;
+}
+
+bool entersKeepOut(const Vec3& a, const Vec3& b, const KeepOut& k) {
+  const double limit2 = std::min(k.radius_m * k.radius_m, (a - k.centre_m).squaredNorm());
+  return (closestOnSegment(a, b, k.centre_m) - k.centre_m).squaredNorm() < limit2;
+}
+
+bool entersKeepOut(const Vec3& a, const Vec3& b, const std::vector<KeepOut>& keep_out) {
+  return std::any_of(keep_out.begin(), keep_out.end(),
+                     [&](const KeepOut& k) { return entersKeepOut(a, b, k); });
 }
 
 QueryResult queryPath(const Roadmap& rm, const NodeIndex& index, const env::ClearanceMap& map,

@@ -25,6 +25,10 @@ struct FlightOptions {
   double replan_delay_wall_s = 0.4;
   /// The curve ends this close to the goal when the vehicle has arrived (not parked short).
   double at_goal_m = 0.05;
+  /// Giving way in flight delays the arrival by at most this much (simulated seconds) beyond the
+  /// trajectory's arrival at its launch (or at its last resume, stop or re-route); past it the
+  /// vehicle brakes on its path instead of slowing further (plan::ReplanInput::latest_end_s).
+  double max_delay_sim_s = 120.0;
   plan::ReplanOptions replan;
   plan::MakeWayOptions make_way;
   /// Throws std::invalid_argument naming the bad field and value.
@@ -113,6 +117,8 @@ class FlightSupervisor {
   std::vector<Vec3> route_;
   std::vector<double> route_times_;
   double launch_wall_s_ = 0.0;
+  /// Latest arrival (knot time) a slow-down or detour may have (FlightOptions::max_delay_sim_s).
+  double latest_end_s_ = 0.0;
   double next_check_wall_s_ = 0.0;
   bool dirty_ = false;
   WallClock wall_now_;

@@ -10,6 +10,7 @@
 /// obstructions, see conflict::Obstruction).
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -116,6 +117,10 @@ struct ReplanInput {
   /// cheap answer that is left, is still tried. Empty: no limit.
   std::function<bool()> out_of_time;
   bool outOfTime() const { return out_of_time && out_of_time(); }
+  /// Latest knot time at which a slow-down or a detour may arrive (avoidMoving); past it only a
+  /// stop on the path answers. Giving way in flight is pairwise: vehicles that each give way to
+  /// the next in a ring all slow again at every check, without this bound for ever.
+  double latest_end_s = std::numeric_limits<double>::infinity();
 };
 
 /// True when `curve` (from knot time from_s on) keeps every moving obstruction's distance and
@@ -149,8 +154,8 @@ ReplanResult stopOnPath(const ReplanInput& in, const ValidityChecker& validity,
 /// Replans around moving obstructions: time scaling first (slowest factor last), then the
 /// best-scored kinodynamic detour (lateral offsets about the first conflict, each fitted within
 /// v_max and a_max from the splice state and checked against the predicted obstructions and the
-/// static map, then retimed if needed), then a stop on the path. kNoClearDetour when nothing is
-/// clear.
+/// static map, then retimed if needed), each arriving by in.latest_end_s, then a stop on the
+/// path. kNoClearDetour when nothing is clear.
 ReplanResult avoidMoving(const ReplanInput& in, const Threats& threats,
                          const ValidityChecker& validity, const PlanOptions& plan,
                          const ReplanOptions& options);

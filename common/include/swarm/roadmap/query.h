@@ -17,9 +17,14 @@ struct KeepOut {
   double radius_m = 0.0;
 };
 
+/// The point of the segment a–b nearest to p.
+Vec3 closestOnSegment(const Vec3& a, const Vec3& b, const Vec3& p);
+
 /// True when the segment a–b passes closer than radius_m to a keep-out centre and closer than a
 /// itself: a path may leave a region it starts in (a vehicle that stopped beside one parked, or
 /// on a path it kept out of before launch, must not be walled in), never go deeper into one.
+bool entersKeepOut(const Vec3& a, const Vec3& b, const KeepOut& keep_out);
+/// True when the segment a–b enters one of the regions (as above).
 bool entersKeepOut(const Vec3& a, const Vec3& b, const std::vector<KeepOut>& keep_out);
 
 /// Options of a query.
