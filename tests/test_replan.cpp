@@ -269,7 +269,9 @@ TEST_F(Replanning, RetimingDeviatesFromTheOldPathByLessThanTheStatedBound) {
   EXPECT_LT(worst, kRetimeDeviationBoundM);
 }
 
-TEST_F(Replanning, CrossingObstacleIsPassedBySlowingDown) {
+/// Slowing for one crossing obstacle slows only until the path has passed the crossing: beyond
+/// it the vehicle flies its old speed again, and arrives earlier than if slowed to the end.
+TEST_F(Replanning, CrossingObstacleIsPassedBySlowingDownUntilPastIt) {
   // Crosses the straight path at x = 15 in y, reaching it just when the vehicle would.
   const double ts = 0.2 * curve.duration();
   double t_at_15 = 0;
@@ -288,9 +290,24 @@ TEST_F(Replanning, CrossingObstacleIsPassedBySlowingDown) {
   ASSERT_EQ(res.status, ReplanStatus::kOk);
   const Replan* r = &res.replan;
   EXPECT_EQ(r->kind, ReplanKind::kTimeScaled) << r->note;
+  EXPECT_NE(r->note.find("until past the conflict"), std::string::npos) << r->note;
   EXPECT_TRUE(trajectoryClear(r->curve, kStart, ts, threats, validity, &why)) << why;
   expectSplicedFrom(*r);
   EXPECT_LT(geometryDeviation(*r), 0.02);
+  const ReplanResult to_the_end = retimed(input(ts), r->factor, validity, plan_options, options);
+  ASSERT_TRUE(to_the_end.ok());
+  EXPECT_LT(r->curve.tEnd(), to_the_end.replan.curve.tEnd() - 1.0);
+  // From x = 20 to 24 (past the crossing, before the end's braking) at the old speed.
+  const auto crossing_time = [](const spline::BSpline& c, double x0, double x1) {
+    double t0 = -1.0;
+    for (double t = c.tBegin(); t < c.tEnd(); t += 0.005) {
+      if (t0 < 0.0 && c.eval(t).x() >= x0) t0 = t;
+      if (c.eval(t).x() >= x1) return t - t0;
+    }
+    return -1.0;
+  };
+  EXPECT_NEAR(crossing_time(r->curve, 20.0, 24.0), crossing_time(curve, 20.0, 24.0),
+              0.05 * crossing_time(curve, 20.0, 24.0));
 }
 
 TEST_F(Replanning, HeadOnObstacleIsAvoidedByADetour) {

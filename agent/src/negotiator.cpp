@@ -157,6 +157,7 @@ NegotiationRound Negotiator::rescale(const std::vector<conflict::Obstruction>& o
     return round;
   }
   last_inputs_ = round.inputs;
+  frozen_conflict_.reset();
   const conflict::RescaleResult r =
       conflict::rescaleToPassAfter(base_->curve, launch_sim_s, obstructions, rescaleOptions());
   round.changed = !r.sameTimingAs(timing_);
@@ -368,7 +369,9 @@ bool Negotiator::adoptIfEarlier(spline::BSpline curve, std::vector<Vec3> route,
 void Negotiator::checkFrozen(const std::vector<conflict::Obstruction>& obstructions,
                              double launch_sim_s) {
   const spline::BSpline mine = rescaled();
-  resolved_ = !conflict::firstConflict(conflict::makeTimedCurve(mine, launch_sim_s), obstructions);
+  frozen_conflict_ =
+      conflict::firstConflict(conflict::makeTimedCurve(mine, launch_sim_s), obstructions);
+  resolved_ = !frozen_conflict_;
 }
 
 std::vector<double> Negotiator::rescaledWaypointTimes() const {

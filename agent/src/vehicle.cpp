@@ -176,7 +176,7 @@ void Vehicle::plan(double now_wall_s) {
   log_("info", "vehicle " + std::to_string(id_.value()) + " planned: " + std::to_string(waypoints) +
                    " waypoints, " + fmt(negotiator_.base().length_m()) + " m, " +
                    fmt(negotiator_.base().curve.duration()) + " s; launch proposed at " +
-                   fmt(launch_.launch_wall_s()));
+                   core::fmtWallClock(launch_.launch_wall_s()));
   publishTrajectory(negotiator_.base().curve, msg::TrajectoryStatus::kNegotiating);
 }
 
@@ -225,8 +225,8 @@ void Vehicle::ingest(double now_wall_s) {
     if (phase_ == msg::Phase::kNegotiating && t.status == msg::TrajectoryStatus::kNegotiating &&
         !peer.digest_mismatch && negotiator_.meets(t.vehicle, peer) &&
         launch_.consider(t.launch_wall_s + corr, deadband, now_wall_s)) {
-      log_("info", "adopted launch " + fmt(launch_.launch_wall_s()) + " from vehicle " +
-                       std::to_string(t.vehicle.value()));
+      log_("info", "adopted launch " + core::fmtWallClock(launch_.launch_wall_s()) +
+                       " from vehicle " + std::to_string(t.vehicle.value()));
     }
   }
   for (std::size_t i = 0; i < in.states.size(); ++i) {
@@ -442,6 +442,22 @@ void Vehicle::logWaitingFor(std::optional<VehicleId> above, double now_wall_s) {
                    ", ranked above and meeting this path, still negotiates");
 }
 
+std::string Vehicle::openConflict(double launch_wall_s) const {
+  const auto who = [](VehicleId id) {
+    return (id.value() & kObstacleIdBit) != 0
+               ? "obstacle " + std::to_string(id.value() & ~kObstacleIdBit)
+               : "vehicle " + std::to_string(id.value());
+  };
+  if (const std::optional<conflict::FirstConflict>& c = negotiator_.frozenConflict()) {
+    return "the frozen trajectory meets " + who(c->with) + " " +
+           fmt(c->t_sim_s - clock_.toSim_s(launch_wall_s)) + " s after the launch";
+  }
+  if (const std::optional<VehicleId> b = negotiator_.timing().blocker) {
+    return "no timing passes " + who(*b);
+  }
+  return "no timing passes everyone ranked above";
+}
+
 void Vehicle::decideLaunch(double now_wall_s) {
   const double launch_before = launch_.launch_wall_s();
   LaunchSituation situation;
@@ -486,14 +502,14 @@ void Vehicle::decideLaunch(double now_wall_s) {
     case LaunchDecision::kHoldEnded:
       negotiation_dirty_ = true;
       log_("info", "every vehicle the others hear is heard here: negotiating again, launch at " +
-                       fmt(launch_.launch_wall_s()));
+                       core::fmtWallClock(launch_.launch_wall_s()));
       return;
     case LaunchDecision::kRelaunch:
       // Holding ranks first, so nobody flies on the assumption that this vehicle has left.
       logLaunchedWithout();
       publishHolding();
-      log_("warn", "conflict still open at launch: holding, relaunching at " +
-                       fmt(launch_.launch_wall_s()));
+      log_("warn", "conflict still open at launch (" + openConflict(launch_before) +
+                       "): holding, relaunching at " + core::fmtWallClock(launch_.launch_wall_s()));
       negotiation_dirty_ = true;
       return;
     case LaunchDecision::kWaitForAbove:
@@ -504,7 +520,7 @@ void Vehicle::decideLaunch(double now_wall_s) {
     case LaunchDecision::kLate:
       log_("info", "ready " + fmt(now_wall_s - launch_before) +
                        " s after the launch time: negotiating for a launch at " +
-                       fmt(launch_.launch_wall_s()));
+                       core::fmtWallClock(launch_.launch_wall_s()));
       negotiation_dirty_ = true;
       return;
     case LaunchDecision::kLaunch:

@@ -265,19 +265,31 @@ ReplanResult spliceThrough(const ReplanInput& in, std::vector<Vec3> route,
 }
 
 ReplanResult retimed(const ReplanInput& in, double factor, const ValidityChecker& validity,
-                     const PlanOptions& plan, const ReplanOptions& options) {
+                     const PlanOptions& plan, const ReplanOptions& options, double resume_at_s) {
   const double t_s = in.splice_time_s;
   if (t_s >= in.current->tEnd()) return {ReplanStatus::kNothingAhead, {}, {}};
   const ArcSamples s = sampleArc(*in.current, t_s, options.resample_spacing_m);
   if (s.points.size() < 2) return {ReplanStatus::kNothingAhead, {}, {}};
   const CurveState st = stateAt(*in.current, t_s);
-  const double v2 = st.v_mps.squaredNorm();
+  const double v2 = std::max(
+      st.v_mps.squaredNorm(),
+      std::isfinite(resume_at_s) ? stateAt(*in.current, resume_at_s).v_mps.squaredNorm() : 0.0);
   const double ramp_m =
       std::max(options.resample_spacing_m,
                kBrakingMargin * v2 * (1.0 - 1.0 / (factor * factor)) / (2.0 * plan.fit.a_max_mps2));
+  // Arc length at which the old timing resumes (infinity: never).
+  double resume_m = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < s.times.size() && std::isfinite(resume_at_s); ++i) {
+    if (s.times[i] >= resume_at_s) {
+      resume_m = s.arc_m[i];
+      break;
+    }
+  }
   std::vector<double> h(s.points.size() - 1);
   for (std::size_t i = 0; i < h.size(); ++i) {
-    const double k = 1.0 + (factor - 1.0) * std::min(1.0, s.arc_m[i + 1] / ramp_m);
+    const double down = std::min(1.0, s.arc_m[i + 1] / ramp_m);
+    const double up = std::clamp((s.arc_m[i] - resume_m) / ramp_m, 0.0, 1.0);
+    const double k = 1.0 + (factor - 1.0) * down * (1.0 - up);
     h[i] = (s.times[i + 1] - s.times[i]) * k;
   }
   ReplanResult r = spliceThrough(in, s.points, h, validity, plan);
@@ -446,18 +458,33 @@ ReplanResult avoidMoving(const ReplanInput& in, const Threats& threats,
                          const ValidityChecker& validity, const PlanOptions& plan,
                          const ReplanOptions& options) {
   bool too_late = false;
+  // Slowed only until the path has passed where it first met an obstruction (by the distance
+  // it requires, twice), then at the old timing again; else slowed to the end. A slow-down for
+  // one crossing vehicle slowed the whole rest of the flight (swarm64: three of them in a row
+  // stretched a 40 s flight to 630 s).
+  const double t_conflict =
+      firstConflictTime(*in.current, in.start_sim_s, in.splice_time_s, threats, validity);
+  double required_m = 0.0;
+  for (const conflict::Obstruction& o : threats.moving)
+    required_m = std::max(required_m, o.required_m);
+  const double resume_at_s = t_conflict + 2.0 * required_m / std::max(plan.fit.v_max_mps, 1e-6);
   for (double f : options.slow_factors) {
     if (in.outOfTime()) break;
-    ReplanResult r = retimed(in, f, validity, plan, options);
-    if (r.ok() && r.replan.curve.tEnd() > in.latest_end_s) {
-      too_late = true;  // slower factors arrive later still
-      break;
+    for (const double resume_s : {resume_at_s, std::numeric_limits<double>::infinity()}) {
+      if (!std::isfinite(t_conflict) && std::isfinite(resume_s)) continue;
+      ReplanResult r = retimed(in, f, validity, plan, options, resume_s);
+      if (r.ok() && r.replan.curve.tEnd() > in.latest_end_s) {
+        too_late = true;
+        continue;
+      }
+      if (r.ok() &&
+          trajectoryClear(r.replan.curve, in.start_sim_s, in.splice_time_s, threats, validity)) {
+        r.replan.note = "slowed by " + core::fmt(f) +
+                        (std::isfinite(resume_s) ? " until past the conflict" : "");
+        return r;
+      }
     }
-    if (r.ok() &&
-        trajectoryClear(r.replan.curve, in.start_sim_s, in.splice_time_s, threats, validity)) {
-      r.replan.note = "slowed by " + core::fmt(f);
-      return r;
-    }
+    if (too_late) break;  // slower factors arrive later still
   }
   std::optional<Replan> d = bestDetour(in, threats, validity, plan, options);
   if (d && d->curve.tEnd() <= in.latest_end_s) return {ReplanStatus::kOk, std::move(*d), {}};

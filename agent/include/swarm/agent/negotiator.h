@@ -171,6 +171,9 @@ class Negotiator {
                        const std::vector<conflict::Obstruction>& obstructions, double launch_sim_s);
   /// Checks the current timing (frozen inside the launch guard) against the obstructions.
   void checkFrozen(const std::vector<conflict::Obstruction>& obstructions, double launch_sim_s);
+  /// What the last frozen check found in the way (empty when it was clear or none ran since the
+  /// last rescale).
+  const std::optional<conflict::FirstConflict>& frozenConflict() const { return frozen_conflict_; }
 
   /// The current timing against the unscaled plan.
   const conflict::RescaleResult& timing() const { return timing_; }
@@ -209,6 +212,7 @@ class Negotiator {
   std::optional<BasePlan> base_;
   conflict::RescaleResult timing_;
   bool resolved_ = false;
+  std::optional<conflict::FirstConflict> frozen_conflict_;
   bool above_settled_ = false;
   std::optional<VehicleId> unsettled_above_;
   std::optional<std::vector<double>> last_inputs_;

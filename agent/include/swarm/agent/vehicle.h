@@ -140,6 +140,9 @@ class Vehicle {
   /// why (swarm64: a vehicle never launched and its log said nothing for nine minutes).
   void logWaitingFor(std::optional<VehicleId> above, double now_wall_s);
   static constexpr double kLongWaitForAbove_wall_s = 10.0;
+  /// What keeps the launch at launch_wall_s from being resolved, for the relaunch's log line: the
+  /// frozen trajectory's first conflict, or the vehicle timing could not pass.
+  std::string openConflict(double launch_wall_s) const;
   void publishTrajectory(const spline::BSpline& curve, msg::TrajectoryStatus status);
   /// Tells the beacon the phase, the body's motion and the facts a state carries.
   void syncBeacon();

@@ -143,15 +143,18 @@ ReplanResult spliceThrough(const ReplanInput& in, std::vector<Vec3> route,
 
 /// Same path, slower: the remaining curve sampled every resample_spacing_m and re-fitted with
 /// its old interval durations times a factor that ramps from 1 at the splice to `factor` over
-/// the braking distance, so the change of speed stays within a_max.
+/// the braking distance, so the change of speed stays within a_max; from where the old curve is
+/// at resume_at_s on it ramps back to 1 over the same distance (infinity: slower to the end).
 ReplanResult retimed(const ReplanInput& in, double factor, const ValidityChecker& validity,
-                     const PlanOptions& plan, const ReplanOptions& options);
+                     const PlanOptions& plan, const ReplanOptions& options,
+                     double resume_at_s = std::numeric_limits<double>::infinity());
 
 /// Brakes along the path to a hover as early as the limits allow and stays there.
 ReplanResult stopOnPath(const ReplanInput& in, const ValidityChecker& validity,
                         const PlanOptions& plan, const ReplanOptions& options);
 
-/// Replans around moving obstructions: time scaling first (slowest factor last), then the
+/// Replans around moving obstructions: time scaling first (slowest factor last; at each, slowed
+/// only until past the first conflict if that clears, else to the end), then the
 /// best-scored kinodynamic detour (lateral offsets about the first conflict, each fitted within
 /// v_max and a_max from the splice state and checked against the predicted obstructions and the
 /// static map, then retimed if needed), each arriving by in.latest_end_s, then a stop on the
