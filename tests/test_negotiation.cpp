@@ -202,6 +202,30 @@ spline::BSpline withShiftedKnots(const spline::BSpline& base, double shift_s) {
   return spline::BSpline(base.degree(), base.controlPoints(), std::move(k));
 }
 
+/// A vehicle that passes by this one's goal after it would have arrived: the conflict is at the
+/// goal, where it parks, and arriving later passes it. One parked beside the goal for ever is
+/// passed by no timing.
+TEST(Rescale, PassingByTheGoalAfterTheArrivalIsPassedByArrivingLater) {
+  const auto low = fit({{0, 5, 2}, {10, 5, 2}});
+  const auto by = fit({{10.5, 0, 2}, {10.5, 10, 2}});
+  const double passes_s = low.tEnd() + 5.0 - by.duration() / 2.0;
+  const conflict::Obstruction o = conflict::makeObstruction(VehicleId(1), by, passes_s, 1.0);
+  ASSERT_TRUE(
+      conflict::checkSeparation(conflict::makeTimedCurve(low, 0.0), o.timed(), 1.0).inConflict());
+  const auto r = conflict::rescaleToPassAfter(low, 0.0, {o});
+  ASSERT_TRUE(r.resolved);
+  const auto later = r.apply(low);
+  EXPECT_FALSE(inConflict(later, o));
+  EXPECT_GT(later.tEnd(), passes_s + by.duration() / 2.0) << "it arrives after the other passed";
+  // Flies in after the arrival and parks beside the goal for ever: no timing passes it.
+  const conflict::Obstruction parks = conflict::makeObstruction(
+      VehicleId(2), fit({{10.5, 20, 2}, {10.5, 5.5, 2}}), low.tEnd() + 5.0, 1.0);
+  const auto never = conflict::rescaleToPassAfter(low, 0.0, {parks});
+  EXPECT_FALSE(never.resolved);
+  ASSERT_TRUE(never.blocker);
+  EXPECT_EQ(*never.blocker, VehicleId(2));
+}
+
 TEST(Rescale, ThesisModeShiftsTheKnotsByTheFewestHalfSecondsThatPass) {
   // Two six-waypoint thesis curves over [0, 10] that reach the crossing (5, 5) together.
   const auto high = spline::thesisSpline(

@@ -274,7 +274,14 @@ RescaleResult search(const spline::BSpline& base, double start_sim_s,
     const double required = std::find_if(higher.begin(), higher.end(), [&](const Obstruction& o) {
                               return o.id == first->with;
                             })->required_m;
-    if (!next(r, curve, first->t_sim_s - start_sim_s, required)) return r;  // knot time
+    // Whether the blocker still moves then: one that passes by this vehicle's parked end is
+    // passed by arriving later, one parked beside it never.
+    const bool moving = std::any_of(higher.begin(), higher.end(), [&](const Obstruction& o) {
+      return o.id == first->with && o.curve.duration() > 0.0 &&
+             first->t_sim_s < o.start_sim_s + o.curve.tEnd() &&
+             first->t_sim_s < o.binds_until_sim_s;
+    });
+    if (!next(r, curve, first->t_sim_s - start_sim_s, required, moving)) return r;  // knot time
   }
   return r;
 }
@@ -312,9 +319,11 @@ RescaleResult rescaleToPassAfter(const spline::BSpline& base, double start_sim_s
   // t_knot: knot time of the conflict on the current curve.
   const RescaleResult stretched =
       search(base, start_sim_s, higher, options,
-             [&](RescaleResult& r, const spline::BSpline& curve, double t_knot, double required) {
-               const double elapsed = t_knot - curve.tBegin();
-               if (elapsed <= 1e-9 || t_knot >= curve.tEnd()) return false;
+             [&](RescaleResult& r, const spline::BSpline& curve, double t_knot, double required,
+                 bool moving) {
+               if (t_knot >= curve.tEnd() && !moving) return false;
+               const double elapsed = std::min(t_knot, curve.tEnd()) - curve.tBegin();
+               if (elapsed <= 1e-9) return false;
                const double factor = r.factor * (1.0 + stepFor(required) / elapsed);
                if ((factor - 1.0) * base.duration() > options.max_delay_s ||
                    factor > options.max_stretch) {
@@ -325,8 +334,11 @@ RescaleResult rescaleToPassAfter(const spline::BSpline& base, double start_sim_s
              });
   const RescaleResult shifted =
       search(base, start_sim_s, higher, options,
-             [&](RescaleResult& r, const spline::BSpline& curve, double t_knot, double required) {
-               if (t_knot <= curve.tBegin() + 1e-9 || t_knot >= curve.tEnd()) return false;
+             [&](RescaleResult& r, const spline::BSpline& curve, double t_knot, double required,
+                 bool moving) {
+               if (t_knot <= curve.tBegin() + 1e-9 || (t_knot >= curve.tEnd() && !moving)) {
+                 return false;
+               }
                const double delay = r.delay_s + stepFor(required);
                if (delay > options.max_delay_s) return false;
                r.delay_s = delay;

@@ -225,9 +225,11 @@ std::optional<FirstConflict> firstConflict(const TimedCurve& mine,
 /// everywhere, up to max_stretch) and shifting them all (hovering at the start, then flying at
 /// the planned speed); the one that arrives earlier wins. Mode thesis: δ = 0, step, 2·step, … added
 /// to every knot after the leading p + 1 (Ch. 4: Table 4-1's +0.5, +1.0, +1.5) until the check
-/// passes, skipping candidates `admissible` refuses. Conflicts while holding at the start or parked
-/// at the goal cannot be fixed by timing and leave the result unresolved. Obstructions that
-/// neverMeet the base are left out first.
+/// passes, skipping candidates `admissible` refuses. Conflicts while holding at the start, or
+/// parked at the goal with a blocker that stands still then, cannot be fixed by timing and leave
+/// the result unresolved; one that passes by the goal after the arrival is passed by arriving
+/// later (swarm64: a path that passed between two neighbours' goals left one of them relaunching
+/// for ever). Obstructions that neverMeet the base are left out first.
 RescaleResult rescaleToPassAfter(const spline::BSpline& base, double start_sim_s,
                                  const std::vector<Obstruction>& higher,
                                  const RescaleOptions& options = {});
