@@ -135,10 +135,13 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
     result = plan::avoidMoving(in, threats.validate, validity, plan, options_.replan);
   }
   if (!result.ok() && parked) {
-    log_("debug", std::string("parked short of the goal, no resume yet (") +
-                      plan::toString(result.status) +
-                      (result.blocker.empty() ? "" : ": " + result.blocker) + ", " +
-                      std::to_string(threats.standing.size()) + " standing regions)");
+    // Said at info every kParkedReportWall_s, so a vehicle that never resumes says why.
+    const bool report = begun_wall_s >= next_parked_report_wall_s_;
+    if (report) next_parked_report_wall_s_ = begun_wall_s + kParkedReportWall_s;
+    log_(report ? "info" : "debug",
+         std::string("parked short of the goal, no resume yet (") + plan::toString(result.status) +
+             (result.blocker.empty() ? "" : ": " + result.blocker) + ", " +
+             std::to_string(threats.standing.size()) + " standing regions)");
   }
   if (!result.ok() && parked && plan::insideAny(position(begun_wall_s), threats.needed)) {
     // Parked where another vehicle still has to pass: it may wait for this one to leave.

@@ -125,6 +125,9 @@ class FlightSupervisor {
   /// Wall seconds the slow checks took of late (the peak, halved at every check): a replan's
   /// splice lies at least 1.5 times this ahead of the body.
   double check_cost_wall_s_ = 0.0;
+  /// When a resume that fails is next reported at info level (wall seconds).
+  double next_parked_report_wall_s_ = 0.0;
+  static constexpr double kParkedReportWall_s = 10.0;
   int replans_ = 0;
 };
 
