@@ -21,6 +21,10 @@ void FlightOptions::validate() const {
   check(check_period_wall_s, "check_period_wall_s");
   check(replan_delay_wall_s, "replan_delay_wall_s");
   check(at_goal_m, "at_goal_m");
+  if (!(tight_keep_out_fraction > 0.0) || tight_keep_out_fraction > 1.0) {
+    throw std::invalid_argument("flight: tight_keep_out_fraction must lie in (0, 1] (" +
+                                core::fmt(tight_keep_out_fraction) + ")");
+  }
   if (!(max_delay_sim_s >= 0.0) || !std::isfinite(max_delay_sim_s)) {
     throw std::invalid_argument("flight: max_delay_sim_s must be finite and not negative (" +
                                 core::fmt(max_delay_sim_s) + ")");
@@ -123,11 +127,19 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
   if (clear && !parked) return false;
   plan::ReplanResult result;
   if (clear) {
-    plan::PlanOptions around = plan;
-    around.query.keep_out.insert(around.query.keep_out.end(), threats.standing.begin(),
-                                 threats.standing.end());
-    result = plan::resumeToGoal(in, threats.validate, plan::WorldValidity(world, around), around,
-                                options_.replan);
+    std::vector<double> fractions{1.0};
+    if (options_.tight_keep_out_fraction < 1.0) {
+      fractions.push_back(options_.tight_keep_out_fraction);
+    }
+    for (const double fraction : fractions) {
+      plan::PlanOptions around = plan;
+      around.query.keep_out.insert(around.query.keep_out.end(), threats.standing.begin(),
+                                   threats.standing.end());
+      for (roadmap::KeepOut& k : around.query.keep_out) k.radius_m *= fraction;
+      result = plan::resumeToGoal(in, threats.validate, plan::WorldValidity(world, around), around,
+                                  options_.replan);
+      if (result.status != plan::ReplanStatus::kRouteUnrepairable) break;
+    }
     why = "parked short of the goal";
   } else if (blocked) {
     result = plan::avoidStatic(in, threats.validate, validity, plan, options_.replan);

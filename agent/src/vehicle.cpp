@@ -43,6 +43,8 @@ VehicleOptions VehicleOptions::fromScenario(const config::Scenario& scenario) {
   o.flight.check_period_wall_s = rt.check_period_wall_s;
   o.flight.replan_delay_wall_s = rt.replan_delay_wall_s;
   o.flight.max_delay_sim_s = rt.max_delay_sim_s;
+  o.flight.tight_keep_out_fraction =
+      std::min(1.0, kTightKeepOutMargin / o.negotiation.keep_out_margin);
   o.obstructions.give_way_wall_s = 2.0 * rt.check_period_wall_s + rt.replan_delay_wall_s;
   o.validate();
   return o;
@@ -371,8 +373,7 @@ bool Vehicle::reroute(const std::vector<conflict::Obstruction>& higher, double l
   // barely wide enough for two vehicles abreast it closes the way, so a route nearer the
   // separation itself is tried next (the rescaling's conflict check is what decides).
   bool routed = false;
-  const double tight = std::min(1.0, kTightKeepOutMargin / options_.negotiation.keep_out_margin);
-  for (const double margin : {1.0, tight}) {
+  for (const double margin : {1.0, options_.flight.tight_keep_out_fraction}) {
     plan::PlanOptions opts = planOptions();
     for (roadmap::KeepOut& k : opts.query.keep_out) k.radius_m *= margin;
     plan::VehiclePlan p = planRoute(opts);

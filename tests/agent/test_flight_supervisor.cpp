@@ -251,6 +251,40 @@ TEST_F(Fixture, GivingWayInARingSlowsByAtMostTheMaxDelayThenBrakes) {
             lines.end());
 }
 
+/// Parked short of its goal behind a wall of regions (vehicles standing 1.76 m apart across the
+/// world at x = 14): at their full radius (1.25 m) they close the way, at the tight fraction
+/// (1.05 m) a route passes between them, as the launch's second re-route would. Without the
+/// fraction the resume finds no route.
+TEST_F(Fixture, AResumeWalledInByRegionsTriesThemTighter) {
+  config::Scenario dense = scenario;
+  dense.roadmap.samples = 3000;
+  const plan::World dense_world{dense};
+  const plan::PlanOptions opts = plan::planOptionsFor(dense);
+  FlightThreats threats;
+  for (double y = 0.0; y < 11.0; y += 1.76) {
+    for (double z = 0.0; z < 6.0; z += 1.76) threats.standing.push_back({Vec3(14, y, z), 1.25});
+  }
+  const auto parkedAt10 = [&](double fraction) {
+    FlightOptions o;
+    o.tight_keep_out_fraction = fraction;
+    FlightSupervisor f{o, Vec3(18, 5, 2), clock,
+                       [this](const std::string&, const std::string& l) { lines.push_back(l); }};
+    const spline::BSpline c = straight(Vec3(2, 5, 2), Vec3(10, 5, 2));
+    f.launch(c, {Vec3(2, 5, 2), Vec3(10, 5, 2)}, {c.tBegin(), c.tEnd()}, kLaunch, kLaunch);
+    const double now = kLaunch + c.tEnd() / clock.scale() + 1.0;
+    EXPECT_TRUE(f.parkedShortOfGoal(now));
+    const bool resumed = f.check(now, threats, dense_world, opts);
+    return std::make_pair(resumed, f.curve());
+  };
+  lines.clear();
+  EXPECT_FALSE(parkedAt10(1.0).first);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_NE(lines.back().find("route_unrepairable"), std::string::npos) << lines.back();
+  const auto [resumed, curve] = parkedAt10(1.05 / 1.25);
+  ASSERT_TRUE(resumed);
+  EXPECT_LT((curve.eval(curve.tEnd()) - Vec3(18, 5, 2)).norm(), 0.05);
+}
+
 /// A lost vehicle's region walls off the world at x = 12 (it may be anywhere there) while a
 /// vehicle heard flies head-on along the path. Nothing clears both; braking on the path waits
 /// where the oncoming vehicle arrives. The replan keeps clear of the vehicle surely there.

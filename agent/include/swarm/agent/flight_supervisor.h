@@ -29,6 +29,12 @@ struct FlightOptions {
   /// trajectory's arrival at its launch (or at its last resume, stop or re-route); past it the
   /// vehicle brakes on its path instead of slowing further (plan::ReplanInput::latest_end_s).
   double max_delay_sim_s = 120.0;
+  /// A resume with no route around the regions kept out of tries again with them shrunk to this
+  /// fraction, as a launch's re-route does (VehicleOptions::fromScenario: 1.05 over
+  /// NegotiatorOptions::keep_out_margin): a goal among neighbours' goals 1.5 m away is reached
+  /// only between their regions (swarm64: vehicle 24 parked at its start for nine minutes,
+  /// route_unrepairable around 117 regions). The resume's timing check decides what is clear.
+  double tight_keep_out_fraction = 1.0;
   plan::ReplanOptions replan;
   plan::MakeWayOptions make_way;
   /// Throws std::invalid_argument naming the bad field and value.
