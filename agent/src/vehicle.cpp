@@ -433,6 +433,12 @@ plan::PlanOptions Vehicle::planOptions() const {
   return opts;
 }
 
+plan::PlanOptions Vehicle::flightPlanOptions() const {
+  plan::PlanOptions opts = plan::planOptionsFor(scenario_);
+  opts.query.keep_out = negotiator_.pathKeepOuts();
+  return opts;
+}
+
 void Vehicle::logWaitingFor(std::optional<VehicleId> above, double now_wall_s) {
   if (!above || above == waiting_for_) return;
   if (!waiting_since_wall_s_) waiting_since_wall_s_ = now_wall_s;
@@ -566,7 +572,7 @@ void Vehicle::fly(double now_wall_s) {
         threats.standing =
             negotiator_.standingRegions(threats.validate.moving, scenario_.vehicle(id_)->goal_m);
       }
-      if (flight_.check(now_wall_s, threats, world_, planOptions())) {
+      if (flight_.check(now_wall_s, threats, world_, flightPlanOptions())) {
         publishTrajectory(flight_.curve(), msg::TrajectoryStatus::kCommitted);
       }
     } catch (const std::exception& e) {

@@ -154,6 +154,9 @@ class Negotiator {
   bool standIn(std::vector<roadmap::KeepOut> standing);
   /// Every region kept out of now: the blockers' paths and where others stand.
   std::vector<roadmap::KeepOut> keepOuts() const;
+  /// The blockers' paths alone (keepOutOf, adoptIfEarlier): where others stood at the last
+  /// negotiation is no guide in flight, which sees where they stand now.
+  const std::vector<roadmap::KeepOut>& pathKeepOuts() const { return keep_out_; }
   /// Whether a re-route around the regions already kept out of is worth trying although none is
   /// new: the base route still enters one (a route around them was found while timing could
   /// not yet pass vehicles that still moved through it, and was left; swarm64's last vehicle

@@ -122,6 +122,11 @@ class Vehicle {
   bool detour(const std::vector<conflict::Obstruction>& higher, double launch_sim_s);
   /// Plan options with the regions this vehicle keeps out of.
   plan::PlanOptions planOptions() const;
+  /// In flight: plan options with only the blockers' paths kept out of. Where others stood at
+  /// the last negotiation walled a resume in (swarm64: vehicle 9, parked at its start, found no
+  /// route around 2537 regions of vehicles lost for a moment before its launch); the flight
+  /// checks see where they stand now (FlightThreats::standing).
+  plan::PlanOptions flightPlanOptions() const;
   /// The scenario's via points still ahead: all of them, or after resuming from the body, those
   /// after the route segment nearest to it.
   std::vector<Vec3> viaAhead() const;
