@@ -140,9 +140,8 @@ std::vector<Vec3> Vehicle::viaAhead() const {
   std::size_t nearest = 0;
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i + 1 < route.size(); ++i) {
-    const Vec3 d = route[i + 1] - route[i];
-    const double u = std::clamp((*resume_from_ - route[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
-    const double dist = (route[i] + u * d - *resume_from_).norm();
+    const double dist =
+        (roadmap::closestOnSegment(route[i], route[i + 1], *resume_from_) - *resume_from_).norm();
     if (dist < best) {
       best = dist;
       nearest = i;

@@ -61,15 +61,15 @@ struct Fixture : ::testing::Test {
       return t;
     };
   }
-  /// A supervisor reading `wall_now`, launched at kLaunch on the straight path to the goal.
-  FlightSupervisor launchedStraight(WallClock wall_now) {
-    FlightSupervisor f{{},
-                       Vec3(18, 5, 2),
-                       clock,
+  /// A supervisor with `options` reading `wall_now`, launched at kLaunch on the straight path
+  /// from the start to `to` (the goal, or short of it).
+  FlightSupervisor launchedStraight(WallClock wall_now, FlightOptions options = {},
+                                    const Vec3& to = Vec3(18, 5, 2)) {
+    FlightSupervisor f{std::move(options), Vec3(18, 5, 2), clock,
                        [this](const std::string&, const std::string& l) { lines.push_back(l); },
                        std::move(wall_now)};
-    const spline::BSpline c = straight(Vec3(2, 5, 2), Vec3(18, 5, 2));
-    f.launch(c, {Vec3(2, 5, 2), Vec3(18, 5, 2)}, {c.tBegin(), c.tEnd()}, kLaunch, kLaunch);
+    const spline::BSpline c = straight(Vec3(2, 5, 2), to);
+    f.launch(c, {Vec3(2, 5, 2), to}, {c.tBegin(), c.tEnd()}, kLaunch, kLaunch);
     return f;
   }
   void launch() {
@@ -218,10 +218,7 @@ TEST_F(Fixture, GivingWayInARingSlowsByAtMostTheMaxDelayThenBrakes) {
   const auto flyRing = [&](double max_delay_sim_s, double* latest_end_s) {
     FlightOptions o;
     o.max_delay_sim_s = max_delay_sim_s;
-    FlightSupervisor f{o, Vec3(18, 5, 2), clock,
-                       [this](const std::string&, const std::string& l) { lines.push_back(l); }};
-    const spline::BSpline c = straight(Vec3(2, 5, 2), Vec3(18, 5, 2));
-    f.launch(c, {Vec3(2, 5, 2), Vec3(18, 5, 2)}, {c.tBegin(), c.tEnd()}, kLaunch, kLaunch);
+    FlightSupervisor f = launchedStraight({}, o);
     *latest_end_s = 0.0;
     for (int k = 0; k < 16; ++k) {
       const double now = kLaunch + 0.5 + 0.2 * k;
@@ -267,11 +264,8 @@ TEST_F(Fixture, AResumeWalledInByRegionsTriesThemTighter) {
   const auto parkedAt10 = [&](double fraction) {
     FlightOptions o;
     o.tight_keep_out_fraction = fraction;
-    FlightSupervisor f{o, Vec3(18, 5, 2), clock,
-                       [this](const std::string&, const std::string& l) { lines.push_back(l); }};
-    const spline::BSpline c = straight(Vec3(2, 5, 2), Vec3(10, 5, 2));
-    f.launch(c, {Vec3(2, 5, 2), Vec3(10, 5, 2)}, {c.tBegin(), c.tEnd()}, kLaunch, kLaunch);
-    const double now = kLaunch + c.tEnd() / clock.scale() + 1.0;
+    FlightSupervisor f = launchedStraight({}, o, Vec3(10, 5, 2));
+    const double now = kLaunch + f.curve().tEnd() / clock.scale() + 1.0;
     EXPECT_TRUE(f.parkedShortOfGoal(now));
     const bool resumed = f.check(now, threats, dense_world, opts);
     return std::make_pair(resumed, f.curve());

@@ -468,10 +468,11 @@ ReplanResult avoidMoving(const ReplanInput& in, const Threats& threats,
   for (const conflict::Obstruction& o : threats.moving)
     required_m = std::max(required_m, o.required_m);
   const double resume_at_s = t_conflict + 2.0 * required_m / std::max(plan.fit.v_max_mps, 1e-6);
+  std::vector<double> resumes{std::numeric_limits<double>::infinity()};
+  if (std::isfinite(resume_at_s)) resumes.insert(resumes.begin(), resume_at_s);
   for (double f : options.slow_factors) {
     if (in.outOfTime()) break;
-    for (const double resume_s : {resume_at_s, std::numeric_limits<double>::infinity()}) {
-      if (!std::isfinite(t_conflict) && std::isfinite(resume_s)) continue;
+    for (const double resume_s : resumes) {
       ReplanResult r = retimed(in, f, validity, plan, options, resume_s);
       if (r.ok() && r.replan.curve.tEnd() > in.latest_end_s) {
         too_late = true;
