@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "swarm/config/scenario.h"
+#include "swarm/msg/validate.h"
 #include "swarm/plan/replan.h"
 
 namespace swarm::plan {
@@ -244,6 +245,46 @@ TEST_F(Replanning, RetimingKeepsThePathAndIsSmoothAtTheSplice) {
   expectSplicedFrom(*r);
   EXPECT_LT(geometryDeviation(*r), 0.02);
   EXPECT_GT(r->curve.tEnd() - ts, 1.5 * (curve.tEnd() - ts));
+}
+
+/// A splice a hair after a knot is moved onto the knot: spliced there, the new curve had a
+/// knot span of 2e-13 s, which every peer drops as malformed, so they went on seeing the
+/// trajectory it replaced (antipodal24 in process: a vehicle that made way stayed, to its peers,
+/// parked on another's start for ever).
+TEST_F(Replanning, ASpliceAHairAfterAKnotGivesACurveEveryPeerAccepts) {
+  const std::vector<double>& U = curve.knots();
+  const double knot = U[static_cast<std::size_t>(curve.degree()) + 2];
+  ASSERT_GT(knot, curve.tBegin());
+  EXPECT_DOUBLE_EQ(spliceTimeOn(curve, knot + 2.27e-13), knot);
+  EXPECT_DOUBLE_EQ(spliceTimeOn(curve, knot - 2.27e-13), knot);
+  EXPECT_DOUBLE_EQ(spliceTimeOn(curve, curve.tBegin() + 2.27e-13), curve.tBegin());
+  EXPECT_DOUBLE_EQ(spliceTimeOn(curve, knot + 0.01), knot + 0.01) << "only a hair is moved";
+  const auto accepted = [&](const spline::BSpline& c) {
+    msg::Trajectory t;
+    t.vehicle = VehicleId(1);
+    t.launch_wall_s = t.start_wall_s = 1000.0;
+    t.roadmap_digest = world.digest();
+    t.degree = static_cast<std::uint8_t>(c.degree());
+    t.control_points = c.controlPoints();
+    t.knots = c.knots();
+    t.time_scale = 1.0;
+    t.status = msg::TrajectoryStatus::kCommitted;
+    return msg::validateTrajectory(t, 1000.0);
+  };
+  // Aside from the start, at rest, as makeWay splices for a vehicle that has just launched.
+  const auto aside = [&](double t_s) {
+    const Vec3 here = curve.eval(t_s);
+    return spliceThrough(input(t_s), {here, here + Vec3(0, 1.5, 0)}, {0.0}, validity, plan_options);
+  };
+  const ReplanResult hair = aside(curve.tBegin() + 2.27e-13);
+  ASSERT_EQ(hair.status, ReplanStatus::kOk);
+  EXPECT_EQ(accepted(hair.replan.curve), "knot span below the minimum")
+      << "the failure this guards against";
+  const ReplanResult snapped = aside(spliceTimeOn(curve, curve.tBegin() + 2.27e-13));
+  ASSERT_EQ(snapped.status, ReplanStatus::kOk);
+  EXPECT_EQ(accepted(snapped.replan.curve), "");
+  const spline::BSpline& c = snapped.replan.curve;
+  EXPECT_LT((c.eval(c.tEnd()) - (curve.eval(curve.tBegin()) + Vec3(0, 1.5, 0))).norm(), 1e-6);
 }
 
 TEST_F(Replanning, RetimingDeviatesFromTheOldPathByLessThanTheStatedBound) {

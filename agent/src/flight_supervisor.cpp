@@ -107,7 +107,8 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
   in.start_sim_s = start_sim;
   // A vehicle still hovering at its start after a launch delay changes what follows the hover.
   const double lead_wall_s = std::max(options_.replan_delay_wall_s, 1.5 * check_cost_wall_s_);
-  in.splice_time_s = std::max(t_rel + lead_wall_s * clock_.scale(), curve_->tBegin());
+  in.splice_time_s =
+      plan::spliceTimeOn(*curve_, std::max(t_rel + lead_wall_s * clock_.scale(), curve_->tBegin()));
   in.route = route_;
   in.route_times = route_times_;
   in.goal_m = goal_m_;

@@ -70,11 +70,9 @@ void Negotiator::setBase(spline::BSpline curve, std::vector<Vec3> route,
   meets_.clear();
 }
 
-std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(const PeerTable& peers,
-                                                                 const PeerHealth& health,
-                                                                 const PeerObstructions& view,
-                                                                 double now_wall_s,
-                                                                 NegotiationRound* round) {
+std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(
+    const PeerTable& peers, const PeerHealth& health, const PeerObstructions& view,
+    double now_wall_s, PeerObstructions::Viewer viewer, NegotiationRound* round) {
   std::vector<conflict::RankEntry> entries{{self_, conflict::RankTier::kNegotiating, &base_->path}};
   for (const auto& [pid, peer] : peers.peers()) {
     // Lost and failed vehicles cannot yield any more and flying ones will not: they rank first.
@@ -103,8 +101,8 @@ std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(const PeerTable
     }
     if (below) {
       // A peer ranked below gives way in time, but while it waits it stands at its start, and
-      // about to launch it no longer changes: the in-flight check sees it so from the first
-      // step after launch (PeerObstructions::waiting), so the launch must too. Without this a
+      // about to launch it no longer changes (PeerObstructions::waiting): the in-flight check
+      // sees its start from the first step after launch, so the launch must too. Without this a
       // vehicle launched past a start it had not kept clear of and braked at once (swarm64:
       // slowed 3x right after launch, arriving 40 s late).
       // Its start binds until its launch time, so that time is an input too.
@@ -114,7 +112,7 @@ std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(const PeerTable
                            {-static_cast<double>(v.value()),
                             launching ? static_cast<double>(peer.trajectory.revision) : -1.0,
                             peer.trajectory.launch_wall_s + health.clockCorrection_s(peer)});
-      for (const conflict::Obstruction& o : view.waiting(peer, now_wall_s, false)) {
+      for (const conflict::Obstruction& o : view.waiting(peer, now_wall_s, viewer)) {
         higher.push_back(conflict::clippedFrom(o, now_sim_s));
       }
       continue;

@@ -134,22 +134,25 @@ std::set<VehicleId> PeerObstructions::aheadInFlight(const PeerTable& peers,
 }
 
 std::vector<conflict::Obstruction> PeerObstructions::waiting(const Peer& peer, double now_wall_s,
-                                                             bool until_it_leaves) const {
+                                                             Viewer viewer) const {
   std::vector<conflict::Obstruction> out;
   if (peer.trajectory.status != msg::TrajectoryStatus::kNegotiating || peer.lost) return out;
-  // Waiting at its start, and it will give way to flying vehicles — unless it cannot hear this
-  // one, or its launch time has come (the swarm launches together: its commit may be on the
-  // way): then it may fly what it published, which holds at its start until it leaves.
+  const double launch_wall_s = peer.trajectory.launch_wall_s + health_.clockCorrection_s(peer);
   conflict::Obstruction traj = trajectoryOf(peer);
   conflict::Obstruction start = conflict::makeObstruction(
       peer.trajectory.vehicle, spline::BSpline::constant(traj.curve.eval(traj.curve.tBegin())),
       clock_.toSim_s(now_wall_s), traj.required_m);
-  if (!until_it_leaves) {
-    start.binds_until_sim_s =
-        clock_.toSim_s(peer.trajectory.launch_wall_s + health_.clockCorrection_s(peer));
-  }
+  if (viewer != Viewer::kFlying) start.binds_until_sim_s = clock_.toSim_s(launch_wall_s);
   out.push_back(std::move(start));
-  if (launching(peer, now_wall_s) || health_.deafToMe(peer)) out.push_back(std::move(traj));
+  if (health_.deafToMe(peer)) {
+    out.push_back(std::move(traj));
+  } else if (launching(peer, now_wall_s)) {
+    if (viewer != Viewer::kPlanning) {
+      traj.binds_until_sim_s =
+          clock_.toSim_s(std::max(now_wall_s, launch_wall_s) + options_.give_way_wall_s);
+    }
+    out.push_back(std::move(traj));
+  }
   return out;
 }
 
@@ -163,7 +166,8 @@ std::vector<conflict::Obstruction> PeerObstructions::inFlight(
   std::vector<conflict::Obstruction> out;
   for (const auto& [pid, peer] : peers.peers()) {
     if (peer.trajectory.status == msg::TrajectoryStatus::kNegotiating && !peer.lost) {
-      for (conflict::Obstruction& o : waiting(peer, now_wall_s, true)) out.push_back(std::move(o));
+      for (conflict::Obstruction& o : waiting(peer, now_wall_s, Viewer::kFlying))
+        out.push_back(std::move(o));
       continue;
     }
     if (health_.cannotYield(peer) || ahead.count(pid)) {

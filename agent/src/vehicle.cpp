@@ -290,8 +290,10 @@ void Vehicle::negotiate(double now_wall_s) {
   if (!negotiation_dirty_ || launch_.holdingForUnheard()) return;
   negotiation_dirty_ = false;
   NegotiationRound round;
-  std::vector<conflict::Obstruction> higher =
-      negotiator_.obstructionsAbove(peers_, health_, view_, now_wall_s, &round);
+  const bool frozen = published_ && launch_.frozen(now_wall_s);
+  std::vector<conflict::Obstruction> higher = negotiator_.obstructionsAbove(
+      peers_, health_, view_, now_wall_s,
+      frozen ? PeerObstructions::Viewer::kLaunching : PeerObstructions::Viewer::kPlanning, &round);
   // Predicted obstacles move with now: any of them makes the inputs new.
   for (conflict::Obstruction& o :
        obstacles_.obstructions(now_wall_s, clock_, world_.bounds(), world_.safetyDistance())) {
@@ -306,7 +308,7 @@ void Vehicle::negotiate(double now_wall_s) {
   round.inputs.push_back(launch_sim_s);
   const std::string where_ranked =
       "rank " + std::to_string(round.rank) + " of " + std::to_string(round.ranked);
-  if (published_ && launch_.frozen(now_wall_s)) {
+  if (frozen) {
     negotiator_.checkFrozen(higher, launch_sim_s);
     log_("debug", "checked frozen trajectory: " + where_ranked +
                       (negotiator_.resolved() ? ", clear" : ", in conflict"));

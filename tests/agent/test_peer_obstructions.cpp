@@ -33,6 +33,16 @@ msg::Trajectory lineOf(double start_wall_s) {
   return t;
 }
 
+/// Vehicle 2's state sent at sent_wall_s, hearing nobody.
+msg::VehicleState stateOf(double sent_wall_s, const Vec3& position_m, msg::Phase phase) {
+  msg::VehicleState s;
+  s.vehicle = VehicleId(2);
+  s.sent_wall_s = sent_wall_s;
+  s.position_m = position_m;
+  s.phase = phase;
+  return s;
+}
+
 /// Vehicles 1 and 2 side by side in open space, at `time_scale` simulated s per wall s.
 config::Scenario twoVehicles(double time_scale) {
   return config::parseScenario(R"(
@@ -61,6 +71,14 @@ struct TwoVehicles : ::testing::Test {
                     PeerHealthOptions{},
                     [](const std::string&, const std::string&) {}};
   PeerObstructions view{PeerObstructionOptions{}, scenario, health, VehicleId(1)};
+  /// Vehicle 2 negotiating, waiting at its start to launch at kT0 + 30: what it published.
+  msg::Trajectory offerWaiting() {
+    msg::Trajectory t = lineOf(kT0 + 30.0);
+    t.status = msg::TrajectoryStatus::kNegotiating;
+    std::string why;
+    EXPECT_TRUE(table.offer(t, kT0, why)) << why;
+    return t;
+  }
 };
 
 struct LostPeer : TwoVehicles {
@@ -68,12 +86,9 @@ struct LostPeer : TwoVehicles {
   void SetUp() override {
     std::string why;
     ASSERT_TRUE(table.offer(lineOf(kT0), kT0, why)) << why;
-    msg::VehicleState s;
-    s.vehicle = VehicleId(2);
-    s.sent_wall_s = kT0 + 5.0;
-    s.position_m = Vec3(5, 0, 2);
-    s.phase = msg::Phase::kFlying;
-    ASSERT_TRUE(table.offerState(s, kT0 + 5.0, why)) << why;
+    ASSERT_TRUE(
+        table.offerState(stateOf(kT0 + 5.0, Vec3(5, 0, 2), msg::Phase::kFlying), kT0 + 5.0, why))
+        << why;
     ASSERT_TRUE(table.markLost(VehicleId(2)));
   }
   std::vector<conflict::Obstruction> region(double now_wall_s) const {
@@ -158,10 +173,7 @@ TEST_F(StillNeeded, APeerParkedShortOfItsGoalNeedsTheWayOnToIt) {
 /// time it takes to hear this vehicle), it may be flying what it published: the swarm launches
 /// together and its commit may be on the way.
 TEST_F(TwoVehicles, ANegotiatingPeerMayBeFlyingOnceItsLaunchTimeHasCome) {
-  msg::Trajectory t = lineOf(kT0 + 30.0);
-  t.status = msg::TrajectoryStatus::kNegotiating;
-  std::string why;
-  ASSERT_TRUE(table.offer(t, kT0, why)) << why;
+  offerWaiting();
   const auto flying = [](const std::vector<conflict::Obstruction>& os) {
     return std::count_if(os.begin(), os.end(), [](const conflict::Obstruction& o) {
       return (o.curve.eval(o.curve.tEnd()) - Vec3(20, 0, 2)).norm() < 1e-9;
@@ -181,25 +193,57 @@ TEST_F(TwoVehicles, ANegotiatingPeerMayBeFlyingOnceItsLaunchTimeHasCome) {
 /// time may still move while it waits for others), so the launch plans around the start for at
 /// least as long as its first flight check will.
 TEST_F(TwoVehicles, AWaitingPeersStartBindsUntilItsLaunchTimeOrUntilItLeaves) {
-  msg::Trajectory t = lineOf(kT0 + 30.0);
-  t.status = msg::TrajectoryStatus::kNegotiating;
+  msg::Trajectory t = offerWaiting();
   std::string why;
-  ASSERT_TRUE(table.offer(t, kT0, why)) << why;
   const Peer& peer = table.peers().at(VehicleId(2));
-  const std::vector<conflict::Obstruction> planning = view.waiting(peer, kT0, false);
+  const std::vector<conflict::Obstruction> planning =
+      view.waiting(peer, kT0, PeerObstructions::Viewer::kPlanning);
   ASSERT_EQ(planning.size(), 1u);
   EXPECT_TRUE(planning.front().curve.eval(0.0).isApprox(Vec3(0, 0, 2)));
   EXPECT_DOUBLE_EQ(planning.front().binds_until_sim_s, view.clock().toSim_s(kT0 + 30.0));
-  const std::vector<conflict::Obstruction> flying = view.waiting(peer, kT0, true);
+  const std::vector<conflict::Obstruction> flying =
+      view.waiting(peer, kT0, PeerObstructions::Viewer::kFlying);
   ASSERT_EQ(flying.size(), 1u);
   EXPECT_FALSE(std::isfinite(flying.front().binds_until_sim_s));
   EXPECT_FALSE(view.launching(peer, kT0));
   EXPECT_TRUE(view.launching(peer, kT0 + 29.5));
-  EXPECT_EQ(view.waiting(peer, kT0 + 29.5, false).size(), 2u) << "and its published flight";
+  EXPECT_EQ(view.waiting(peer, kT0 + 29.5, PeerObstructions::Viewer::kPlanning).size(), 2u)
+      << "and its published flight";
   t.status = msg::TrajectoryStatus::kCommitted;
   t.revision = 2;
   ASSERT_TRUE(table.offer(t, kT0, why)) << why;
-  EXPECT_TRUE(view.waiting(table.peers().at(VehicleId(2)), kT0, false).empty()) << "it left";
+  EXPECT_TRUE(view.waiting(table.peers().at(VehicleId(2)), kT0, PeerObstructions::Viewer::kPlanning)
+                  .empty())
+      << "it left";
+}
+
+/// A launching peer's plan binds a vehicle still planning whole (it gives way while it can), and
+/// one committing or in flight only over the reaction time past the peer's launch: once the peer
+/// hears that commit it yields, and a commit of its own made without hearing it is seen in time.
+/// A peer that cannot hear this vehicle binds everyone whole: it may fly what it published.
+TEST_F(TwoVehicles, ALaunchingPeersPlanBindsACommittingVehicleOverTheReactionTimeOnly) {
+  offerWaiting();
+  std::string why;
+  const Peer& peer = table.peers().at(VehicleId(2));
+  const double give_way = PeerObstructionOptions{}.give_way_wall_s;
+  const auto planUntil = [&](double now_wall_s, PeerObstructions::Viewer viewer) {
+    const std::vector<conflict::Obstruction> o = view.waiting(peer, now_wall_s, viewer);
+    EXPECT_EQ(o.size(), 2u) << "its start and its plan";
+    return o.size() == 2u ? o.back().binds_until_sim_s : 0.0;
+  };
+  using V = PeerObstructions::Viewer;
+  EXPECT_FALSE(std::isfinite(planUntil(kT0 + 29.5, V::kPlanning)));
+  EXPECT_DOUBLE_EQ(planUntil(kT0 + 29.5, V::kLaunching),
+                   view.clock().toSim_s(kT0 + 30.0 + give_way));
+  EXPECT_DOUBLE_EQ(planUntil(kT0 + 29.5, V::kFlying), view.clock().toSim_s(kT0 + 30.0 + give_way));
+  EXPECT_DOUBLE_EQ(planUntil(kT0 + 31.0, V::kFlying), view.clock().toSim_s(kT0 + 31.0 + give_way))
+      << "late to launch: from now";
+  ASSERT_TRUE(table.offerState(stateOf(kT0 + 29.0, Vec3(0, 0, 2), msg::Phase::kNegotiating),
+                               kT0 + 29.0, why))
+      << why;
+  ASSERT_TRUE(health.deafToMe(peer));
+  EXPECT_FALSE(std::isfinite(planUntil(kT0 + 29.5, V::kLaunching)));
+  EXPECT_FALSE(std::isfinite(planUntil(kT0 + 29.5, V::kFlying)));
 }
 
 /// A negotiation round is skipped when its inputs are the last round's. A waiting peer ranked
@@ -209,14 +253,12 @@ TEST_F(TwoVehicles, ARoundRunsAgainWhenOnlyAWaitingPeerBelowMovesItsLaunch) {
   Negotiator negotiator{NegotiatorOptions{}, VehicleId(1)};
   const spline::BSpline mine = flight(Vec3(0, 5, 2), Vec3(20, 5, 2), 0.0, 20.0);
   negotiator.setBase(mine, {Vec3(0, 5, 2), Vec3(20, 5, 2)}, {0.0, 20.0});
-  msg::Trajectory t = lineOf(kT0 + 30.0);
-  t.status = msg::TrajectoryStatus::kNegotiating;
+  msg::Trajectory t = offerWaiting();
   std::string why;
-  ASSERT_TRUE(table.offer(t, kT0, why)) << why;
   const auto round = [&] {
     NegotiationRound r;
-    const std::vector<conflict::Obstruction> above =
-        negotiator.obstructionsAbove(table, health, view, kT0, &r);
+    const std::vector<conflict::Obstruction> above = negotiator.obstructionsAbove(
+        table, health, view, kT0, PeerObstructions::Viewer::kPlanning, &r);
     return negotiator.rescale(above, kT0 + 10.0, r);
   };
   const NegotiationRound first = round();
@@ -245,10 +287,7 @@ TEST_F(ClockDoubt, WidensTheSeparationByWhatAVehicleCoversInItsWallSeconds) {
   // correct, so the clock is uncertain by 0.3 s less the latency floor.
   Inbox in;
   for (int i = 0; i < 20; ++i) {
-    msg::VehicleState s;
-    s.vehicle = VehicleId(2);
-    s.sent_wall_s = kT0 + 0.05 * i;
-    s.position_m = Vec3(0, 0, 2);
+    const msg::VehicleState s = stateOf(kT0 + 0.05 * i, Vec3(0, 0, 2), msg::Phase::kFlying);
     ASSERT_TRUE(table.offerState(s, s.sent_wall_s + 0.3, why)) << why;
     in.states.push_back(s);
   }

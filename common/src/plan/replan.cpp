@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <optional>
 
@@ -226,6 +227,16 @@ double firstConflictTime(const spline::BSpline& curve, double start_sim_s, doubl
     first = std::min(first, c->t_sim_s - start_sim_s);
   }
   return first;
+}
+
+double spliceTimeOn(const spline::BSpline& current, double t_s) {
+  const std::vector<double>& U = current.knots();
+  const auto above = std::lower_bound(U.begin(), U.end(), t_s);
+  double nearest = above != U.end() ? *above : U.back();
+  if (above != U.begin() && t_s - *std::prev(above) < std::abs(nearest - t_s)) {
+    nearest = *std::prev(above);
+  }
+  return std::abs(nearest - t_s) < kSpliceSnap_s ? nearest : t_s;
 }
 
 ReplanResult spliceThrough(const ReplanInput& in, std::vector<Vec3> route,

@@ -75,11 +75,11 @@ class Negotiator {
   bool hasBase() const { return base_.has_value(); }
   const BasePlan& base() const { return *base_; }
 
-  /// The obstructions of the vehicles ranked above this one, seen from now on.
-  std::vector<conflict::Obstruction> obstructionsAbove(const PeerTable& peers,
-                                                       const PeerHealth& health,
-                                                       const PeerObstructions& view,
-                                                       double now_wall_s, NegotiationRound* round);
+  /// The obstructions of the vehicles ranked above this one, seen from now on, and of those
+  /// below waiting at their starts as `viewer` sees them (PeerObstructions::waiting).
+  std::vector<conflict::Obstruction> obstructionsAbove(
+      const PeerTable& peers, const PeerHealth& health, const PeerObstructions& view,
+      double now_wall_s, PeerObstructions::Viewer viewer, NegotiationRound* round);
   /// Whether the peer's path meets the base path (conflict::pairPriority), cached per peer
   /// revision.
   bool meets(VehicleId id, const Peer& peer);

@@ -55,15 +55,32 @@ class PeerObstructions {
   std::vector<conflict::Obstruction> lostRegion(const Peer& peer, double now_wall_s) const;
   /// The peer's trajectory, and its lost region when it is lost.
   std::vector<conflict::Obstruction> of(const Peer& peer, double now_wall_s) const;
-  /// A negotiating peer as one about to launch or flying sees it: standing at its start (until it
-  /// leaves, for a vehicle in flight: its launch time may still move while it waits for others;
-  /// until its launch time, for one planning its launch: a vehicle whose goal is that start, in
-  /// a swap, arrives later, and its own flight checks see the start until the peer leaves), and
-  /// flying what it published (holding at its start until it leaves) once its launch time is
-  /// within give_way_wall_s (its commit may be on the way, and it no longer changes) or when it
-  /// cannot hear this vehicle. Empty for a peer that is not negotiating or is lost.
+  /// Who looks at a waiting peer, and so for how long its start and its published plan bind.
+  enum class Viewer {
+    /// A vehicle still free to retime its launch: the start binds until the peer's launch time
+    /// (a vehicle whose goal it is, in a swap, arrives later) and a launching peer's plan binds
+    /// whole. Giving way to a plan that no longer changes costs this vehicle a retiming; the
+    /// peer's relaunch would cost it a hold that every vehicle near its start has to yield to.
+    kPlanning,
+    /// A vehicle inside its launch guard, about to commit: the start binds until the peer's
+    /// launch time and a launching peer's plan over the reaction time only (as in flight).
+    kLaunching,
+    /// A vehicle in flight: the start binds until the peer leaves (its launch time may still
+    /// move) and a launching peer's plan over the reaction time only.
+    kFlying,
+  };
+  /// A negotiating peer standing at its start, and flying what it published (holding at its
+  /// start until it leaves) once its launch time is within give_way_wall_s (its commit may be on
+  /// the way, and it no longer changes) or when it cannot hear this vehicle. A peer that hears
+  /// this vehicle ranks below it once this one has committed, so its plan binds a committing
+  /// viewer only until give_way_wall_s past its launch time (or now, if later): having heard the
+  /// commit it relaunches rather than fly into it, and should it commit without having heard it,
+  /// the flight checks see that commit within the reaction time. Binding it whole made a vehicle
+  /// that had just launched slow 3x for a lower-ranked one's plan, made against its previous
+  /// revision, which pushed it into the frozen plans of others, who relaunched (swarm64: dozens
+  /// of relaunches in a row). Empty for a peer that is not negotiating or is lost.
   std::vector<conflict::Obstruction> waiting(const Peer& peer, double now_wall_s,
-                                             bool until_it_leaves) const;
+                                             Viewer viewer) const;
   /// The peer's launch time is within give_way_wall_s of now (on this vehicle's clock).
   bool launching(const Peer& peer, double now_wall_s) const;
   /// Scenario vehicles never heard of may sit at their scenario start (not started, or not yet

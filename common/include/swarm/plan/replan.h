@@ -123,6 +123,13 @@ struct ReplanInput {
   double latest_end_s = std::numeric_limits<double>::infinity();
 };
 
+/// A splice time on `current`: t_s, or the knot of `current` within kSpliceSnap_s of it. A splice
+/// a hair after a knot left a knot span of 2e-13 s that every peer drops as malformed
+/// (msg::validateTrajectory), so they went on seeing the trajectory it replaced (antipodal24 in
+/// process: a vehicle that made way stayed parked, to its peers, on another's start for ever).
+double spliceTimeOn(const spline::BSpline& current, double t_s);
+constexpr double kSpliceSnap_s = 1e-3;
+
 /// True when `curve` (from knot time from_s on) keeps every moving obstruction's distance and
 /// the static clearance; the first conflicting obstruction and time go to `why`.
 bool trajectoryClear(const spline::BSpline& curve, double start_sim_s, double from_s,
