@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -349,6 +350,49 @@ TEST_F(Replanning, CrossingObstacleIsPassedBySlowingDownUntilPastIt) {
   };
   EXPECT_NEAR(crossing_time(r->curve, 20.0, 24.0), crossing_time(curve, 20.0, 24.0),
               0.05 * crossing_time(curve, 20.0, 24.0));
+}
+
+/// Of the slow-downs that clear, the one that arrives first is flown: slowing a little to the end
+/// can arrive long after slowing more only until past the conflict (antipodal24: slowed by 4 to
+/// the end, arriving at 233 s instead of about 80 s). Two crossings at x = 12 and x = 22, the
+/// second at several timings; each slow-down that clears is computed alone to compare.
+TEST_F(Replanning, TheSlowDownFlownIsTheEarliestArrivalThatClears) {
+  const double ts = 0.1 * curve.duration();
+  const auto timeAt = [&](double x) {
+    for (double t = 0; t < curve.tEnd(); t += 0.01) {
+      if (curve.eval(t).x() >= x) return t;
+    }
+    return curve.tEnd();
+  };
+  int later_to_the_end = 0;
+  for (double lag = -4.0; lag <= 12.0; lag += 1.0) {
+    Threats threats;
+    threats.moving.push_back(
+        movingSphere(Vec3(12, 0.5, 3), Vec3(0, 0.5, 0), kStart + timeAt(12.0) - 11.0, 0.3));
+    threats.moving.push_back(
+        movingSphere(Vec3(22, 0.5, 3), Vec3(0, 0.5, 0), kStart + timeAt(22.0) + lag - 11.0, 0.3));
+    const ReplanResult res = avoidMoving(input(ts), threats, validity, plan_options, options);
+    if (!res.ok() || res.replan.kind != ReplanKind::kTimeScaled) continue;
+    std::string why;
+    EXPECT_TRUE(trajectoryClear(res.replan.curve, kStart, ts, threats, validity, &why)) << why;
+    const double t_conflict = firstConflictTime(curve, kStart, ts, threats, validity);
+    const double resume_s =
+        t_conflict + 2.0 * threats.moving[0].required_m / scenario.limits.v_max_mps;
+    double earliest = std::numeric_limits<double>::infinity();
+    for (const double f : options.slow_factors) {
+      for (const double resume : {resume_s, std::numeric_limits<double>::infinity()}) {
+        const ReplanResult c = retimed(input(ts), f, validity, plan_options, options, resume);
+        if (!c.ok() || !trajectoryClear(c.replan.curve, kStart, ts, threats, validity)) continue;
+        earliest = std::min(earliest, c.replan.curve.tEnd());
+        if (!std::isfinite(resume) && f < res.replan.factor &&
+            c.replan.curve.tEnd() > res.replan.curve.tEnd() + 1.0) {
+          ++later_to_the_end;  // a smaller factor cleared too, to the end, arriving later
+        }
+      }
+    }
+    EXPECT_LE(res.replan.curve.tEnd(), earliest + 0.5) << "lag " << lag << ": " << res.replan.note;
+  }
+  EXPECT_GT(later_to_the_end, 0) << "no timing showed the case";
 }
 
 TEST_F(Replanning, HeadOnObstacleIsAvoidedByADetour) {

@@ -479,24 +479,39 @@ ReplanResult avoidMoving(const ReplanInput& in, const Threats& threats,
   for (const conflict::Obstruction& o : threats.moving)
     required_m = std::max(required_m, o.required_m);
   const double resume_at_s = t_conflict + 2.0 * required_m / std::max(plan.fit.v_max_mps, 1e-6);
-  std::vector<double> resumes{std::numeric_limits<double>::infinity()};
-  if (std::isfinite(resume_at_s)) resumes.insert(resumes.begin(), resume_at_s);
-  for (double f : options.slow_factors) {
-    if (in.outOfTime()) break;
-    for (const double resume_s : resumes) {
-      ReplanResult r = retimed(in, f, validity, plan, options, resume_s);
-      if (r.ok() && r.replan.curve.tEnd() > in.latest_end_s) {
-        too_late = true;
-        continue;
-      }
-      if (r.ok() &&
-          trajectoryClear(r.replan.curve, in.start_sim_s, in.splice_time_s, threats, validity)) {
-        r.replan.note = "slowed by " + core::fmt(f) +
-                        (std::isfinite(resume_s) ? " until past the conflict" : "");
-        return r;
-      }
+  // Every factor slowed until past the conflict and slowed to the end, tried in the order of
+  // their arrivals (the old interval durations scaled by the factor where slowed): the first
+  // factor clear to the end could arrive minutes after a larger one that resumes past the
+  // conflict (antipodal24: slowed by 4 to the end, arriving at 233 s instead of about 80 s).
+  struct SlowDown {
+    double factor;
+    double resume_s;
+    double arrival_s;
+  };
+  std::vector<SlowDown> slow_downs;
+  const double t_s = in.splice_time_s, t_end = in.current->tEnd();
+  for (const double f : options.slow_factors) {
+    slow_downs.push_back({f, std::numeric_limits<double>::infinity(), t_s + f * (t_end - t_s)});
+    if (std::isfinite(resume_at_s)) {
+      const double slowed_s = std::clamp(resume_at_s, t_s, t_end) - t_s;
+      slow_downs.push_back({f, resume_at_s, t_end + (f - 1.0) * slowed_s});
     }
-    if (too_late) break;  // slower factors arrive later still
+  }
+  std::stable_sort(slow_downs.begin(), slow_downs.end(),
+                   [](const SlowDown& a, const SlowDown& b) { return a.arrival_s < b.arrival_s; });
+  for (const SlowDown& sd : slow_downs) {
+    if (in.outOfTime()) break;
+    ReplanResult r = retimed(in, sd.factor, validity, plan, options, sd.resume_s);
+    if (r.ok() && r.replan.curve.tEnd() > in.latest_end_s) {
+      too_late = true;
+      continue;
+    }
+    if (r.ok() &&
+        trajectoryClear(r.replan.curve, in.start_sim_s, in.splice_time_s, threats, validity)) {
+      r.replan.note = "slowed by " + core::fmt(sd.factor) +
+                      (std::isfinite(sd.resume_s) ? " until past the conflict" : "");
+      return r;
+    }
   }
   std::optional<Replan> d = bestDetour(in, threats, validity, plan, options);
   if (d && d->curve.tEnd() <= in.latest_end_s) return {ReplanStatus::kOk, std::move(*d), {}};

@@ -33,8 +33,8 @@ CurveState stateAt(const spline::BSpline& curve, double t_s);
 
 /// Tunables of the in-flight replanner.
 struct ReplanOptions {
-  /// Time scaling first (the thesis's response, done by retimed): slow-down factors tried in
-  /// order on the remaining path.
+  /// Time scaling first (the thesis's response, done by retimed): slow-down factors on the
+  /// remaining path, each until past the conflict and to the end, tried earliest arrival first.
   std::vector<double> slow_factors = {1.25, 1.5, 2.0, 3.0, 4.0, 6.0};
   /// Lateral offsets of the kinodynamic detour, as multiples of the obstruction's required
   /// distance.
@@ -160,8 +160,8 @@ ReplanResult retimed(const ReplanInput& in, double factor, const ValidityChecker
 ReplanResult stopOnPath(const ReplanInput& in, const ValidityChecker& validity,
                         const PlanOptions& plan, const ReplanOptions& options);
 
-/// Replans around moving obstructions: time scaling first (slowest factor last; at each, slowed
-/// only until past the first conflict if that clears, else to the end), then the
+/// Replans around moving obstructions: time scaling first (every factor slowed only until past
+/// the first conflict and slowed to the end, the earliest arrival that clears), then the
 /// best-scored kinodynamic detour (lateral offsets about the first conflict, each fitted within
 /// v_max and a_max from the splice state and checked against the predicted obstructions and the
 /// static map, then retimed if needed), each arriving by in.latest_end_s, then a stop on the
