@@ -395,6 +395,39 @@ TEST_F(Replanning, TheSlowDownFlownIsTheEarliestArrivalThatClears) {
   EXPECT_GT(later_to_the_end, 0) << "no timing showed the case";
 }
 
+/// Behind a slow vehicle on the same path only a crawl to the end keeps the distance: it is flown
+/// only when neither a detour nor a stop on the path clears (a vehicle waiting at a hover
+/// resumes later; antipodal24: slowed by 6 to the end, one arrived 250 s late). A resume is never
+/// a crawl: it stays parked instead.
+TEST_F(Replanning, ACrawlComesAfterAStopOnThePath) {
+  const double ts = 0.1 * curve.duration();
+  Threats threats;
+  threats.moving.push_back(
+      movingSphere(curve.eval(ts) + Vec3(4, 0, 0), Vec3(0.25, 0, 0), kStart + ts, 0.3));
+  const double t_end = curve.tEnd();
+  const double crawl_s = t_end + options.max_slow_down_delay_fraction * (t_end - ts);
+  bool crawl_clears = false;
+  for (const double f : options.slow_factors) {
+    const ReplanResult c = retimed(input(ts), f, validity, plan_options, options);
+    if (c.ok() && trajectoryClear(c.replan.curve, kStart, ts, threats, validity)) {
+      EXPECT_GT(c.replan.curve.tEnd(), crawl_s) << "factor " << f << " clears and is no crawl";
+      crawl_clears = true;
+    }
+  }
+  ASSERT_TRUE(crawl_clears) << "the case needs a crawl that clears";
+  const ReplanResult res = avoidMoving(input(ts), threats, validity, plan_options, options);
+  ASSERT_TRUE(res.ok());
+  EXPECT_NE(res.replan.kind, ReplanKind::kTimeScaled) << res.replan.note;
+  std::string why;
+  EXPECT_TRUE(trajectoryClear(res.replan.curve, kStart, ts, threats, validity, &why)) << why;
+  ReplanOptions crawl_first = options;
+  crawl_first.max_slow_down_delay_fraction = 1e9;
+  const ReplanResult crawl = avoidMoving(input(ts), threats, validity, plan_options, crawl_first);
+  ASSERT_TRUE(crawl.ok());
+  EXPECT_EQ(crawl.replan.kind, ReplanKind::kTimeScaled)
+      << "without the bound: " << crawl.replan.note;
+}
+
 TEST_F(Replanning, HeadOnObstacleIsAvoidedByADetour) {
   // Comes along the path towards the vehicle: no slowing lets it pass.
   const double ts = 0.1 * curve.duration();

@@ -103,6 +103,59 @@ spline::BSpline headOf(const spline::BSpline& current, double t_s) {
 }
 
 /// Makes `r` clear of the moving obstructions by the same-path slow-downs, if it is not already.
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// The first of the slow-downs of in.current that clears the threats, tried in the order of
+/// their arrivals: every factor slowed only until the path has passed its first conflict (by
+/// twice the distance it requires), then at the old timing again, and slowed to the end. Only
+/// those whose arrival, estimated from the old interval durations scaled where slowed, lies in
+/// (after_s, until_s]; *too_late is set when one arrived past in.latest_end_s. A slow-down for
+/// one crossing vehicle slowed the whole rest of the flight (swarm64: three of them in a row
+/// stretched a 40 s flight to 630 s), and the first factor clear to the end could arrive minutes
+/// after a larger one that resumes past the conflict (antipodal24: slowed by 4 to the end,
+/// arriving at 233 s instead of about 80 s).
+ReplanResult slowedClear(const ReplanInput& in, const Threats& threats,
+                         const ValidityChecker& validity, const PlanOptions& plan,
+                         const ReplanOptions& options, double after_s, double until_s,
+                         bool* too_late) {
+  const double t_s = in.splice_time_s, t_end = in.current->tEnd();
+  const double t_conflict = firstConflictTime(*in.current, in.start_sim_s, t_s, threats, validity);
+  double required_m = 0.0;
+  for (const conflict::Obstruction& o : threats.moving)
+    required_m = std::max(required_m, o.required_m);
+  const double resume_at_s = t_conflict + 2.0 * required_m / std::max(plan.fit.v_max_mps, 1e-6);
+  struct SlowDown {
+    double factor;
+    double resume_s;
+    double arrival_s;
+  };
+  std::vector<SlowDown> slow_downs;
+  for (const double f : options.slow_factors) {
+    slow_downs.push_back({f, kInf, t_s + f * (t_end - t_s)});
+    if (std::isfinite(resume_at_s)) {
+      slow_downs.push_back(
+          {f, resume_at_s, t_end + (f - 1.0) * (std::clamp(resume_at_s, t_s, t_end) - t_s)});
+    }
+  }
+  std::stable_sort(slow_downs.begin(), slow_downs.end(),
+                   [](const SlowDown& a, const SlowDown& b) { return a.arrival_s < b.arrival_s; });
+  for (const SlowDown& sd : slow_downs) {
+    if (sd.arrival_s <= after_s || sd.arrival_s > until_s) continue;
+    if (in.outOfTime()) break;
+    ReplanResult r = retimed(in, sd.factor, validity, plan, options, sd.resume_s);
+    if (r.ok() && r.replan.curve.tEnd() > in.latest_end_s) {
+      *too_late = true;
+      continue;
+    }
+    if (r.ok() && trajectoryClear(r.replan.curve, in.start_sim_s, t_s, threats, validity)) {
+      r.replan.note = "slowed by " + core::fmt(sd.factor) +
+                      (std::isfinite(sd.resume_s) ? " until past the conflict" : "");
+      return r;
+    }
+  }
+  return {ReplanStatus::kNoClearDetour, {}, {}};
+}
+
 ReplanResult clearedByTiming(Replan r, const ReplanInput& in, const Threats& threats,
                              const ValidityChecker& validity, const PlanOptions& plan,
                              const ReplanOptions& options) {
@@ -112,15 +165,16 @@ ReplanResult clearedByTiming(Replan r, const ReplanInput& in, const Threats& thr
   }
   ReplanInput again = in;
   again.current = &r.curve;
-  for (double f : options.slow_factors) {
-    if (in.outOfTime()) break;
-    ReplanResult slow = retimed(again, f, validity, plan, options);
-    if (slow.ok() &&
-        trajectoryClear(slow.replan.curve, in.start_sim_s, in.splice_time_s, threats, validity)) {
-      slow.replan.kind = r.kind;
-      slow.replan.note = r.note + ", slowed by " + std::to_string(f);
-      return slow;
-    }
+  // Only as slow as a stop and a later resume would be: a vehicle resuming stays parked instead.
+  const double t_end = r.curve.tEnd();
+  bool too_late = false;
+  ReplanResult slow = slowedClear(
+      again, threats, validity, plan, options, -kInf,
+      t_end + options.max_slow_down_delay_fraction * (t_end - in.splice_time_s), &too_late);
+  if (slow.ok()) {
+    slow.replan.kind = r.kind;
+    slow.replan.note = r.note + ", " + slow.replan.note;
+    return slow;
   }
   return {ReplanStatus::kStillObstructed, {}, std::move(blocker)};
 }
@@ -469,60 +523,23 @@ ReplanResult avoidMoving(const ReplanInput& in, const Threats& threats,
                          const ValidityChecker& validity, const PlanOptions& plan,
                          const ReplanOptions& options) {
   bool too_late = false;
-  // Slowed only until the path has passed where it first met an obstruction (by the distance
-  // it requires, twice), then at the old timing again; else slowed to the end. A slow-down for
-  // one crossing vehicle slowed the whole rest of the flight (swarm64: three of them in a row
-  // stretched a 40 s flight to 630 s).
-  const double t_conflict =
-      firstConflictTime(*in.current, in.start_sim_s, in.splice_time_s, threats, validity);
-  double required_m = 0.0;
-  for (const conflict::Obstruction& o : threats.moving)
-    required_m = std::max(required_m, o.required_m);
-  const double resume_at_s = t_conflict + 2.0 * required_m / std::max(plan.fit.v_max_mps, 1e-6);
-  // Every factor slowed until past the conflict and slowed to the end, tried in the order of
-  // their arrivals (the old interval durations scaled by the factor where slowed): the first
-  // factor clear to the end could arrive minutes after a larger one that resumes past the
-  // conflict (antipodal24: slowed by 4 to the end, arriving at 233 s instead of about 80 s).
-  struct SlowDown {
-    double factor;
-    double resume_s;
-    double arrival_s;
-  };
-  std::vector<SlowDown> slow_downs;
   const double t_s = in.splice_time_s, t_end = in.current->tEnd();
-  for (const double f : options.slow_factors) {
-    slow_downs.push_back({f, std::numeric_limits<double>::infinity(), t_s + f * (t_end - t_s)});
-    if (std::isfinite(resume_at_s)) {
-      const double slowed_s = std::clamp(resume_at_s, t_s, t_end) - t_s;
-      slow_downs.push_back({f, resume_at_s, t_end + (f - 1.0) * slowed_s});
-    }
-  }
-  std::stable_sort(slow_downs.begin(), slow_downs.end(),
-                   [](const SlowDown& a, const SlowDown& b) { return a.arrival_s < b.arrival_s; });
-  for (const SlowDown& sd : slow_downs) {
-    if (in.outOfTime()) break;
-    ReplanResult r = retimed(in, sd.factor, validity, plan, options, sd.resume_s);
-    if (r.ok() && r.replan.curve.tEnd() > in.latest_end_s) {
-      too_late = true;
-      continue;
-    }
-    if (r.ok() &&
-        trajectoryClear(r.replan.curve, in.start_sim_s, in.splice_time_s, threats, validity)) {
-      r.replan.note = "slowed by " + core::fmt(sd.factor) +
-                      (std::isfinite(sd.resume_s) ? " until past the conflict" : "");
-      return r;
-    }
-  }
+  const double crawl_s = t_end + options.max_slow_down_delay_fraction * (t_end - t_s);
+  ReplanResult slow = slowedClear(in, threats, validity, plan, options, -kInf, crawl_s, &too_late);
+  if (slow.ok()) return slow;
   std::optional<Replan> d = bestDetour(in, threats, validity, plan, options);
   if (d && d->curve.tEnd() <= in.latest_end_s) return {ReplanStatus::kOk, std::move(*d), {}};
   too_late = too_late || d.has_value();
   ReplanResult stop = stopOnPath(in, validity, plan, options);
   if (stop.ok() &&
       trajectoryClear(stop.replan.curve, in.start_sim_s, in.splice_time_s, threats, validity)) {
-    stop.replan.note =
-        too_late ? "slowing further would arrive past the latest arrival" : "nothing else clear";
+    stop.replan.note = too_late ? "slowing further would arrive past the latest arrival"
+                                : "nothing short of a crawl is clear";
     return stop;
   }
+  // A crawl that clears is still better than a stop that does not.
+  slow = slowedClear(in, threats, validity, plan, options, crawl_s, kInf, &too_late);
+  if (slow.ok()) return slow;
   return {ReplanStatus::kNoClearDetour, {}, {}};
 }
 

@@ -36,6 +36,11 @@ struct ReplanOptions {
   /// Time scaling first (the thesis's response, done by retimed): slow-down factors on the
   /// remaining path, each until past the conflict and to the end, tried earliest arrival first.
   std::vector<double> slow_factors = {1.25, 1.5, 2.0, 3.0, 4.0, 6.0};
+  /// A slow-down that delays the arrival by more than this fraction of the flight left is a
+  /// crawl: avoidMoving tries it only after a stop on the path, and a resume (clearedByTiming)
+  /// not at all, as waiting at a hover and resuming later costs less (antipodal24: slowed by 6
+  /// to the end, a vehicle arrived 250 s late and set the makespan at 10.8 x T*).
+  double max_slow_down_delay_fraction = 1.0;
   /// Lateral offsets of the kinodynamic detour, as multiples of the obstruction's required
   /// distance.
   std::vector<double> detour_offsets = {1.2, 1.6, 2.2, 3.0};
