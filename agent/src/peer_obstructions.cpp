@@ -166,8 +166,9 @@ std::vector<conflict::Obstruction> PeerObstructions::inFlight(
   std::vector<conflict::Obstruction> out;
   for (const auto& [pid, peer] : peers.peers()) {
     if (peer.trajectory.status == msg::TrajectoryStatus::kNegotiating && !peer.lost) {
-      for (conflict::Obstruction& o : waiting(peer, now_wall_s, Viewer::kFlying))
+      for (conflict::Obstruction& o : waiting(peer, now_wall_s, Viewer::kFlying)) {
         out.push_back(std::move(o));
+      }
       continue;
     }
     if (health_.cannotYield(peer) || ahead.count(pid)) {

@@ -102,7 +102,6 @@ spline::BSpline headOf(const spline::BSpline& current, double t_s) {
       spline::BSpline::constant(current.eval(current.tEnd()), current.tEnd(), t_s));
 }
 
-/// Makes `r` clear of the moving obstructions by the same-path slow-downs, if it is not already.
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// The first of the slow-downs of in.current that clears the threats, tried in the order of
@@ -156,6 +155,8 @@ ReplanResult slowedClear(const ReplanInput& in, const Threats& threats,
   return {ReplanStatus::kNoClearDetour, {}, {}};
 }
 
+/// Makes `r` clear of the moving obstructions by the same-path slow-downs, if it is not already,
+/// short of a crawl (ReplanOptions::max_slow_down_delay_fraction).
 ReplanResult clearedByTiming(Replan r, const ReplanInput& in, const Threats& threats,
                              const ValidityChecker& validity, const PlanOptions& plan,
                              const ReplanOptions& options) {
