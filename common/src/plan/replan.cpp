@@ -104,6 +104,12 @@ spline::BSpline headOf(const spline::BSpline& current, double t_s) {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+/// The arrival past which a slow-down of `curve` from t_s on is a crawl
+/// (ReplanOptions::max_slow_down_delay_fraction of the flight left, late).
+double crawlArrival_s(const spline::BSpline& curve, double t_s, const ReplanOptions& options) {
+  return curve.tEnd() + options.max_slow_down_delay_fraction * (curve.tEnd() - t_s);
+}
+
 /// The first of the slow-downs of in.current that clears the threats, tried in the order of
 /// their arrivals: every factor slowed only until the path has passed its first conflict (by
 /// twice the distance it requires), then at the old timing again, and slowed to the end. Only
@@ -167,11 +173,9 @@ ReplanResult clearedByTiming(Replan r, const ReplanInput& in, const Threats& thr
   ReplanInput again = in;
   again.current = &r.curve;
   // Only as slow as a stop and a later resume would be: a vehicle resuming stays parked instead.
-  const double t_end = r.curve.tEnd();
   bool too_late = false;
-  ReplanResult slow = slowedClear(
-      again, threats, validity, plan, options, -kInf,
-      t_end + options.max_slow_down_delay_fraction * (t_end - in.splice_time_s), &too_late);
+  ReplanResult slow = slowedClear(again, threats, validity, plan, options, -kInf,
+                                  crawlArrival_s(r.curve, in.splice_time_s, options), &too_late);
   if (slow.ok()) {
     slow.replan.kind = r.kind;
     slow.replan.note = r.note + ", " + slow.replan.note;
@@ -524,8 +528,7 @@ ReplanResult avoidMoving(const ReplanInput& in, const Threats& threats,
                          const ValidityChecker& validity, const PlanOptions& plan,
                          const ReplanOptions& options) {
   bool too_late = false;
-  const double t_s = in.splice_time_s, t_end = in.current->tEnd();
-  const double crawl_s = t_end + options.max_slow_down_delay_fraction * (t_end - t_s);
+  const double crawl_s = crawlArrival_s(*in.current, in.splice_time_s, options);
   ReplanResult slow = slowedClear(in, threats, validity, plan, options, -kInf, crawl_s, &too_late);
   if (slow.ok()) return slow;
   std::optional<Replan> d = bestDetour(in, threats, validity, plan, options);
