@@ -19,8 +19,11 @@ roadmap: {seed: 42, samples: 5000, k_neighbours: 12, max_edge_length_m: 5.0}
 separation_m: 1.0
 # Twice real time, not ten times as the smaller swarms: 65 processes share 2 cores here, and
 # states then arrive up to half a second late (p95, docs/benchmarks.md). At 10x that was 5 s of
-# flight before a peer heard of a change, and vehicles met (0.04 m).
-runtime: {time_scale: 2.0, negotiation_window_s: 20.0, peer_wait_s: 60.0, timeout_s: 600, max_delay_s: 600}
+# flight before a peer heard of a change, and vehicles met (0.04 m). A peer silent for 2.5 s (5 s
+# of flight, half what 1 s is at 10x) is lost: at 1 s, a loaded moment "lost" dozens of live
+# peers at once, whose last positions then walled others in (a vehicle parked beside its goal
+# for ever behind one of them).
+runtime: {time_scale: 2.0, negotiation_window_s: 20.0, peer_wait_s: 60.0, peer_silence_s: 2.5, timeout_s: 600, max_delay_s: 600}
 vehicles:
   - {id: 1, start: [2, 2.5, 2.0], goal: [38, 2.5, 2.0]}
   - {id: 2, start: [2, 5.5, 2.0], goal: [38, 5.5, 2.0]}
