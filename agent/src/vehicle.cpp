@@ -483,7 +483,10 @@ void Vehicle::decideLaunch(double now_wall_s) {
                        where(scenario_.vehicle(v)->start_m));
     }
   };
-  if (d != LaunchDecision::kWaitForAbove) waiting_since_wall_s_.reset();
+  // Between two moves of its launch a waiting vehicle is not yet due (kNotYet): still waiting.
+  if (d != LaunchDecision::kWaitForAbove && d != LaunchDecision::kNotYet) {
+    waiting_since_wall_s_.reset();
+  }
   switch (d) {
     case LaunchDecision::kNotYet:
     case LaunchDecision::kHold:
