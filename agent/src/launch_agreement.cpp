@@ -89,21 +89,17 @@ LaunchDecision LaunchAgreement::decide(double now_wall_s, const LaunchSituation&
     launch_wall_s_ = now_wall_s + options_.negotiation_window_wall_s;
     return LaunchDecision::kHoldEnded;
   }
-  if (!s.above_settled) {
-    // Never fly on a plan that may still change, and wait even when the frozen trajectory is in
-    // conflict: a vehicle above still negotiating may change it back, and once they settle the
-    // moved launch lets this one negotiate again. A relaunch would announce a hold, which ranks
-    // first and stands at the start for ever to everyone, and froze the whole chain below in
-    // turn (swarm64, real processes: 176 relaunches; 4 and 7 in two runs with this order).
-    if (now_wall_s - launch_wall_s_ > options_.late_launch_wall_s) {
-      launch_wall_s_ = now_wall_s + options_.launch_guard_wall_s + options_.wait_step_wall_s;
-    }
-    return LaunchDecision::kWaitForAbove;
-  }
   if (!s.resolved) {
     ++relaunches_;
     launch_wall_s_ = now_wall_s + options_.relaunchStep_wall_s();
     return LaunchDecision::kRelaunch;
+  }
+  if (!s.above_settled) {
+    // Never fly on a plan that may still change.
+    if (now_wall_s - launch_wall_s_ > options_.late_launch_wall_s) {
+      launch_wall_s_ = now_wall_s + options_.launch_guard_wall_s + options_.wait_step_wall_s;
+    }
+    return LaunchDecision::kWaitForAbove;
   }
   if (now_wall_s - launch_wall_s_ > options_.late_start_limit_wall_s) {
     launch_wall_s_ = now_wall_s + options_.launch_guard_wall_s + options_.wait_step_wall_s;

@@ -122,23 +122,6 @@ TEST(LaunchAgreement, RelaunchesAnOpenConflictAndWaitsForThoseAbove) {
   EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 6.7);
 }
 
-TEST(LaunchAgreement, AConflictWaitsForThoseAboveWhileTheyStillNegotiate) {
-  LaunchAgreement a({}, VehicleId(1), kBoot);
-  a.planReady(kBoot);
-  LaunchSituation s;
-  s.resolved = false;
-  s.above_settled = false;
-  EXPECT_EQ(a.decide(kBoot + 3.05, s), LaunchDecision::kWaitForAbove);
-  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 3.0);  // within the late-launch margin
-  EXPECT_EQ(a.decide(kBoot + 3.2, s), LaunchDecision::kWaitForAbove);
-  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 4.7);  // out of the guard: negotiates again
-  EXPECT_EQ(a.relaunches(), 0);
-  // They settled and the conflict is still open: now it relaunches.
-  s.above_settled = true;
-  EXPECT_EQ(a.decide(kBoot + 4.7, s), LaunchDecision::kRelaunch);
-  EXPECT_EQ(a.relaunches(), 1);
-}
-
 TEST(LaunchAgreement, NeverLaunchesAPlanTimedFromALaunchAlreadyPast) {
   LaunchAgreement a({}, VehicleId(1), kBoot);
   a.planReady(kBoot);

@@ -55,12 +55,8 @@ enum class LaunchDecision {
   kHold,           ///< still holding for it
   kHoldAndRejoin,  ///< still holding, and a DDS rejoin is due
   kHoldEnded,      ///< it is heard now: negotiate again for a later launch
-  /// A conflict is still open though everyone ranked above has settled: hold (announce it) and
-  /// relaunch later.
-  kRelaunch,
-  /// Someone ranked above has not committed yet (whether or not a conflict is open): the launch
-  /// moves a little later once it is late, and the vehicle negotiates again.
-  kWaitForAbove,
+  kRelaunch,       ///< a conflict is still open: hold (announce it) and relaunch later
+  kWaitForAbove,   ///< someone ranked above has not committed yet
   /// Ready only after the launch time had passed (a long negotiation round, a stalled loop):
   /// the plan was timed from a launch already gone, so flying it would start it mid-way. The
   /// launch moved a little later; negotiate for it.
