@@ -89,7 +89,13 @@ LaunchDecision LaunchAgreement::decide(double now_wall_s, const LaunchSituation&
     launch_wall_s_ = now_wall_s + options_.negotiation_window_wall_s;
     return LaunchDecision::kHoldEnded;
   }
-  if (!s.resolved) {
+  // A conflict with those above still negotiating is waited out: they may change back, and
+  // once the launch moves on this one negotiates again around what they settle on. A relaunch
+  // announces a hold, which ranks first and stands at the start for ever to everyone, and the
+  // frozen plans below met it in turn (swarm64, real processes: 176 relaunches a run). Only when
+  // one of them passes where this one stands may it be waiting for this one (each goal the
+  // other's start): the hold, ranking first, is what breaks that tie.
+  if (!s.resolved && (s.above_settled || s.blocks_above)) {
     ++relaunches_;
     launch_wall_s_ = now_wall_s + options_.relaunchStep_wall_s();
     return LaunchDecision::kRelaunch;

@@ -22,6 +22,12 @@ constexpr double kSameRegionFraction = 0.1;
 /// A dynamic obstacle or a stranger's motion (ObstacleTracker, Membership), not a member.
 bool isObstacle(const conflict::Obstruction& o) { return (o.id.value() & kObstacleIdBit) != 0; }
 
+/// Whether a sample of the path lies within distance_m of p.
+bool passesNear(const conflict::PathSamples& path, const Vec3& p, double distance_m) {
+  return std::any_of(path.points.begin(), path.points.end(),
+                     [&](const Vec3& q) { return (q - p).norm() < distance_m; });
+}
+
 }  // namespace
 
 void NegotiatorOptions::validate() const {
@@ -90,6 +96,7 @@ std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(
   std::vector<conflict::Obstruction> higher;
   above_settled_ = true;
   unsettled_above_.reset();
+  blocks_above_ = false;
   round->rank = 1;
   round->ranked = order.size();
   const double now_sim_s = view.clock().toSim_s(now_wall_s);
@@ -120,11 +127,15 @@ std::vector<conflict::Obstruction> Negotiator::obstructionsAbove(
     ++round->rank;
     const Peer& peer = peers.peers().at(v);
     const bool settled = peer.lost || peer.trajectory.status != msg::TrajectoryStatus::kNegotiating;
-    if (above_settled_ && !settled && meets(v, peer)) {
-      above_settled_ = false;
-      unsettled_above_ = v;
-    }
     const double separation = health.separationFrom(peer, options_.separation_m, 1.0);
+    if (!settled && meets(v, peer)) {
+      if (above_settled_) {
+        above_settled_ = false;
+        unsettled_above_ = v;
+      }
+      blocks_above_ = blocks_above_ || passesNear(peer.path, base_->path.points.front(),
+                                                  separation * options_.keep_out_margin);
+    }
     round->inputs.insert(
         round->inputs.end(),
         {static_cast<double>(v.value()), static_cast<double>(peer.trajectory.revision),

@@ -473,6 +473,7 @@ void Vehicle::decideLaunch(double now_wall_s) {
   situation.unheard = health_.heardOnlyByOthers(peers_);
   situation.resolved = negotiator_.resolved();
   situation.above_settled = negotiator_.aboveSettled();
+  situation.blocks_above = negotiator_.blocksAbove();
   const LaunchDecision d = launch_.decide(now_wall_s, situation);
   const auto logLaunchedWithout = [&] {
     for (VehicleId v : health_.neverHeard(peers_)) {

@@ -122,6 +122,29 @@ TEST(LaunchAgreement, RelaunchesAnOpenConflictAndWaitsForThoseAbove) {
   EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 6.7);
 }
 
+/// A conflict with someone above who still negotiates is waited out (they may change back, and
+/// the moved launch lets this one negotiate again); once they settle, or when one of them passes
+/// where this one waits (it may be waiting for this one), it is relaunched.
+TEST(LaunchAgreement, AConflictWaitsForThoseAboveWhileTheyStillNegotiate) {
+  LaunchAgreement a({}, VehicleId(1), kBoot);
+  a.planReady(kBoot);
+  LaunchSituation s;
+  s.resolved = false;
+  s.above_settled = false;
+  EXPECT_EQ(a.decide(kBoot + 3.05, s), LaunchDecision::kWaitForAbove);
+  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 3.0);  // within the late-launch margin
+  EXPECT_EQ(a.decide(kBoot + 3.2, s), LaunchDecision::kWaitForAbove);
+  EXPECT_DOUBLE_EQ(a.launch_wall_s(), kBoot + 4.7);  // out of the guard: negotiates again
+  EXPECT_EQ(a.relaunches(), 0);
+  s.blocks_above = true;
+  EXPECT_EQ(a.decide(kBoot + 4.7, s), LaunchDecision::kRelaunch);
+  EXPECT_EQ(a.relaunches(), 1);
+  s.blocks_above = false;
+  s.above_settled = true;
+  EXPECT_EQ(a.decide(a.launch_wall_s(), s), LaunchDecision::kRelaunch);
+  EXPECT_EQ(a.relaunches(), 2);
+}
+
 TEST(LaunchAgreement, NeverLaunchesAPlanTimedFromALaunchAlreadyPast) {
   LaunchAgreement a({}, VehicleId(1), kBoot);
   a.planReady(kBoot);

@@ -272,6 +272,51 @@ TEST_F(TwoVehicles, ARoundRunsAgainWhenOnlyAWaitingPeerBelowMovesItsLaunch) {
   EXPECT_TRUE(round().skipped);
 }
 
+/// Vehicle 2's view of vehicle 1, which negotiates a flight from (0,0,2) to (20,0,2) and ranks
+/// above it.
+struct BelowANegotiatingPeer : ::testing::Test {
+  config::Scenario scenario = twoVehicles(1.0);
+  PeerTable table{VehicleId(2), "d"};
+  PeerHealth health{VehicleId(2),
+                    {VehicleId(1), VehicleId(2)},
+                    PeerHealthOptions{},
+                    [](const std::string&, const std::string&) {}};
+  PeerObstructions view{PeerObstructionOptions{}, scenario, health, VehicleId(2)};
+  Negotiator negotiator{NegotiatorOptions{}, VehicleId(2)};
+  void SetUp() override {
+    msg::Trajectory t = lineOf(kT0 + 30.0);
+    t.vehicle = VehicleId(1);
+    t.status = msg::TrajectoryStatus::kNegotiating;
+    std::string why;
+    ASSERT_TRUE(table.offer(t, kT0, why)) << why;
+  }
+  /// Ranks with this vehicle's base plan from a to b; returns its 1-based rank.
+  std::size_t rankFlying(const Vec3& a, const Vec3& b) {
+    negotiator.setBase(flight(a, b, 0.0, 20.0), {a, b}, {0.0, 20.0});
+    NegotiationRound r;
+    negotiator.obstructionsAbove(table, health, view, kT0, PeerObstructions::Viewer::kPlanning, &r);
+    return r.rank;
+  }
+};
+
+/// A swap along one line: vehicle 1 ranks above (a tie, the lower id) and passes this one's
+/// start, where it waits. Vehicle 1 may be unable to settle until this one leaves, so a conflict
+/// open at the launch is relaunched (the hold ranks first), not waited out.
+TEST_F(BelowANegotiatingPeer, OneAboveThatPassesTheStartMayWaitForIt) {
+  ASSERT_EQ(rankFlying(Vec3(20, 0, 2), Vec3(0, 0, 2)), 2u);
+  EXPECT_FALSE(negotiator.aboveSettled());
+  EXPECT_TRUE(negotiator.blocksAbove());
+}
+
+/// A crossing farther from this one's start than from vehicle 1's: vehicle 1 passes first and
+/// nowhere near this one's start, so nothing it does waits for this one.
+TEST_F(BelowANegotiatingPeer, OneAboveThatCrossesFarFromTheStartDoesNotWaitForIt) {
+  ASSERT_EQ(rankFlying(Vec3(10, -15, 2), Vec3(10, 5, 2)), 2u);
+  EXPECT_FALSE(negotiator.aboveSettled());
+  EXPECT_EQ(negotiator.unsettledAbove(), VehicleId(1));
+  EXPECT_FALSE(negotiator.blocksAbove());
+}
+
 /// Clock doubt is in wall seconds: at time scale 4 a vehicle covers 4 × v_max metres in each
 /// of them, and the separation from a peer whose clock is uncertain widens by that much.
 struct ClockDoubt : TwoVehicles {

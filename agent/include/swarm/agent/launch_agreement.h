@@ -55,8 +55,12 @@ enum class LaunchDecision {
   kHold,           ///< still holding for it
   kHoldAndRejoin,  ///< still holding, and a DDS rejoin is due
   kHoldEnded,      ///< it is heard now: negotiate again for a later launch
-  kRelaunch,       ///< a conflict is still open: hold (announce it) and relaunch later
-  kWaitForAbove,   ///< someone ranked above has not committed yet
+  /// A conflict is still open and nobody above whose path meets this one still negotiates
+  /// without passing where this one stands: hold (announce it) and relaunch later.
+  kRelaunch,
+  /// Someone ranked above has not committed yet (whether or not a conflict is open): the launch
+  /// moves a little later once it is late, and the vehicle negotiates again.
+  kWaitForAbove,
   /// Ready only after the launch time had passed (a long negotiation round, a stalled loop):
   /// the plan was timed from a launch already gone, so flying it would start it mid-way. The
   /// launch moved a little later; negotiate for it.
@@ -73,6 +77,9 @@ struct LaunchSituation {
   std::optional<std::pair<VehicleId, VehicleId>> unheard;
   bool resolved = false;       ///< the negotiated trajectory passes everyone ranked above
   bool above_settled = false;  ///< everyone ranked above it has committed or cannot yield
+  /// A vehicle ranked above that still negotiates passes where this one stands: it may be
+  /// waiting for this one to leave (a swap), which only this one's relaunch can end.
+  bool blocks_above = false;
 };
 
 /// The agreement of one vehicle. Not thread-safe: owned by the vehicle loop.

@@ -192,6 +192,10 @@ class Negotiator {
   bool aboveSettled() const { return above_settled_; }
   /// The highest-ranked vehicle above whose path meets this one's and which still negotiates.
   std::optional<VehicleId> unsettledAbove() const { return unsettled_above_; }
+  /// A vehicle ranked above that still negotiates and whose path meets this one's passes
+  /// within keep_out_margin separations of this one's start, where it waits: that vehicle may
+  /// be unable to settle until this one leaves (LaunchSituation::blocks_above).
+  bool blocksAbove() const { return blocks_above_; }
 
  private:
   /// Makes `curve` (on `route`) the base path with `timing`, keeping the last rescale's inputs:
@@ -218,6 +222,7 @@ class Negotiator {
   std::optional<conflict::FirstConflict> frozen_conflict_;
   bool above_settled_ = false;
   std::optional<VehicleId> unsettled_above_;
+  bool blocks_above_ = false;
   std::optional<std::vector<double>> last_inputs_;
   std::vector<roadmap::KeepOut> keep_out_;
   std::vector<roadmap::KeepOut> standing_;       ///< standIn's latest regions
