@@ -36,6 +36,12 @@ dds::DdsOptions ddsOptionsFor(const config::Scenario& s, const NetworkFlags& f,
   o.profiles_file = f.profiles_file;
   o.security_dir = f.security_dir;
   o.inject_delay_ms = f.inject_delay_ms;
+  // One rule for a silent peer: lost after the scenario's peer silence, whether its states stop
+  // or its writer's liveliness lapses. Every process of a swarm reads the same scenario, so the
+  // lease is equal across it, as Fast DDS's matching needs (DdsOptions::liveliness_lease_s). A
+  // 1 s lease on a loaded machine "lost" dozens of live peers at once (swarm64, 65 processes on
+  // 2 cores), and its assertions, three a second to every peer, were part of the load.
+  o.liveliness_lease_s = s.runtime.peer_silence_wall_s;
   o.validate();
   return o;
 }

@@ -565,6 +565,12 @@ void Scenario::validate() const {
     fail(s, "runtime.peer_silence_s", "must cover at least 3 state periods (1/state_rate_hz)",
          str(runtime.peer_silence_wall_s));
   }
+  // It is also the DDS writers' liveliness lease, which must end well inside the participant
+  // lease (120 s, dds::DdsOptions): a killed vehicle is reported lost before it is dropped.
+  if (!(runtime.peer_silence_wall_s <= kMaxPeerSilence_s)) {
+    fail(s, "runtime.peer_silence_s", "must be at most " + str(kMaxPeerSilence_s) + " s",
+         str(runtime.peer_silence_wall_s));
+  }
   if (network.discovery == DiscoveryMode::kInitialPeers && network.initial_peers.empty()) {
     fail(s, "network.initial_peers", "must list at least one peer for initial_peers", "");
   }

@@ -85,10 +85,14 @@ struct RuntimeOptions {
   /// Period of the in-flight check against predicted obstacles and peers, wall seconds.
   double check_period_wall_s = 0.2;
   /// A peer whose states stop this long (wall) without saying it ended is lost: its last
-  /// trajectory and its last position become obstacles. States are the heartbeat (DDS writer
-  /// liveliness also reports, but Fast DDS 2.9 can miss it with several writers per participant).
+  /// trajectory and its last position become obstacles. States are the heartbeat; the DDS
+  /// writers' liveliness lease is the same (Fast DDS 2.9 can miss a lapse with several writers
+  /// per participant). At most kMaxPeerSilence_s.
   double peer_silence_wall_s = 1.0;
 };
+
+/// The longest runtime.peer_silence_s: half the DDS participant lease (120 s).
+constexpr double kMaxPeerSilence_s = 60.0;
 
 /// An obstacle the scenario scripts: it appears, may move, and may vanish (replayable runs).
 struct ScriptedObstacle {

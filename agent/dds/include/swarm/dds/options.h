@@ -45,7 +45,8 @@ struct DdsOptions {
   double participant_announcement_s = 2.5 / 3.0;
   /// Trajectory writer AUTOMATIC liveliness lease: a killed vehicle is reported lost after it.
   /// Must be shorter than participant_lease_s. Readers request the same lease and Fast DDS
-  /// only matches writers offering a lease <= the reader's: keep it equal across the swarm.
+  /// only matches writers offering a lease <= the reader's: keep it equal across the swarm (its
+  /// processes take the scenario's runtime.peer_silence_s, agent::ddsOptionsFor).
   double liveliness_lease_s = 1.0;
   /// Optional Fast DDS XML profile file (see configs/dds/); empty: none.
   std::string profiles_file;
