@@ -100,7 +100,15 @@ HealthReview PeerHealth::review(const Inbox& in, PeerTable& peers, double now_wa
                      " is heard again: republishing this trajectory for it");
     r.republish = r.republish || published;
   }
-  std::vector<VehicleId> lost_now = in.lost_vehicles;
+  // A writer's lapsed liveliness is believed only when the peer's states stopped too, for half
+  // the silence and against the freshest peer's: a receiver whose own DDS threads stall hears
+  // every writer lapse at once (swarm64: 25 live peers "lost" in one millisecond, whose last
+  // plans then stood in others' way) while their states had been as fresh as anyone's. A real
+  // loss stops the states as well, and silentPeers finds it within the silence all the same.
+  std::vector<VehicleId> lost_now;
+  for (VehicleId v : in.lost_vehicles) {
+    if (peers.statesStopped(v, 0.5 * options_.peer_silence_wall_s)) lost_now.push_back(v);
+  }
   for (VehicleId v :
        peers.silentPeers(now_wall_s, options_.peer_silence_wall_s,
                          options_.alone_silence_factor * options_.peer_silence_wall_s))

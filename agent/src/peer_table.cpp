@@ -82,6 +82,14 @@ std::vector<VehicleId> PeerTable::silentPeers(double now_s, double silence_s,
   return out;
 }
 
+bool PeerTable::statesStopped(VehicleId id, double silence_s) const {
+  const auto it = peers_.find(id);
+  if (it == peers_.end() || !it->second.state || it->second.state_received_at_s == 0.0) return true;
+  double freshest_s = 0.0;
+  for (const auto& [pid, p] : peers_) freshest_s = std::max(freshest_s, p.state_received_at_s);
+  return freshest_s - it->second.state_received_at_s >= silence_s;
+}
+
 void PeerTable::addOwnDigest(const std::string& digest, double now_s) {
   own_digests_.insert(digest);
   for (auto& [id, peer] : peers_) {

@@ -1,5 +1,6 @@
 /// PeerHealth: silence and transport reports make a peer lost (once), a stall of this vehicle
-/// is not silence, deaf peers get the trajectory again, heard lists and clock offsets.
+/// is not silence, nor is a transport's report while the peer's states kept pace, deaf peers get
+/// the trajectory again, heard lists and clock offsets.
 
 #include <gtest/gtest.h>
 
@@ -164,6 +165,30 @@ TEST_F(Fixture, TransportReportMakesLost) {
   EXPECT_TRUE(health.review(in, table, kT0, true).changed);
   EXPECT_TRUE(table.peers().at(VehicleId(3)).lost);
   EXPECT_TRUE(health.cannotYield(table.peers().at(VehicleId(3))));
+}
+
+/// A transport's report of a lapsed writer is believed only when the peer's states stopped too:
+/// a receiver whose own DDS threads stalled hears every writer lapse at once, while the states
+/// it last received from them were as fresh as anyone's.
+TEST_F(Fixture, ALapseReportedWhileTheStatesKeptPaceIsNoLoss) {
+  offer(2, kT0);
+  offer(3, kT0);
+  Inbox in;
+  state(in, 2, kT0, kT0);
+  state(in, 3, kT0, kT0);
+  health.review(in, table, kT0, true);
+  Inbox burst;
+  burst.lost_vehicles = {VehicleId(2), VehicleId(3)};
+  EXPECT_FALSE(health.review(burst, table, kT0 + 0.1, true).changed);
+  EXPECT_FALSE(table.peers().at(VehicleId(2)).lost);
+  EXPECT_FALSE(table.peers().at(VehicleId(3)).lost);
+  // Vehicle 3 is heard on, vehicle 2 not since kT0: its lapse half a silence later is believed.
+  Inbox later;
+  state(later, 3, kT0 + 0.6, kT0 + 0.6);
+  later.lost_vehicles = {VehicleId(2)};
+  EXPECT_TRUE(health.review(later, table, kT0 + 0.6, true).changed);
+  EXPECT_TRUE(table.peers().at(VehicleId(2)).lost);
+  EXPECT_FALSE(table.peers().at(VehicleId(3)).lost);
 }
 
 TEST_F(Fixture, DeafPeerGetsTheTrajectoryAgainAfterASecond) {

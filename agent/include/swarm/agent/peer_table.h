@@ -71,6 +71,9 @@ class PeerTable {
   /// nobody is heard for alone_silence_s (cut off from all, or the last one left died) does the
   /// clock alone decide.
   std::vector<VehicleId> silentPeers(double now_s, double silence_s, double alone_silence_s) const;
+  /// Whether the peer's states stopped at least silence_s before the freshest state of any
+  /// peer, or it never sent one: what a transport's report of a lapsed writer must agree with.
+  bool statesStopped(VehicleId id, double silence_s) const;
   /// This vehicle was not listening for gap_s (its own loop stalled): that time does not count
   /// as the peers' silence.
   void forgiveSilence(double gap_s);
