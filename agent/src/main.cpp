@@ -24,14 +24,19 @@ namespace {
 
 using swarm::cli::ExitCode;
 
-/// Period of the vehicle loop, wall clock.
-constexpr std::chrono::milliseconds kLoopPeriod{5};
+/// Period of the vehicle loop in flight, wall clock: the in-flight checks react within it.
+constexpr std::chrono::milliseconds kFlightLoopPeriod{5};
+/// Period of the vehicle loop on the ground (planning, negotiating, arrived): a negotiation
+/// round waits for messages that take tens to hundreds of milliseconds, and every wake-up of
+/// 65 processes on 2 cores is CPU that Fast DDS's discovery lacks (64 bare participants of
+/// dds_probe matched each other in 23-30 s with a 1 ms loop, in 14-18 s with a 20 ms one).
+constexpr std::chrono::milliseconds kGroundLoopPeriod{20};
 /// Period of the body-state file updates, wall seconds.
 constexpr double kBodyFilePeriodS = 0.1;
 /// How often the heartbeat thread looks whether a state is overdue (the beacon keeps the rate).
-constexpr std::chrono::milliseconds kHeartbeatPeriod{10};
+constexpr std::chrono::milliseconds kHeartbeatPeriod{50};
 /// How long a state may be overdue before the heartbeat thread publishes it instead of the
-/// loop (which steps every 5 ms when it keeps up), wall seconds.
+/// loop (which steps every 5-20 ms when it keeps up), wall seconds.
 constexpr double kHeartbeatLateS = 0.1;
 
 /// Ticks the vehicle's heartbeat from its own thread until destroyed (then joined), so states
@@ -136,7 +141,8 @@ int fly(const swarm::config::Scenario& scenario, swarm::VehicleId id,
         writeBody(fo.body_file, id, vehicle.bodyPosition(t));
         next_body_s = t + kBodyFilePeriodS;
       }
-      std::this_thread::sleep_for(kLoopPeriod);
+      std::this_thread::sleep_for(
+          vehicle.phase() == swarm::msg::Phase::kFlying ? kFlightLoopPeriod : kGroundLoopPeriod);
     }
   }
   if (!fo.body_file.empty() && vehicle.phase() == swarm::msg::Phase::kArrived) {

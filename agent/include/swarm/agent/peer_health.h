@@ -25,8 +25,8 @@ struct PeerHealthOptions {
   /// When no peer at all was heard for this multiple of peer_silence_wall_s, each is lost: this
   /// vehicle is cut off from all, or its reception stalled that long.
   double alone_silence_factor = 3.0;
-  /// A gap between two steps longer than this (wall seconds; the loop runs every 5 ms) is a
-  /// stall of this vehicle, not silence of its peers.
+  /// A gap between two steps longer than this (wall seconds; the loop runs every 5 ms in flight,
+  /// every 20 ms on the ground) is a stall of this vehicle, not silence of its peers.
   double loop_stall_wall_s = 0.1;
   /// A digest mismatch lasting longer than this is reported (shorter ones are peers applying a
   /// new static obstacle a moment before or after this vehicle), wall seconds.
