@@ -198,10 +198,7 @@ std::vector<roadmap::KeepOut> Negotiator::onBasePath(
     const std::vector<roadmap::KeepOut>& regions) const {
   std::vector<roadmap::KeepOut> out;
   for (const roadmap::KeepOut& k : regions) {
-    if (std::any_of(base_->path.points.begin(), base_->path.points.end(),
-                    [&](const Vec3& p) { return (p - k.centre_m).norm() < k.radius_m; })) {
-      out.push_back(k);
-    }
+    if (passesNear(base_->path, k.centre_m, k.radius_m)) out.push_back(k);
   }
   return out;
 }

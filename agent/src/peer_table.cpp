@@ -66,10 +66,15 @@ bool PeerTable::offerState(const msg::VehicleState& s, double received_wall_s, s
   return true;
 }
 
-std::vector<VehicleId> PeerTable::silentPeers(double now_s, double silence_s,
-                                              double alone_silence_s) const {
+double PeerTable::freshestState_s() const {
   double freshest_s = 0.0;
   for (const auto& [id, p] : peers_) freshest_s = std::max(freshest_s, p.state_received_at_s);
+  return freshest_s;
+}
+
+std::vector<VehicleId> PeerTable::silentPeers(double now_s, double silence_s,
+                                              double alone_silence_s) const {
+  const double freshest_s = freshestState_s();
   std::vector<VehicleId> out;
   for (const auto& [id, p] : peers_) {
     if (p.lost || !p.state || p.state_received_at_s == 0.0) continue;
@@ -85,9 +90,7 @@ std::vector<VehicleId> PeerTable::silentPeers(double now_s, double silence_s,
 bool PeerTable::statesStopped(VehicleId id, double silence_s) const {
   const auto it = peers_.find(id);
   if (it == peers_.end() || !it->second.state || it->second.state_received_at_s == 0.0) return true;
-  double freshest_s = 0.0;
-  for (const auto& [pid, p] : peers_) freshest_s = std::max(freshest_s, p.state_received_at_s);
-  return freshest_s - it->second.state_received_at_s >= silence_s;
+  return freshestState_s() - it->second.state_received_at_s >= silence_s;
 }
 
 void PeerTable::addOwnDigest(const std::string& digest, double now_s) {

@@ -54,6 +54,15 @@ struct Fixture : ::testing::Test {
     ASSERT_TRUE(table.offerState(s, now, why)) << why;
     in.states.push_back(s);
   }
+  /// Vehicles 2 and 3 offered and both heard at t: the states, in an inbox.
+  Inbox bothHeardAt(double t) {
+    offer(2, t);
+    offer(3, t);
+    Inbox in;
+    state(in, 2, t, t);
+    state(in, 3, t, t);
+    return in;
+  }
   int count(const std::string& what) const {
     int n = 0;
     for (const std::string& l : lines) n += l.find(what) != std::string::npos;
@@ -96,11 +105,7 @@ TEST_F(Fixture, StatesThatArrivedDuringOwnStallDoNotMakeAPeerLost) {
 }
 
 TEST_F(Fixture, SilentPeerIsLostOnceAndHeardAgain) {
-  offer(2, kT0);
-  offer(3, kT0);
-  Inbox in;
-  state(in, 2, kT0, kT0);
-  state(in, 3, kT0, kT0);
+  const Inbox in = bothHeardAt(kT0);
   health.beginStep(kT0, table);
   EXPECT_FALSE(health.review(in, table, kT0, true).changed);
   // Vehicle 3 goes on talking, vehicle 2 falls silent.
@@ -171,12 +176,7 @@ TEST_F(Fixture, TransportReportMakesLost) {
 /// a receiver whose own DDS threads stalled hears every writer lapse at once, while the states
 /// it last received from them were as fresh as anyone's.
 TEST_F(Fixture, ALapseReportedWhileTheStatesKeptPaceIsNoLoss) {
-  offer(2, kT0);
-  offer(3, kT0);
-  Inbox in;
-  state(in, 2, kT0, kT0);
-  state(in, 3, kT0, kT0);
-  health.review(in, table, kT0, true);
+  health.review(bothHeardAt(kT0), table, kT0, true);
   Inbox burst;
   burst.lost_vehicles = {VehicleId(2), VehicleId(3)};
   EXPECT_FALSE(health.review(burst, table, kT0 + 0.1, true).changed);

@@ -61,16 +61,18 @@ vehicles:
                                "two");
 }
 
-/// Vehicle 1's view of vehicle 2 (which flies lineOf) in open space.
+/// Vehicle 1's view of vehicle 2 (which flies lineOf) in open space, or `viewer`'s.
 struct TwoVehicles : ::testing::Test {
-  explicit TwoVehicles(double time_scale = 1.0) : scenario(twoVehicles(time_scale)) {}
+  explicit TwoVehicles(double time_scale = 1.0, VehicleId viewer = VehicleId(1))
+      : self(viewer), scenario(twoVehicles(time_scale)) {}
+  VehicleId self;
   config::Scenario scenario;
-  PeerTable table{VehicleId(1), "d"};
-  PeerHealth health{VehicleId(1),
+  PeerTable table{self, "d"};
+  PeerHealth health{self,
                     {VehicleId(1), VehicleId(2)},
                     PeerHealthOptions{},
                     [](const std::string&, const std::string&) {}};
-  PeerObstructions view{PeerObstructionOptions{}, scenario, health, VehicleId(1)};
+  PeerObstructions view{PeerObstructionOptions{}, scenario, health, self};
   /// Vehicle 2 negotiating, waiting at its start to launch at kT0 + 30: what it published.
   msg::Trajectory offerWaiting() {
     msg::Trajectory t = lineOf(kT0 + 30.0);
@@ -274,15 +276,9 @@ TEST_F(TwoVehicles, ARoundRunsAgainWhenOnlyAWaitingPeerBelowMovesItsLaunch) {
 
 /// Vehicle 2's view of vehicle 1, which negotiates a flight from (0,0,2) to (20,0,2) and ranks
 /// above it.
-struct BelowANegotiatingPeer : ::testing::Test {
-  config::Scenario scenario = twoVehicles(1.0);
-  PeerTable table{VehicleId(2), "d"};
-  PeerHealth health{VehicleId(2),
-                    {VehicleId(1), VehicleId(2)},
-                    PeerHealthOptions{},
-                    [](const std::string&, const std::string&) {}};
-  PeerObstructions view{PeerObstructionOptions{}, scenario, health, VehicleId(2)};
-  Negotiator negotiator{NegotiatorOptions{}, VehicleId(2)};
+struct BelowANegotiatingPeer : TwoVehicles {
+  BelowANegotiatingPeer() : TwoVehicles(1.0, VehicleId(2)) {}
+  Negotiator negotiator{NegotiatorOptions{}, self};
   void SetUp() override {
     msg::Trajectory t = lineOf(kT0 + 30.0);
     t.vehicle = VehicleId(1);

@@ -86,6 +86,10 @@ class PeerTable {
   const ReceptionCounters& counters() const { return counters_; }
 
  private:
+  /// When the freshest state of any peer arrived (0 when none did): silence is measured
+  /// against it (silentPeers, statesStopped).
+  double freshestState_s() const;
+
   VehicleId self_;
   ClockOffsetOptions clock_;
   std::set<std::string> own_digests_;
