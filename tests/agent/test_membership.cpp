@@ -244,6 +244,38 @@ TEST(SenderBinding, RestartedSenderHeardAtOnceWhenTheOldOneIsLost) {
   EXPECT_FALSE(b.claim(VehicleId(3), "old"));
 }
 
+/// A secured vehicle that rejoined speaks from a new participant while its old one lingers:
+/// the new one takes the id at once, the old one stays refused (no taking turns), and the old
+/// one's later liveliness loss frees nothing.
+TEST(SenderBinding, HandOverGivesTheIdToTheIdentitysNewSenderForGood) {
+  SenderBinding b;
+  ASSERT_TRUE(b.claim(VehicleId(5), "old"));
+  b.heard(VehicleId(5), 100.0);
+  b.markFinished(VehicleId(5));
+  ASSERT_FALSE(b.claim(VehicleId(5), "new"));
+  b.keepRefused(lineOf(5, kT0), "new", "new.1");
+  EXPECT_TRUE(b.handOver(VehicleId(5), "new"));
+  EXPECT_EQ(b.boundTo(VehicleId(5)), "new");
+  EXPECT_TRUE(b.claim(VehicleId(5), "new"));
+  EXPECT_TRUE(b.superseded(VehicleId(5), "old"));
+  EXPECT_FALSE(b.superseded(VehicleId(5), "new"));
+  EXPECT_FALSE(b.claim(VehicleId(5), "old"));
+  EXPECT_FALSE(b.handOver(VehicleId(5), "old")) << "the replaced sender cannot take it back";
+  EXPECT_EQ(b.boundTo(VehicleId(5)), "new");
+  EXPECT_TRUE(b.release("old", false).empty()) << "the old sender holds nothing any more";
+  // What the old sender said (finished, heard) is not the new one's: silent after the limit.
+  b.heard(VehicleId(5), 200.0);
+  EXPECT_EQ(b.silentSender(VehicleId(5), 206.0, 5.0), "new");
+  // The new sender's own loss frees the id with no successor kept from before the hand-over.
+  const std::vector<SenderBinding::Release> r = b.release("new", false);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_FALSE(r[0].successor);
+  EXPECT_FALSE(b.boundTo(VehicleId(5)));
+  // A free id handed over is simply bound.
+  EXPECT_TRUE(b.handOver(VehicleId(6), "first"));
+  EXPECT_EQ(b.boundTo(VehicleId(6)), "first");
+}
+
 TEST(SenderBinding, FinishedVehicleKeepsItsIdWhenItLeavesInOrder) {
   SenderBinding b;
   ASSERT_TRUE(b.claim(VehicleId(3), "real"));

@@ -109,8 +109,10 @@ class Mailbox {
       deliver(std::move(t), writer, nameOf(writer));
       return;
     }
-    if (!binding_.claim(t.vehicle, participant)) {
-      binding_.keepRefused(t, participant, nameOf(writer));
+    if (!admit(t.vehicle, participant)) {
+      if (!binding_.superseded(t.vehicle, participant)) {
+        binding_.keepRefused(t, participant, nameOf(writer));
+      }
       refuse(t.vehicle, "trajectory", writer);
       return;
     }
@@ -126,7 +128,7 @@ class Mailbox {
     const auto arrived = std::chrono::steady_clock::now();
     const double now_s = steadySeconds(arrived);
     if (binds) releaseIfSilent(s.vehicle, participant, now_s);
-    if (binds && !binding_.claim(s.vehicle, participant)) {
+    if (binds && !admit(s.vehicle, participant)) {
       refuse(s.vehicle, "state", writer);
       return;
     }
@@ -229,6 +231,15 @@ class Mailbox {
     if (!refusal) return true;
     inbox_.partition_mismatches.push_back({vehicle, kind, nameOf(writer), std::move(*refusal)});
     return false;
+  }
+
+  /// True when `participant` may speak for `vehicle` (SenderBinding::claim). Under security a
+  /// claimant that passed mayClaim is the vehicle's identity, so it takes a bound id over at
+  /// once (SenderBinding::handOver): a vehicle that rejoined is heard from its new participant
+  /// while the old one lingers until its lease.
+  bool admit(VehicleId vehicle, const std::string& participant) {
+    if (binding_.claim(vehicle, participant)) return true;
+    return partitioned_ && binding_.handOver(vehicle, participant);
   }
 
   void deliver(msg::Trajectory t, const GUID_t& writer, std::string writer_name) {

@@ -5,12 +5,15 @@
 /// when it leaves in order, so nobody can speak for it afterwards; a lost one (liveliness
 /// expired: killed, hung, cut off) frees its id for its restarted process. The transport applies it
 /// to every received sample, so the vehicles and the monitor hold only what the bound sender of
-/// each vehicle published. Free of middleware: senders are opaque names. Not thread-safe: the
-/// transport's mailbox guards it.
+/// each vehicle published. Under DDS Security a sender proven to be the vehicle's identity takes
+/// the id over at once (handOver: a rejoined vehicle's new participant). Free of middleware:
+/// senders are opaque names. Not thread-safe: the transport's mailbox guards it.
 
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "swarm/core/types.h"
@@ -25,10 +28,36 @@ class SenderBinding {
   /// True when `sender` may speak for `vehicle`: it is bound to it, or the id was free and is
   /// now bound to it.
   bool claim(VehicleId vehicle, const std::string& sender) {
+    if (superseded(vehicle, sender)) return false;
     const auto [it, inserted] = bound_.try_emplace(vehicle, sender);
     if (!inserted && it->second != sender) return false;
     pending_.erase(vehicle);
     return true;
+  }
+
+  /// `sender`, proven by DDS Security to be `vehicle`'s own identity, replaces the bound sender
+  /// of `vehicle` at once: a vehicle that rejoined the domain publishes from a new participant
+  /// while its old one may linger until its lease. The replaced sender stays refused for the id,
+  /// so two participants of one identity cannot take turns. False if `sender` was replaced
+  /// itself (it stays refused).
+  bool handOver(VehicleId vehicle, const std::string& sender) {
+    if (superseded(vehicle, sender)) return false;
+    const auto it = bound_.find(vehicle);
+    if (it != bound_.end() && it->second != sender) {
+      superseded_.insert({vehicle, it->second});
+      it->second = sender;
+    } else {
+      bound_.insert_or_assign(vehicle, sender);
+    }
+    pending_.erase(vehicle);
+    finished_.erase(vehicle);
+    heard_s_.erase(vehicle);
+    return true;
+  }
+
+  /// True when `sender` was replaced as `vehicle`'s sender by handOver.
+  bool superseded(VehicleId vehicle, const std::string& sender) const {
+    return superseded_.count({vehicle, sender}) > 0;
   }
 
   /// Keeps `t`, refused from `sender` (its writer named `writer`), as the candidate for its id
@@ -114,6 +143,7 @@ class SenderBinding {
   std::map<VehicleId, Pending> pending_;
   std::map<VehicleId, bool> finished_;
   std::map<VehicleId, double> heard_s_;  ///< last accepted sample of the bound sender
+  std::set<std::pair<VehicleId, std::string>> superseded_;  ///< replaced by handOver
 };
 
 }  // namespace swarm::agent
