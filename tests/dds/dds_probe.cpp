@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   int exit_after_lost = 0;
   double timeout_s = 20.0;
   double linger_s = 0.0;
+  int poll_ms = 1;
   app.add_option("--domain", options.domain_id, "DDS domain id");
   app.add_option("--name", options.participant_name, "participant name");
   app.add_option("--transport", options.transport, "default | udp");
@@ -64,6 +65,9 @@ int main(int argc, char** argv) {
   app.add_option("--profiles", options.profiles_file, "Fast DDS XML profiles file");
   app.add_option("--liveliness-lease", options.liveliness_lease_s, "writer liveliness lease, s");
   app.add_option("--participant-lease", options.participant_lease_s, "participant lease, s");
+  app.add_option("--participant-announcement", options.participant_announcement_s,
+                 "participant announcement period, s");
+  app.add_option("--poll-ms", poll_ms, "pause between polls of the transport, ms");
   app.add_option("--publish", publish,
                  "publish synthetic trajectory ID:REV, in order (repeatable)");
   app.add_option("--series", series, "after --publish, publish ID:COUNT revisions 1..COUNT");
@@ -156,7 +160,7 @@ int main(int argc, char** argv) {
         emit({{"event", "done"}, {"trajectories", trajectories}, {"lost", lost}});
         return 0;
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      std::this_thread::sleep_for(std::chrono::milliseconds(poll_ms));
     }
     emit({{"event", "done"}, {"trajectories", trajectories}, {"lost", lost}});
     return waiting ? 3 : 0;
