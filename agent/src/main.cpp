@@ -161,8 +161,11 @@ int fly(const swarm::config::Scenario& scenario, swarm::VehicleId id,
   if (!vehicle.failureReason().empty()) std::cout << ", reason: " << vehicle.failureReason();
   if (swarm::cli::stopRequested()) std::cout << ", stopped by signal";
   std::cout << std::endl;
-  return vehicle.phase() == swarm::msg::Phase::kArrived ? ExitCode::kExitOk
-                                                        : ExitCode::kExitFailure;
+  const int code =
+      vehicle.phase() == swarm::msg::Phase::kArrived ? ExitCode::kExitOk : ExitCode::kExitFailure;
+  // The vehicle never touches the transport once it stopped stepping.
+  return swarm::cli::leaveWithin("swarm_agent", swarm::cli::kLeaveLimitS, code,
+                                 [&] { transport.reset(); });
 }
 
 }  // namespace

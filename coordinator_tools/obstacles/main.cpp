@@ -127,11 +127,12 @@ int main(int argc, char** argv) {
         if (!pending) {
           swarm::cli::logLine("info", "every obstacle vanished");
           std::this_thread::sleep_for(std::chrono::duration<double>(kDrainS));
-          return ExitCode::kExitOk;
+          break;
         }
       }
       std::this_thread::sleep_for(kLoopPeriod);
     }
-    return ExitCode::kExitOk;
+    return swarm::cli::leaveWithin("swarm_obstacles", swarm::cli::kLeaveLimitS, ExitCode::kExitOk,
+                                   [&] { transport.reset(); });
   });
 }

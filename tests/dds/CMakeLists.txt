@@ -9,7 +9,7 @@ target_link_libraries(swarm_dds_test_support INTERFACE swarm_common swarm_proces
 
 add_executable(dds_probe dds_probe.cpp)
 target_include_directories(dds_probe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dds_probe PRIVATE swarm_dds CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(dds_probe PRIVATE swarm_dds swarm_cli CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(dds_xml_check dds_xml_check.cpp)
 target_link_libraries(dds_xml_check PRIVATE swarm_dds)

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "support/synthetic.h"
+#include "swarm/cli/runtime.h"
 #include "swarm/dds/fast_dds_transport.h"
 #include "swarm/dds/wire_size.h"
 
@@ -156,14 +157,12 @@ int main(int argc, char** argv) {
                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                            std::chrono::duration<double>(linger_s));
       }
-      if (linger_until && std::chrono::steady_clock::now() >= *linger_until) {
-        emit({{"event", "done"}, {"trajectories", trajectories}, {"lost", lost}});
-        return 0;
-      }
+      if (linger_until && std::chrono::steady_clock::now() >= *linger_until) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(poll_ms));
     }
     emit({{"event", "done"}, {"trajectories", trajectories}, {"lost", lost}});
-    return waiting ? 3 : 0;
+    return swarm::cli::leaveWithin("dds_probe", swarm::cli::kLeaveLimitS, waiting ? 3 : 0,
+                                   [&] { transport.reset(); });
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dds_probe: %s\n", e.what());
     return 2;

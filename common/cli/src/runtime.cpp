@@ -7,8 +7,13 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <future>
 #include <iostream>
 #include <stdexcept>
+#include <thread>
 
 #include "swarm/config/scenario.h"
 
@@ -67,6 +72,22 @@ int runGuarded(const std::string& tool, const std::function<int()>& body) {
     std::cerr << tool << ": internal error: " << e.what() << std::endl;
     return kExitInternal;
   }
+}
+
+int leaveWithin(const std::string& tool, double limit_s, int exit_code,
+                const std::function<void()>& leave) {
+  std::packaged_task<void()> task(leave);
+  std::future<void> left = task.get_future();
+  std::thread worker(std::move(task));
+  if (left.wait_for(std::chrono::duration<double>(limit_s)) == std::future_status::ready) {
+    worker.join();
+    left.get();
+    return exit_code;
+  }
+  std::cerr << tool << ": leaving the DDS domain did not finish within " << limit_s
+            << " s (a Fast DDS deadlock, eProsima/Fast-DDS#6502): exiting without it" << std::endl;
+  std::fflush(nullptr);
+  std::_Exit(exit_code);
 }
 
 }  // namespace swarm::cli

@@ -132,6 +132,10 @@ int main(int argc, char** argv) {
     const bool ok = !timed_out && report.succeeded();
     if (timed_out)
       swarm::cli::logLine("error", "timed out after " + std::to_string(timeout_s) + " s");
-    return ok ? ExitCode::kExitOk : ExitCode::kExitFailure;
+    return swarm::cli::leaveWithin("swarm_monitor", swarm::cli::kLeaveLimitS,
+                                   ok ? ExitCode::kExitOk : ExitCode::kExitFailure, [&] {
+                                     mirror.reset();
+                                     transport.reset();
+                                   });
   });
 }

@@ -44,4 +44,17 @@ bool stopRequested();
 /// directly (the log facade may be what failed). Otherwise returns what body returns.
 int runGuarded(const std::string& tool, const std::function<int()>& body);
 
+/// How long leaveWithin waits for a tool to leave the DDS domain.
+inline constexpr double kLeaveLimitS = 10.0;
+
+/// Runs `leave` (deleting the tool's DDS entities) and returns `exit_code`, or, when `leave`
+/// has not returned after limit_s, logs that and ends the process with `exit_code` at once.
+/// Fast DDS 2.9 can deadlock while it deletes a participant (a timer's removal waits for the
+/// event thread, whose callback waits for a mutex the removing thread holds:
+/// eProsima/Fast-DDS#6502, seen in a 64-participant run); the tool's work is done and
+/// reported by then, so a hung library must not keep its process alive. An exception from
+/// `leave` propagates.
+int leaveWithin(const std::string& tool, double limit_s, int exit_code,
+                const std::function<void()>& leave);
+
 }  // namespace swarm::cli
