@@ -42,18 +42,19 @@ TEST(Scenario, GoodFileLoadsWithDefaults) {
 
 TEST(Scenario, EnumeratedOptionsAreParsedOnceIntoTheirEnums) {
   const Scenario s = parseScenario(
-      replaced("separation_m: 1.0",
-               "separation_m: 1.0\nplanner: tdc_jps\nsensing: {mode: sensed}\n"
-               "network: {discovery: initial_peers, initial_peers: [10.0.0.1], transport: udp}"),
+      replaced(
+          "separation_m: 1.0",
+          "separation_m: 1.0\nplanner: tdc_jps\nsensing: {mode: sensed}\n"
+          "network: {discovery: initial_peers, initial_peers: [10.0.0.1], transport: builtin}"),
       "unit.yaml");
   EXPECT_EQ(s.planner, PlannerKind::kTdcJps);
   EXPECT_EQ(s.sensing.mode, SensingMode::kSensed);
   EXPECT_EQ(s.network.discovery, DiscoveryMode::kInitialPeers);
-  EXPECT_EQ(s.network.transport, TransportKind::kUdp);
+  EXPECT_EQ(s.network.transport, TransportKind::kBuiltin);
   const Scenario d = parseScenario(kGood, "unit.yaml");
   EXPECT_EQ(d.sensing.mode, SensingMode::kBroadcast);
   EXPECT_EQ(d.network.discovery, DiscoveryMode::kMulticast);
-  EXPECT_EQ(d.network.transport, TransportKind::kDefault);
+  EXPECT_EQ(d.network.transport, TransportKind::kUdp);
   EXPECT_EQ(d.membership, MembershipMode::kClosed);
   const Scenario open =
       parseScenario(replaced("separation_m: 1.0", "separation_m: 1.0\nmembership: open"), "u.yaml");
@@ -73,13 +74,13 @@ TEST(Kinds, EveryNameRoundTripsAndUnknownNamesAreRejected) {
        {DiscoveryMode::kMulticast, DiscoveryMode::kInitialPeers, DiscoveryMode::kDiscoveryServer}) {
     EXPECT_EQ(parse<DiscoveryMode>(toString(m)), m);
   }
-  for (TransportKind t : {TransportKind::kDefault, TransportKind::kUdp}) {
+  for (TransportKind t : {TransportKind::kUdp, TransportKind::kBuiltin}) {
     EXPECT_EQ(parse<TransportKind>(toString(t)), t);
   }
   EXPECT_FALSE(parse<PlannerKind>("rrt"));
   EXPECT_FALSE(parse<PlannerKind>("JPS"));  // names are exact
   EXPECT_FALSE(parse<TransportKind>(""));
-  EXPECT_EQ(choices<TransportKind>(), "default or udp");
+  EXPECT_EQ(choices<TransportKind>(), "udp or builtin");
   EXPECT_EQ(choices<DiscoveryMode>(), "multicast, initial_peers or discovery_server");
 }
 
@@ -140,7 +141,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "discovery_server \\(mdns\\)"},
         BadCase{"unknown_transport",
                 replaced("separation_m: 1.0", "separation_m: 1.0\nnetwork: {transport: tcp}"),
-                "bad.yaml: network.transport: must be default or udp \\(tcp\\)"},
+                "bad.yaml: network.transport: must be udp or builtin \\(tcp\\)"},
         BadCase{"unknown_membership",
                 replaced("separation_m: 1.0", "separation_m: 1.0\nmembership: anyone"),
                 "bad.yaml: membership: must be closed or open \\(anyone\\)"},

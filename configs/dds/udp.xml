@@ -10,7 +10,7 @@ Precedence: the transport loads profile "swarm_participant" and the entity profi
 the BASE, then applies DdsOptions on top: the participant name and both leases always come from
 DdsOptions (defaults 2.5 s / 1.0 s, equal to the values written here); transport "udp" and
 discovery "initial_peers" / "discovery_server" in DdsOptions override this file, while
-transport "default" and discovery "multicast" leave this file's settings in force. The entity
+transport "builtin" and discovery "multicast" leave this file's settings in force. The entity
 contract (reliability, durability, history, liveliness, resource limits) is always re-applied
 by the code (agent/dds/src/qos.cpp); the values here mirror it, and the test
 dds_profiles_test checks they agree (tests/dds/dds_xml_check.cpp).

@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   int poll_ms = 1;
   app.add_option("--domain", options.domain_id, "DDS domain id");
   app.add_option("--name", options.participant_name, "participant name");
-  app.add_option("--transport", options.transport, "default | udp");
+  app.add_option("--transport", options.transport, "udp | builtin");
   app.add_option("--discovery", options.discovery, "multicast | initial_peers | discovery_server");
   app.add_option("--peer", options.initial_peers, "initial peer ip or ip:port (repeatable)");
   app.add_option("--server", options.discovery_server, "discovery server ip:port");

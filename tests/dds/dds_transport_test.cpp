@@ -36,7 +36,7 @@ TEST(DdsOptionsValidate, NamesTheBadField) {
     o.validate();
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "DdsOptions.transport = 'tcp': must be 'default' or 'udp'");
+    EXPECT_STREQ(e.what(), "DdsOptions.transport = 'tcp': must be 'udp' or 'builtin'");
   }
   o = DdsOptions{};
   o.discovery = "initial_peers";

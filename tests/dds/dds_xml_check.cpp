@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   }
   // The mode the file describes decides which options it must agree with.
   swarm::dds::DdsOptions options;
-  options.transport = pqos.transport().use_builtin_transports ? "default" : "udp";
+  options.transport = pqos.transport().use_builtin_transports ? "builtin" : "udp";
   const auto& disc = pqos.wire_protocol().builtin.discovery_config;
   fdds::DomainParticipantQos code_pqos = pqos;
   swarm::dds::applyParticipantOptions(options, code_pqos);

@@ -210,7 +210,7 @@ int main(int argc, char** argv) {
   bool listen_mode = false;
   Placement placement;
   app.add_option("--domain", options.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--transport", options.transport, "default or udp")
+  app.add_option("--transport", options.transport, "udp (default) or builtin")
       ->check(CLI::IsMember({"default", "udp"}));
   app.add_option("--security-dir", options.security_dir,
                  "identity and permissions to use (scripts/make_certs); none: unsecured");

@@ -18,8 +18,8 @@ void DdsOptions::validate() const {
   if (domain_id < 0 || domain_id > 232) {
     fail("domain_id", std::to_string(domain_id), "must be in [0, 232]");
   }
-  if (transport != "default" && transport != "udp") {
-    fail("transport", transport, "must be 'default' or 'udp'");
+  if (transport != "udp" && transport != "builtin") {
+    fail("transport", transport, "must be 'udp' or 'builtin'");
   }
   if (discovery != "multicast" && discovery != "initial_peers" && discovery != "discovery_server") {
     fail("discovery", discovery, "must be 'multicast', 'initial_peers' or 'discovery_server'");

@@ -69,8 +69,8 @@ struct Names<DiscoveryMode> {
 template <>
 struct Names<TransportKind> {
   static constexpr std::array<std::pair<TransportKind, std::string_view>, 2> kAll{{
-      {TransportKind::kDefault, "default"},
       {TransportKind::kUdp, "udp"},
+      {TransportKind::kBuiltin, "builtin"},
   }};
 };
 

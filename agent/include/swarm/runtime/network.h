@@ -19,7 +19,7 @@ struct NetworkFlags {
   std::string discovery;           ///< --discovery multicast|initial_peers|discovery_server
   std::vector<std::string> peers;  ///< --peer IP[:PORT] (repeatable)
   std::string discovery_server;    ///< --discovery-server IP:PORT
-  std::string transport;           ///< --transport default|udp
+  std::string transport;           ///< --transport udp|builtin
   int domain_id = -1;              ///< --domain N
   std::string profiles_file;       ///< --dds-profiles FILE
   std::string security_dir;        ///< --security-dir DIR (DDS Security; see scripts/make_certs)

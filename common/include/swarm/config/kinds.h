@@ -54,8 +54,8 @@ enum class DiscoveryMode {
 
 /// Which DDS transports carry the samples.
 enum class TransportKind {
-  kDefault,  ///< "default": shared memory + UDP
-  kUdp,      ///< "udp": UDPv4 only
+  kUdp,      ///< "udp": UDPv4 only (the default: docs/benchmarks.md, "Transports")
+  kBuiltin,  ///< "builtin": Fast DDS's builtin transports, shared memory + UDPv4
 };
 
 /// Every planner, the one list (the scenario's and the grid's).

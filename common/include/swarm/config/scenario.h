@@ -67,7 +67,7 @@ struct NetworkOptions {
   std::vector<std::string> initial_peers;            ///< "ip" or "ip:port", for initial_peers
   std::string discovery_server = "127.0.0.1:11811";  ///< for discovery_server
   int domain_id = 0;
-  TransportKind transport = TransportKind::kDefault;
+  TransportKind transport = TransportKind::kUdp;
 };
 
 /// Parameters of the decentralized runtime.

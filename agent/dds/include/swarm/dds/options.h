@@ -16,10 +16,11 @@ struct DdsOptions {
   int domain_id = 0;
   /// Participant name shown by DDS tools (e.g. "vehicle_3", "monitor").
   std::string participant_name;
-  /// "default": Fast DDS builtin transports (shared memory + UDPv4) and data sharing;
   /// "udp": UDPv4 only, builtin transports off, data sharing off, so every sample really
-  /// crosses the network stack (namespaces, loss tests).
-  std::string transport = "default";
+  /// crosses the network stack. The default: with 64 participants on one host the shared-memory
+  /// transport alone kept a core busy (docs/benchmarks.md, "Transports").
+  /// "builtin": Fast DDS's builtin transports (shared memory + UDPv4) and data sharing.
+  std::string transport = "udp";
   /// "multicast": SIMPLE discovery with multicast announcements (Fast DDS default);
   /// "initial_peers": SIMPLE discovery announced only to `initial_peers` (unicast; the
   ///   participant still listens on the multicast port, but sends no multicast announcement);
