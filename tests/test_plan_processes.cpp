@@ -94,4 +94,18 @@ TEST(PlanProcesses, BadInputGivesClearErrorAndNonZeroExit) {
   EXPECT_NE(broken.out.find(path + ": vehicle_limits: missing"), std::string::npos) << broken.out;
 }
 
+/// --transport takes the scenario's names, udp and builtin; the old name "default" is refused.
+TEST(PlanProcesses, TransportFlagTakesTheScenariosNames) {
+  for (const char* transport : {"udp", "builtin"}) {
+    const ProcessResult r =
+        run("--config " + kCorridor + " --id 1 --plan-only --transport " + transport);
+    EXPECT_EQ(r.exit_code, 0) << transport << ": " << r.out;
+  }
+  const ProcessResult old =
+      run("--config " + kCorridor + " --id 1 --plan-only --transport default");
+  EXPECT_NE(old.exit_code, 0);
+  EXPECT_NE(old.out.find("--transport: default not in {udp,builtin}"), std::string::npos)
+      << old.out;
+}
+
 }  // namespace

@@ -10,7 +10,7 @@ void NetworkFlags::addTo(CLI::App& app) {
   app.add_option("--peer", peers, "initial peer IP[:PORT] (repeatable)");
   app.add_option("--discovery-server", discovery_server, "discovery server IP:PORT");
   app.add_option("--transport", transport, "udp (the default) or builtin (shared memory + UDP)")
-      ->check(CLI::IsMember({"default", "udp"}));
+      ->check(CLI::IsMember({"udp", "builtin"}));
   app.add_option("--domain", domain_id, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--dds-profiles", profiles_file, "Fast DDS XML profiles file (configs/dds/)")
       ->check(CLI::ExistingFile);
