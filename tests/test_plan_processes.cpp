@@ -104,7 +104,7 @@ TEST(PlanProcesses, TransportFlagTakesTheScenariosNames) {
   const ProcessResult old =
       run("--config " + kCorridor + " --id 1 --plan-only --transport default");
   EXPECT_NE(old.exit_code, 0);
-  EXPECT_NE(old.out.find("--transport: default not in {udp,builtin}"), std::string::npos)
+  EXPECT_NE(old.out.find("--transport: default is not udp or builtin"), std::string::npos)
       << old.out;
 }
 

@@ -2,15 +2,18 @@
 
 #include <CLI/CLI.hpp>
 
+#include "swarm/cli/runtime.h"
+#include "swarm/config/kinds.h"
+
 namespace swarm::agent {
 
 void NetworkFlags::addTo(CLI::App& app) {
   app.add_option("--discovery", discovery, "multicast, initial_peers or discovery_server")
-      ->check(CLI::IsMember({"multicast", "initial_peers", "discovery_server"}));
+      ->check(cli::namesOf<config::DiscoveryMode>());
   app.add_option("--peer", peers, "initial peer IP[:PORT] (repeatable)");
   app.add_option("--discovery-server", discovery_server, "discovery server IP:PORT");
   app.add_option("--transport", transport, "udp (the default) or builtin (shared memory + UDP)")
-      ->check(CLI::IsMember({"udp", "builtin"}));
+      ->check(cli::namesOf<config::TransportKind>());
   app.add_option("--domain", domain_id, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--dds-profiles", profiles_file, "Fast DDS XML profiles file (configs/dds/)")
       ->check(CLI::ExistingFile);

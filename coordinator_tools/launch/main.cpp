@@ -236,7 +236,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", o.domain_id, "DDS domain id for every process")
       ->check(CLI::Range(0, 232));
   app.add_option("--transport", o.transport, "udp (the default) or builtin (shared memory + UDP)")
-      ->check(CLI::IsMember({"udp", "builtin"}));
+      ->check(swarm::cli::namesOf<swarm::config::TransportKind>());
   app.add_option("--security-dir", o.security_root,
                  "DDS Security: scripts/make_certs output; each process gets its own directory")
       ->check(CLI::Validator(checkSecurityRoot, "DIR"));

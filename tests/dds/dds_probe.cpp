@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
   app.add_option("--participant-lease", options.participant_lease_s, "participant lease, s");
   app.add_option("--participant-announcement", options.participant_announcement_s,
                  "participant announcement period, s");
-  app.add_option("--poll-ms", poll_ms, "pause between polls of the transport, ms");
+  app.add_option("--poll-ms", poll_ms, "pause between polls of the transport, ms")
+      ->check(CLI::Range(1, 1000));
   app.add_option("--publish", publish,
                  "publish synthetic trajectory ID:REV, in order (repeatable)");
   app.add_option("--series", series, "after --publish, publish ID:COUNT revisions 1..COUNT");

@@ -2,7 +2,7 @@
 # via swarm_launch and forged trajectories from swarm_intruder; labels "security" and "runtime".
 # Domains 60-65, 76 and 77.
 add_executable(swarm_intruder swarm_intruder.cpp)
-target_link_libraries(swarm_intruder PRIVATE swarm_dds swarm_dds_test_support swarm_idl
+target_link_libraries(swarm_intruder PRIVATE swarm_dds swarm_dds_test_support swarm_idl swarm_cli swarm_common
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(test_security test_security.cpp)

@@ -26,6 +26,8 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include "swarm/cli/runtime.h"
+#include "swarm/config/kinds.h"
 
 #include "support/synthetic.h"
 #include "swarm.h"
@@ -211,7 +213,7 @@ int main(int argc, char** argv) {
   Placement placement;
   app.add_option("--domain", options.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--transport", options.transport, "udp (default) or builtin")
-      ->check(CLI::IsMember({"udp", "builtin"}));
+      ->check(swarm::cli::namesOf<swarm::config::TransportKind>());
   app.add_option("--security-dir", options.security_dir,
                  "identity and permissions to use (scripts/make_certs); none: unsecured");
   app.add_option("--claim-vehicle", vehicle, "vehicle id the forged trajectories claim");

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "swarm/config/kinds.h"
 #include "swarm/config/scenario.h"
 
 namespace swarm::cli {
@@ -73,6 +74,18 @@ int runGuarded(const std::string& tool, const std::function<int()>& body) {
     return kExitInternal;
   }
 }
+
+template <typename E>
+CLI::Validator namesOf() {
+  return CLI::Validator(
+      [](const std::string& text) -> std::string {
+        if (config::parse<E>(text)) return "";
+        return text + " is not " + config::choices<E>();
+      },
+      config::choices<E>());
+}
+template CLI::Validator namesOf<config::DiscoveryMode>();
+template CLI::Validator namesOf<config::TransportKind>();
 
 int leaveWithin(const std::string& tool, double limit_s, int exit_code,
                 const std::function<void()>& leave) {

@@ -6,7 +6,8 @@
 
 namespace CLI {
 class App;
-}
+class Validator;
+}  // namespace CLI
 
 namespace swarm::cli {
 
@@ -43,6 +44,12 @@ bool stopRequested();
 /// prints "<tool>: internal error: <what>" and returns kExitInternal. Messages go to stderr
 /// directly (the log facade may be what failed). Otherwise returns what body returns.
 int runGuarded(const std::string& tool, const std::function<int()>& body);
+
+/// A flag check that accepts exactly the scenario file's names of E (config::parse<E>), so a
+/// flag takes the words of the field it overrides. Defined for config::DiscoveryMode and
+/// config::TransportKind.
+template <typename E>
+CLI::Validator namesOf();
 
 /// How long leaveWithin waits for a tool to leave the DDS domain.
 inline constexpr double kLeaveLimitS = 10.0;
