@@ -18,7 +18,8 @@ struct DdsOptions {
   std::string participant_name;
   /// "udp": UDPv4 only, builtin transports off, data sharing off, so every sample really
   /// crosses the network stack. The default: with 64 participants on one host the shared-memory
-  /// transport alone kept a core busy (docs/benchmarks.md, "Transports").
+  /// transport cost far more CPU, most of all after some had left (docs/benchmarks.md,
+  /// "Transports").
   /// "builtin": Fast DDS's builtin transports (shared memory + UDPv4) and data sharing.
   std::string transport = "udp";
   /// "multicast": SIMPLE discovery with multicast announcements (Fast DDS default);
