@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 
 #include "swarm/agent/in_memory_bus.h"
 #include "swarm/agent/vehicle.h"
@@ -884,6 +885,42 @@ TEST(SwarmNegotiation, ThirtyTwoVehiclesTerminateAndStayApart) {
   // Termination: the rank argument bounds the rounds; each vehicle republishes a handful of times.
   EXPECT_LE(revisions, 32u * 12u);
   EXPECT_GE(minPairSeparation(s), s.scenario.separation_m - 1e-3);
+}
+
+/// With a latency, each sample reaches the other endpoints that long after it was published, in
+/// publishing order, and a state's arrival is stamped when it arrives; a latency without a clock
+/// or a negative one is refused.
+TEST(InMemoryBus, ALatencyDelaysEverySampleInOrder) {
+  double now = 100.0;
+  agent::InMemoryBus bus;
+  EXPECT_THROW(bus.setLatency(0.3), std::invalid_argument) << "no clock";
+  bus.setClock([&now] { return now; });
+  EXPECT_THROW(bus.setLatency(-0.1), std::invalid_argument);
+  bus.setLatency(0.3);
+  agent::Transport& a = bus.connect(VehicleId(1));
+  agent::Transport& b = bus.connect(VehicleId(2));
+  msg::Trajectory t;
+  t.vehicle = VehicleId(1);
+  for (std::uint32_t r = 1; r <= 2; ++r) {
+    t.revision = r;
+    a.publishTrajectory(t);
+    now += 0.1;
+  }
+  msg::VehicleState st;
+  st.vehicle = VehicleId(1);
+  a.publishState(st);
+  EXPECT_TRUE(b.poll().trajectories.empty()) << "0.1 s after the first";
+  now = 100.3;
+  agent::Inbox in = b.poll();
+  ASSERT_EQ(in.trajectories.size(), 1u);
+  EXPECT_EQ(in.trajectories[0].revision, 1u);
+  now = 100.5;
+  in = b.poll();
+  ASSERT_EQ(in.trajectories.size(), 1u);
+  EXPECT_EQ(in.trajectories[0].revision, 2u);
+  ASSERT_EQ(in.states.size(), 1u) << "published at 100.2, due at 100.5";
+  EXPECT_NEAR(in.stateReceivedWall_s(0, now), 100.5, 1e-9);
+  EXPECT_TRUE(a.poll().trajectories.empty()) << "nothing comes back to its sender";
 }
 
 }  // namespace

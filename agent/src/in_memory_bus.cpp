@@ -1,6 +1,11 @@
 #include "swarm/agent/in_memory_bus.h"
 
+#include <cmath>
+#include <stdexcept>
+#include <string>
 #include <utility>
+
+#include "swarm/core/format.h"
 
 namespace swarm::agent {
 
@@ -11,6 +16,7 @@ class InMemoryBus::Endpoint : public Transport {
   void publishState(const msg::VehicleState& s) override { bus_.deliver(id_, s); }
   void publishObstacle(const msg::Obstacle& o) override { bus_.deliver(id_, o); }
   Inbox poll() override {
+    bus_.releaseDue();
     Inbox out = std::exchange(inbox_, Inbox{});
     if (bus_.now_) {
       const double now = bus_.now_();
@@ -62,27 +68,74 @@ void InMemoryBus::replayLatest() {
   }
 }
 
+void InMemoryBus::setLatency(double latency_wall_s) {
+  if (!(latency_wall_s >= 0.0) || !std::isfinite(latency_wall_s)) {
+    throw std::invalid_argument("in-memory bus: latency must be finite and not negative (" +
+                                core::fmt(latency_wall_s) + ")");
+  }
+  if (latency_wall_s > 0.0 && !now_) {
+    throw std::invalid_argument("in-memory bus: a latency needs a clock (setClock)");
+  }
+  latency_wall_s_ = latency_wall_s;
+}
+
+void InMemoryBus::send(std::function<void()> hand_over) {
+  if (latency_wall_s_ <= 0.0) {
+    hand_over();
+    return;
+  }
+  in_flight_.emplace_back(now_() + latency_wall_s_, std::move(hand_over));
+}
+
+void InMemoryBus::releaseDue() {
+  if (in_flight_.empty()) return;
+  const double now = now_();
+  while (!in_flight_.empty() && in_flight_.front().first <= now) {
+    std::function<void()> hand_over = std::move(in_flight_.front().second);
+    in_flight_.pop_front();
+    hand_over();
+  }
+}
+
 void InMemoryBus::deliver(VehicleId from, const msg::Trajectory& t) {
   ++published_;
   latest_[from] = t;
-  for (auto& [id, e] : endpoints_) {
-    if (id != from && (!filter_ || filter_(t, id))) e->inbox().trajectories.push_back(t);
+  for (const auto& entry : endpoints_) {
+    const VehicleId to = entry.first;
+    if (to == from || (filter_ && !filter_(t, to))) continue;
+    // Looked up when handed over: the endpoint may have left meanwhile.
+    send([this, to, t] {
+      if (auto e = endpoints_.find(to); e != endpoints_.end()) {
+        e->second->inbox().trajectories.push_back(t);
+      }
+    });
   }
 }
 
 void InMemoryBus::deliver(VehicleId from, const msg::VehicleState& s) {
-  for (auto& [id, e] : endpoints_) {
-    if (id == from) continue;
-    e->inbox().states.push_back(s);
-    // Until poll the age field holds the arrival time (poll turns it into the age).
-    if (now_) e->inbox().state_ages_wall_s.push_back(now_());
+  for (const auto& entry : endpoints_) {
+    const VehicleId to = entry.first;
+    if (to == from) continue;
+    send([this, to, s] {
+      auto e = endpoints_.find(to);
+      if (e == endpoints_.end()) return;
+      e->second->inbox().states.push_back(s);
+      // Until poll the age field holds the arrival time (poll turns it into the age).
+      if (now_) e->second->inbox().state_ages_wall_s.push_back(now_());
+    });
   }
 }
 
 void InMemoryBus::deliver(VehicleId from, const msg::Obstacle& o) {
   obstacles_[o.id] = o;
-  for (auto& [id, e] : endpoints_) {
-    if (id != from) e->inbox().obstacles.push_back(o);
+  for (const auto& entry : endpoints_) {
+    const VehicleId to = entry.first;
+    if (to == from) continue;
+    send([this, to, o] {
+      if (auto e = endpoints_.find(to); e != endpoints_.end()) {
+        e->second->inbox().obstacles.push_back(o);
+      }
+    });
   }
 }
 

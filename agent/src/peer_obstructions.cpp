@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -80,24 +81,38 @@ std::vector<conflict::Obstruction> PeerObstructions::lostRegion(const Peer& peer
   return out;
 }
 
-std::vector<conflict::Obstruction> PeerObstructions::of(const Peer& peer, double now_wall_s) const {
-  std::vector<conflict::Obstruction> out{trajectoryOf(peer)};
-  // The clock's uncertainty widens the separation where the peer moves (it may be anywhere the
-  // uncertain time puts it on its curve); once it has surely arrived (its end plus the
-  // uncertainty) it stands at its goal whatever the clock, so the bare distance binds there. A
-  // goal placed at exactly the separation from a waiting vehicle's start stays passable.
+std::vector<conflict::Obstruction> PeerObstructions::certainAtRest(conflict::Obstruction moving,
+                                                                   const Peer& peer) const {
   const double bare = health_.separationFrom(peer, scenario_.separation_m, 0.0);
-  if (!peer.lost && out.front().required_m > bare && out.front().curve.duration() > 0.0) {
-    conflict::Obstruction& moving = out.front();
-    const double surely_arrived_sim_s =
-        moving.start_sim_s + moving.curve.tEnd() + peer.clock.uncertainty_s() * clock_.scale();
-    conflict::Obstruction parked = conflict::makeObstruction(
-        moving.id, spline::BSpline::constant(moving.curve.eval(moving.curve.tEnd())),
-        moving.start_sim_s, bare);
-    parked.binds_from_sim_s = surely_arrived_sim_s;
-    moving.binds_until_sim_s = surely_arrived_sim_s;
-    out.push_back(std::move(parked));
+  if (peer.lost || !(moving.required_m > bare) || !(moving.curve.duration() > 0.0)) {
+    return {std::move(moving)};
   }
+  const double doubt_sim_s = peer.clock.uncertainty_s() * clock_.scale();
+  const conflict::TimedCurve timed = moving.timed();
+  const double surely_left_sim_s = timed.beginTime() - doubt_sim_s;
+  const double surely_arrived_sim_s = timed.endTime() + doubt_sim_s;
+  const double from = moving.binds_from_sim_s;
+  const double until = moving.binds_until_sim_s;
+  std::vector<conflict::Obstruction> out;
+  const auto add = [&](conflict::Obstruction o, double piece_from, double piece_until) {
+    o.binds_from_sim_s = std::max(from, piece_from);
+    o.binds_until_sim_s = std::min(until, piece_until);
+    if (o.binds_from_sim_s <= o.binds_until_sim_s) out.push_back(std::move(o));
+  };
+  const auto still = [&](double t) {
+    return conflict::makeObstruction(moving.id, spline::BSpline::constant(moving.curve.eval(t)),
+                                     moving.start_sim_s, bare);
+  };
+  conflict::Obstruction at_start = still(moving.curve.tBegin());
+  conflict::Obstruction at_end = still(moving.curve.tEnd());
+  add(std::move(at_start), -std::numeric_limits<double>::infinity(), surely_left_sim_s);
+  add(std::move(moving), surely_left_sim_s, surely_arrived_sim_s);
+  add(std::move(at_end), surely_arrived_sim_s, std::numeric_limits<double>::infinity());
+  return out;
+}
+
+std::vector<conflict::Obstruction> PeerObstructions::of(const Peer& peer, double now_wall_s) const {
+  std::vector<conflict::Obstruction> out = certainAtRest(trajectoryOf(peer), peer);
   if (peer.lost) {
     for (conflict::Obstruction& o : lostRegion(peer, now_wall_s)) out.push_back(std::move(o));
   }
@@ -139,19 +154,22 @@ std::vector<conflict::Obstruction> PeerObstructions::waiting(const Peer& peer, d
   if (peer.trajectory.status != msg::TrajectoryStatus::kNegotiating || peer.lost) return out;
   const double launch_wall_s = peer.trajectory.launch_wall_s + health_.clockCorrection_s(peer);
   conflict::Obstruction traj = trajectoryOf(peer);
+  // It stands at its start: there the clock's doubt moves it nowhere.
   conflict::Obstruction start = conflict::makeObstruction(
       peer.trajectory.vehicle, spline::BSpline::constant(traj.curve.eval(traj.curve.tBegin())),
-      clock_.toSim_s(now_wall_s), traj.required_m);
+      clock_.toSim_s(now_wall_s), health_.separationFrom(peer, scenario_.separation_m, 0.0));
   if (viewer != Viewer::kFlying) start.binds_until_sim_s = clock_.toSim_s(launch_wall_s);
   out.push_back(std::move(start));
   if (health_.deafToMe(peer)) {
-    out.push_back(std::move(traj));
+    for (conflict::Obstruction& o : certainAtRest(std::move(traj), peer))
+      out.push_back(std::move(o));
   } else if (launching(peer, now_wall_s)) {
     if (viewer != Viewer::kPlanning) {
       traj.binds_until_sim_s =
           clock_.toSim_s(std::max(now_wall_s, launch_wall_s) + options_.give_way_wall_s);
     }
-    out.push_back(std::move(traj));
+    for (conflict::Obstruction& o : certainAtRest(std::move(traj), peer))
+      out.push_back(std::move(o));
   }
   return out;
 }
@@ -172,19 +190,21 @@ std::vector<conflict::Obstruction> PeerObstructions::inFlight(
       continue;
     }
     if (health_.cannotYield(peer) || ahead.count(pid)) {
-      out.push_back(trajectoryOf(peer));
+      for (conflict::Obstruction& o : certainAtRest(trajectoryOf(peer), peer)) {
+        out.push_back(std::move(o));
+      }
     } else if (all) {
       // It gives way once it has heard this vehicle's new plan; until then, and where it parks
       // at its end, it binds.
       conflict::Obstruction flying = trajectoryOf(peer);
-      const double end_sim_s = flying.start_sim_s + flying.curve.tEnd();
-      conflict::Obstruction parked = conflict::makeObstruction(
-          pid, spline::BSpline::constant(flying.curve.eval(flying.curve.tEnd())),
-          clock_.toSim_s(now_wall_s), flying.required_m);
-      parked.binds_from_sim_s = end_sim_s;
+      conflict::Obstruction parked = flying;
+      parked.binds_from_sim_s = flying.timed().endTime();
       flying.binds_until_sim_s = clock_.toSim_s(now_wall_s + options_.give_way_wall_s);
-      out.push_back(std::move(flying));
-      out.push_back(std::move(parked));
+      for (conflict::Obstruction* piece : {&flying, &parked}) {
+        for (conflict::Obstruction& o : certainAtRest(std::move(*piece), peer)) {
+          out.push_back(std::move(o));
+        }
+      }
     }
     if (peer.lost) {
       for (conflict::Obstruction& o : lostRegion(peer, now_wall_s)) out.push_back(std::move(o));

@@ -35,6 +35,10 @@ void SimulationOptions::validate() const {
     throw std::invalid_argument("simulation: max_loop_ticks must be at least 1 (" +
                                 std::to_string(max_loop_ticks) + ")");
   }
+  if (!(latency_wall_s >= 0.0) || !std::isfinite(latency_wall_s)) {
+    throw std::invalid_argument("simulation: latency_wall_s must be finite and not negative (" +
+                                core::fmt(latency_wall_s) + ")");
+  }
 }
 
 SimulationResult simulateSwarm(const config::Scenario& scenario, const SimulationOptions& options,
@@ -43,6 +47,7 @@ SimulationResult simulateSwarm(const config::Scenario& scenario, const Simulatio
   double now = kBootWallS;
   InMemoryBus bus;
   bus.setClock([&now] { return now; });
+  bus.setLatency(options.latency_wall_s);
   std::vector<std::unique_ptr<plan::World>> worlds;
   const bool shared_world = scenario.scripted_obstacles.empty();
   if (shared_world) worlds.push_back(std::make_unique<plan::World>(scenario));

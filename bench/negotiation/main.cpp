@@ -44,8 +44,13 @@ int main(int argc, char** argv) {
                  "largest loop period of a vehicle, in ticks; one run per value (default 1 10 20)");
   app.add_option("--tick-s", options.tick_wall_s, "simulated wall clock step, seconds");
   app.add_option("--seed", options.seed, "seed of the loop periods' draw");
+  double latency_ms = 0.0;
+  app.add_option("--latency-ms", latency_ms,
+                 "every message reaches the others this long after it was sent")
+      ->check(CLI::Range(0.0, 10000.0));
   app.add_option("--log-dir", log_dir, "write each run's vehicle log lines here");
   CLI11_PARSE(app, argc, argv);
+  options.latency_wall_s = latency_ms / 1000.0;
   nlohmann::json out = nlohmann::json::array();
   try {
     for (const std::string& path : scenarios) {
@@ -66,6 +71,7 @@ int main(int argc, char** argv) {
         nlohmann::json run =
             toJson(swarm::agent::simulateSwarm(scenario, options, log), k, options.tick_wall_s);
         run["scenario"] = scenario.name;
+        run["latency_wall_s"] = options.latency_wall_s;
         std::cerr << run.dump() << "\n";
         out.push_back(std::move(run));
       }

@@ -317,34 +317,75 @@ TEST_F(BelowANegotiatingPeer, OneAboveThatCrossesFarFromTheStartDoesNotWaitForIt
 /// of them, and the separation from a peer whose clock is uncertain widens by that much.
 struct ClockDoubt : TwoVehicles {
   ClockDoubt() : TwoVehicles(4.0) {}
+  /// Vehicle 2 publishes `t` (at time scale 4) and its states arrive 0.3 wall s after they were
+  /// sent: too much for latency, too little to correct, so its clock is uncertain by 0.3 s less
+  /// the latency floor. Returns the peer as reviewed at kT0 + 1.
+  const Peer& offerLate(msg::Trajectory t, msg::Phase phase) {
+    std::string why;
+    t.time_scale = 4.0;
+    EXPECT_TRUE(table.offer(t, kT0, why)) << why;
+    Inbox in;
+    for (int i = 0; i < 20; ++i) {
+      const msg::VehicleState s = stateOf(kT0 + 0.05 * i, Vec3(0, 0, 2), phase);
+      EXPECT_TRUE(table.offerState(s, s.sent_wall_s + 0.3, why)) << why;
+      in.states.push_back(s);
+    }
+    health.review(in, table, kT0 + 1.0, true);
+    return table.peers().at(VehicleId(2));
+  }
 };
 
 TEST_F(ClockDoubt, WidensTheSeparationByWhatAVehicleCoversInItsWallSeconds) {
-  std::string why;
-  msg::Trajectory t = lineOf(kT0);
-  t.time_scale = 4.0;
-  ASSERT_TRUE(table.offer(t, kT0, why)) << why;
-  // States that arrive 0.3 wall s after they were sent: too much for latency, too little to
-  // correct, so the clock is uncertain by 0.3 s less the latency floor.
-  Inbox in;
-  for (int i = 0; i < 20; ++i) {
-    const msg::VehicleState s = stateOf(kT0 + 0.05 * i, Vec3(0, 0, 2), msg::Phase::kFlying);
-    ASSERT_TRUE(table.offerState(s, s.sent_wall_s + 0.3, why)) << why;
-    in.states.push_back(s);
-  }
-  health.review(in, table, kT0 + 1.0, true);
-  const Peer& peer = table.peers().at(VehicleId(2));
+  const Peer& peer = offerLate(lineOf(kT0), msg::Phase::kFlying);
   const double doubt_wall_s = peer.clock.uncertainty_s();
   ASSERT_GT(doubt_wall_s, 0.1);
   ASSERT_EQ(health.clockCorrection_s(peer), 0.0);
   const std::vector<conflict::Obstruction> o = view.of(peer, kT0 + 1.0);
-  ASSERT_FALSE(o.empty());
-  EXPECT_NEAR(o.front().required_m, 1.0 + 4.0 * 1.0 * doubt_wall_s, 1e-9);
-  // Surely arrived (its end plus the doubt, on this vehicle's simulated clock): the bare
-  // separation binds at its goal.
-  ASSERT_EQ(o.size(), 2u);
-  EXPECT_NEAR(o.back().required_m, 1.0, 1e-9);
-  EXPECT_NEAR(o.back().binds_from_sim_s, o.front().start_sim_s + 20.0 + 4.0 * doubt_wall_s, 1e-9);
+  // Where it moves, the doubt widens the separation; before it has surely left (its start less
+  // the doubt, on this vehicle's simulated clock) it stands at its start, and once it has surely
+  // arrived (its end plus the doubt) at its goal, whatever the clock: the bare separation binds.
+  ASSERT_EQ(o.size(), 3u);
+  const double doubt_sim_s = 4.0 * doubt_wall_s;
+  const double start_sim_s = view.clock().toSim_s(kT0);
+  EXPECT_NEAR(o[0].required_m, 1.0, 1e-9);
+  EXPECT_TRUE(o[0].curve.eval(o[0].curve.tBegin()).isApprox(Vec3(0, 0, 2)));
+  EXPECT_NEAR(o[0].binds_until_sim_s, start_sim_s - doubt_sim_s, 1e-9);
+  EXPECT_NEAR(o[1].required_m, 1.0 + 4.0 * 1.0 * doubt_wall_s, 1e-9);
+  EXPECT_NEAR(o[1].binds_from_sim_s, start_sim_s - doubt_sim_s, 1e-9);
+  EXPECT_NEAR(o[1].binds_until_sim_s, start_sim_s + 20.0 + doubt_sim_s, 1e-9);
+  EXPECT_NEAR(o[2].required_m, 1.0, 1e-9);
+  EXPECT_TRUE(o[2].curve.eval(o[2].curve.tBegin()).isApprox(Vec3(20, 0, 2)));
+  EXPECT_NEAR(o[2].binds_from_sim_s, start_sim_s + 20.0 + doubt_sim_s, 1e-9);
+}
+
+/// A vehicle waiting 1.4 m beside a peer whose clock is in doubt is clear of it until the peer
+/// may have left: standing still, the peer is where it is whatever its clock says. (Kept 1 m +
+/// the doubt apart, two vehicles 1.4 m apart at their starts under 300 ms of delivery delay could
+/// not launch at all: the fifth delay sweep.)
+TEST_F(ClockDoubt, AWaitingPeerIsKeptAtTheBareSeparationWhileItSurelyStands) {
+  msg::Trajectory t = lineOf(kT0 + 30.0);
+  t.status = msg::TrajectoryStatus::kNegotiating;
+  const Peer& peer = offerLate(t, msg::Phase::kNegotiating);
+  const double doubt_sim_s = 4.0 * peer.clock.uncertainty_s();
+  ASSERT_GT(doubt_sim_s, 0.4);
+  const double launch_sim_s = view.clock().toSim_s(kT0 + 30.0);
+  // This vehicle hovers 1.4 m from the peer's start, over the peer's launch.
+  const Vec3 beside(0, 1.4, 2);
+  const spline::BSpline hover = spline::BSpline::constant(beside, 0.0, launch_sim_s + 10.0);
+  for (const PeerObstructions::Viewer viewer :
+       {PeerObstructions::Viewer::kPlanning, PeerObstructions::Viewer::kFlying}) {
+    const std::vector<conflict::Obstruction> o = view.waiting(peer, kT0 + 29.5, viewer);
+    ASSERT_FALSE(o.empty());
+    EXPECT_NEAR(o.front().required_m, 1.0, 1e-9) << "its start, at the bare separation";
+    // Until it may have left, nothing comes within the bare separation; after, its widened
+    // flight does (it passes 1.4 m away, inside 1 m + the doubt).
+    std::vector<conflict::Obstruction> before = o;
+    for (conflict::Obstruction& b : before) {
+      b.binds_until_sim_s = std::min(b.binds_until_sim_s, launch_sim_s - doubt_sim_s - 0.01);
+    }
+    EXPECT_FALSE(conflicts(hover, before));
+    EXPECT_TRUE(conflicts(hover, o)) << "its flight binds once it may have left";
+  }
 }
 
 }  // namespace

@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <yaml-cpp/yaml.h>
+
 #include <string>
 
+#include "corridor5_variants.h"
 #include "swarm/config/scenario.h"
 
 namespace swarm::agent {
@@ -64,12 +67,43 @@ TEST(SwarmSimulation, SwapsAndCrossingsArriveApartOnSlowLoops) {
   }
 }
 
+/// Every message 300 ms late, at the scenarios' own time scales (up to 1.5 s of flight), as
+/// `swarm_launch --inject-delay-ms 300` delays packets: the clock estimate cannot tell that
+/// latency from an offset, so the separation from moving peers widens by what they cover in it.
+/// corridor5's twenty delay-sweep variants and the standard cases of other kinds must still all
+/// arrive apart. Before a waiting peer was kept at the bare separation (certainAtRest), 1 m + the
+/// doubt kept neighbours 1.4 m apart at their starts from ever launching: 1 of corridor5's 5
+/// arrived here, 6 of 20 variants in full at 200 ms with real processes.
+TEST(SwarmSimulation, ArrivesApartWithEveryMessage300msLate) {
+  const YAML::Node base =
+      YAML::LoadFile(std::string(SWARM_SOURCE_DIR) + "/configs/scenarios/corridor5.yaml");
+  SimulationOptions o;
+  o.latency_wall_s = 0.3;
+  for (int v = 0; v < 20; ++v) {
+    const config::Scenario s = config::parseScenario(
+        YAML::Dump(swarm::testing::corridorVariant(base, v)), "corridor5_v" + std::to_string(v));
+    expectAllHomeAndApart(s, simulateSwarm(s, o), s.name);
+  }
+  for (const char* name :
+       {"headon_open2", "parked_bypass5", "antipodal8_open", "forest_crossing12", "swarm16"}) {
+    const config::Scenario s = scenario(name);
+    for (const int ticks : {1, 10}) {
+      o.max_loop_ticks = ticks;
+      expectAllHomeAndApart(s, simulateSwarm(s, o),
+                            std::string(name) + " on loops up to " + std::to_string(ticks));
+    }
+  }
+}
+
 TEST(SwarmSimulation, BadOptionsAreNamed) {
   SimulationOptions o;
   o.max_loop_ticks = 0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
   o = SimulationOptions{};
   o.tick_wall_s = -1.0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o = SimulationOptions{};
+  o.latency_wall_s = -0.1;
   EXPECT_THROW(o.validate(), std::invalid_argument);
 }
 

@@ -2,23 +2,24 @@
 /// `swarm_launch --inject-delay-ms D`, scored like the robust-MADER paper: a run is collision-free
 /// when the monitor saw no collision and no separation violation. `Sample` (default suite) flies
 /// two variants at 300 ms; `Full` (label `long`) flies 20 variants at each of 50, 100, 200 and
-/// 300 ms and prints the table of docs/reliability.md. Both require 100 % collision-free.
+/// 300 ms and prints the table of docs/reliability.md. Both require every run collision-free and
+/// every vehicle of every run arrived: a swarm that stays safe by never launching has failed
+/// (the fifth sweep: pairs relaunched for ever at 200 and 300 ms, collision-free).
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include <chrono>
-#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <sstream>
 #include <thread>
 
+#include "corridor5_variants.h"
 #include "swarm/monitor/run_report.h"
 #include "swarm/process/child_process.h"
 
@@ -31,38 +32,13 @@ const std::string kBin = SWARM_BIN_DIR;
 const std::string kBaseScenario =
     std::string(SWARM_SOURCE_DIR) + "/configs/scenarios/corridor5.yaml";
 
-/// Fixed master seed: the variants, and so the whole sweep, are the same on every run.
-constexpr std::uint64_t kMasterSeed = 0x5eed'de1a'2024'0006ULL;
-/// Start and goal jitter, metres, per horizontal axis (vertical: half of it). The starts are
-/// 1.5 m apart and the separation is 1.0 m, so the jittered starts stay apart.
-constexpr double kJitterM = 0.25;
 /// Launches flying at once: each is 5 vehicles and a monitor, and the machine has 2 cores.
 constexpr int kConcurrentLaunches = 2;
 /// Wall-clock bound on one launch (corridor5 at time_scale 5 flies ~20 s; planning and the
 /// delayed negotiation add to it); swarm_launch's own timeout is the scenario's + 30 s.
 constexpr double kLaunchTimeoutS = 300.0;
 
-/// Uniform in [-1, 1) from the raw generator output, the same on every standard library.
-double symmetricUnit(std::mt19937_64& g) {
-  return static_cast<double>(g() >> 11) * 0x1.0p-52 - 1.0;
-}
-
-/// Variant `index` of corridor5: its own roadmap seed, every start and goal jittered.
-YAML::Node makeVariant(const YAML::Node& base, int index) {
-  std::mt19937_64 g(kMasterSeed + static_cast<std::uint64_t>(index));
-  YAML::Node v = YAML::Clone(base);
-  v["name"] = "corridor5_v" + std::to_string(index);
-  v["roadmap"]["seed"] = static_cast<std::uint32_t>(g() % 1'000'000);
-  for (YAML::Node vehicle : v["vehicles"]) {
-    for (const char* end : {"start", "goal"}) {
-      YAML::Node p = vehicle[end];
-      p[0] = p[0].as<double>() + kJitterM * symmetricUnit(g);
-      p[1] = p[1].as<double>() + kJitterM * symmetricUnit(g);
-      p[2] = p[2].as<double>() + 0.5 * kJitterM * symmetricUnit(g);
-    }
-  }
-  return v;
-}
+using swarm::testing::corridorVariant;
 
 /// One launch of the sweep and, once it ended, what its report says.
 struct SweepRun {
@@ -82,6 +58,7 @@ struct SweepRun {
   std::string closest;
 
   bool collisionFree() const { return has_report && collisions == 0 && violations == 0; }
+  bool arrivedInFull() const { return has_report && vehicles > 0 && arrived == vehicles; }
 };
 
 /// Reads the run's report.json into r; a launch that ended before the monitor wrote one leaves
@@ -161,7 +138,7 @@ void flyAll(std::vector<SweepRun>& runs, const std::string& root, int first_doma
         const std::string scenario = r.dir + "/scenario.yaml";
         {
           std::ofstream out(scenario);
-          out << YAML::Dump(makeVariant(base, r.variant)) << "\n";
+          out << YAML::Dump(corridorVariant(base, r.variant)) << "\n";
         }
         slot.process = std::make_unique<ChildProcess>(
             std::vector<std::string>{kBin + "/swarm_launch", scenario, "--out", r.dir, "--domain",
@@ -200,20 +177,23 @@ std::vector<SweepRun> plan(const std::vector<double>& delays_ms, int variants) {
   return runs;
 }
 
-/// Prints one table row per delay and fails for every run that was not collision-free.
+/// Prints one table row per delay and fails for every run that was not collision-free or did not
+/// arrive in full.
 void summarise(const std::vector<SweepRun>& runs, const std::vector<double>& delays_ms,
                const std::string& root) {
   std::ostringstream table;
   table
-      << "| delay | runs | collision-free | arrived | agreement mean | agreement max | min sep |\n"
-      << "|---|---|---|---|---|---|---|\n";
+      << "| delay | runs | collision-free | arrived in full | vehicles arrived | agreement mean | "
+         "agreement max | min sep |\n"
+      << "|---|---|---|---|---|---|---|---|\n";
   for (double d : delays_ms) {
-    int n = 0, free = 0, arrived = 0, vehicles = 0, agreed = 0;
+    int n = 0, free = 0, full = 0, arrived = 0, vehicles = 0, agreed = 0;
     double agree_sum = 0.0, agree_max = 0.0, min_sep = 1e9;
     for (const SweepRun& r : runs) {
       if (r.delay_ms != d) continue;
       ++n;
       free += r.collisionFree();
+      full += r.arrivedInFull();
       arrived += r.arrived;
       vehicles += r.vehicles;
       if (r.agreement_s >= 0.0) {
@@ -224,10 +204,10 @@ void summarise(const std::vector<SweepRun>& runs, const std::vector<double>& del
       if (r.has_report) min_sep = std::min(min_sep, r.min_separation_m);
     }
     table << std::fixed << std::setprecision(1) << "| " << d << " ms | " << n << " | " << free
-          << "/" << n << " (" << 100.0 * free / n << " %) | " << arrived << "/" << vehicles << " ("
-          << 100.0 * arrived / vehicles << " %) | " << std::setprecision(2)
-          << (agreed > 0 ? agree_sum / agreed : 0.0) << " s | " << agree_max << " s | "
-          << std::setprecision(3) << min_sep << " m |\n";
+          << "/" << n << " (" << 100.0 * free / n << " %) | " << full << "/" << n << " | "
+          << arrived << "/" << vehicles << " (" << 100.0 * arrived / vehicles << " %) | "
+          << std::setprecision(2) << (agreed > 0 ? agree_sum / agreed : 0.0) << " s | " << agree_max
+          << " s | " << std::setprecision(3) << min_sep << " m |\n";
   }
   std::cout << "\n" << table.str() << std::endl;
   std::ofstream(root + "/sweep.md") << table.str();
@@ -235,20 +215,23 @@ void summarise(const std::vector<SweepRun>& runs, const std::vector<double>& del
     EXPECT_TRUE(r.collisionFree())
         << "not collision-free: " << r.dir << " (exit " << r.exit_status << ", collisions "
         << r.collisions << ", violations " << r.violations << ", closest " << r.closest << ")";
+    EXPECT_TRUE(r.arrivedInFull()) << "not arrived in full: " << r.dir << " (exit " << r.exit_status
+                                   << ", arrived " << r.arrived << "/" << r.vehicles << ")";
   }
 }
 
 TEST(DelaySweep, VariantsAreReproducibleAndDistinct) {
   const YAML::Node base = YAML::LoadFile(kBaseScenario);
-  EXPECT_EQ(YAML::Dump(makeVariant(base, 3)), YAML::Dump(makeVariant(base, 3)));
-  EXPECT_NE(YAML::Dump(makeVariant(base, 3)), YAML::Dump(makeVariant(base, 4)));
-  const YAML::Node v = makeVariant(base, 0);
+  EXPECT_EQ(YAML::Dump(corridorVariant(base, 3)), YAML::Dump(corridorVariant(base, 3)));
+  EXPECT_NE(YAML::Dump(corridorVariant(base, 3)), YAML::Dump(corridorVariant(base, 4)));
+  const YAML::Node v = corridorVariant(base, 0);
   for (std::size_t i = 0; i < v["vehicles"].size(); ++i) {
     for (const char* end : {"start", "goal"}) {
       for (int axis = 0; axis < 3; ++axis) {
         const double moved =
             v["vehicles"][i][end][axis].as<double>() - base["vehicles"][i][end][axis].as<double>();
-        EXPECT_LE(std::abs(moved), kJitterM) << "vehicle " << i << " " << end << " axis " << axis;
+        EXPECT_LE(std::abs(moved), swarm::testing::kCorridorJitterM)
+            << "vehicle " << i << " " << end << " axis " << axis;
       }
     }
   }

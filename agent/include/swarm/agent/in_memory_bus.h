@@ -2,7 +2,9 @@
 /// A deterministic in-process message bus: several Transport endpoints in one process, for unit
 /// tests of multi-vehicle logic. Mirrors the DDS QoS the runtime relies on: trajectories are
 /// kept per vehicle (a new endpoint receives the latest of each, like TRANSIENT_LOCAL +
-/// KEEP_LAST 1), and disconnecting an endpoint reports its vehicle lost to the others.
+/// KEEP_LAST 1), and disconnecting an endpoint reports its vehicle lost to the others. With a
+/// latency and a clock set, every sample reaches the other endpoints that long after it was
+/// published, in publishing order (what `swarm_launch --inject-delay-ms` does to real packets).
 
 #include <deque>
 #include <functional>
@@ -38,6 +40,10 @@ class InMemoryBus {
   /// vehicles at different rates (emulating a loaded machine) sets it, so a slow poller reads
   /// the states' true arrival, not its own lateness.
   void setClock(std::function<double()> now) { now_ = std::move(now); }
+  /// Holds every sample for latency_wall_s on the clock before it reaches an endpoint (needs
+  /// setClock; 0: delivered at once). Throws std::invalid_argument when negative, not finite or
+  /// set without a clock.
+  void setLatency(double latency_wall_s);
   /// A late match (a handshake completing, or an endpoint rejoining): every endpoint receives
   /// the latest trajectory of every other vehicle again, through the filter, as TRANSIENT_LOCAL
   /// delivers on matching.
@@ -50,12 +56,19 @@ class InMemoryBus {
   void deliver(VehicleId from, const msg::Trajectory& t);
   void deliver(VehicleId from, const msg::VehicleState& s);
   void deliver(VehicleId from, const msg::Obstacle& o);
+  /// Runs `hand_over` now, or once the latency has passed.
+  void send(std::function<void()> hand_over);
+  /// Hands over every held sample whose latency has passed.
+  void releaseDue();
 
   std::map<VehicleId, std::unique_ptr<Endpoint>> endpoints_;
   std::map<VehicleId, msg::Trajectory> latest_;
   std::map<std::uint32_t, msg::Obstacle> obstacles_;
   Filter filter_;
   std::function<double()> now_;
+  double latency_wall_s_ = 0.0;
+  /// Samples in flight: when each is due, and what hands it over, in publishing order.
+  std::deque<std::pair<double, std::function<void()>>> in_flight_;
   std::size_t published_ = 0;
 };
 

@@ -109,6 +109,16 @@ class PeerObstructions {
  private:
   /// v_max in metres per wall second: what a vehicle covers in a wall second of clock doubt.
   double topSpeed_m_per_wall_s() const { return scenario_.limits.v_max_mps * clock_.scale(); }
+  /// `moving` (the peer's trajectory) as pieces: the clock's uncertainty widens the separation
+  /// only where the peer moves, since it may be anywhere the uncertain time puts it on its curve.
+  /// Until it has surely left (its start less the uncertainty) it stands at its first point, and
+  /// once it has surely arrived (its end plus the uncertainty) at its last, whatever the clock,
+  /// so the bare distance binds there. Each piece binds inside `moving`'s own window; empty
+  /// pieces are left out. Unsplit for a lost peer (its region is widened throughout) and where
+  /// nothing widens. Without this, two vehicles waiting 1.4 m apart at their starts under 300 ms
+  /// of delivery delay kept each other 2 m apart, and neither could launch (the delay sweep).
+  std::vector<conflict::Obstruction> certainAtRest(conflict::Obstruction moving,
+                                                   const Peer& peer) const;
 
   PeerObstructionOptions options_;
   const config::Scenario& scenario_;

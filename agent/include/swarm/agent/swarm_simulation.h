@@ -24,6 +24,8 @@ struct SimulationOptions {
   /// vehicle steps every tick).
   int max_loop_ticks = 1;
   std::uint32_t seed = 1;  ///< of the loop periods' draw
+  /// Every message reaches the others this long after it was sent (InMemoryBus::setLatency).
+  double latency_wall_s = 0.0;
   /// Throws std::invalid_argument naming the bad field and value.
   void validate() const;
 };
