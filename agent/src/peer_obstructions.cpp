@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -9,6 +10,16 @@
 #include "swarm/core/format.h"
 
 namespace swarm::agent {
+
+namespace {
+
+/// Moves every obstruction of `pieces` to the end of `out`.
+void append(std::vector<conflict::Obstruction>& out, std::vector<conflict::Obstruction> pieces) {
+  out.insert(out.end(), std::make_move_iterator(pieces.begin()),
+             std::make_move_iterator(pieces.end()));
+}
+
+}  // namespace
 
 void PeerObstructionOptions::validate() const {
   const auto check = [](double v, const char* name) {
@@ -114,7 +125,7 @@ std::vector<conflict::Obstruction> PeerObstructions::certainAtRest(conflict::Obs
 std::vector<conflict::Obstruction> PeerObstructions::of(const Peer& peer, double now_wall_s) const {
   std::vector<conflict::Obstruction> out = certainAtRest(trajectoryOf(peer), peer);
   if (peer.lost) {
-    for (conflict::Obstruction& o : lostRegion(peer, now_wall_s)) out.push_back(std::move(o));
+    append(out, lostRegion(peer, now_wall_s));
   }
   return out;
 }
@@ -161,15 +172,13 @@ std::vector<conflict::Obstruction> PeerObstructions::waiting(const Peer& peer, d
   if (viewer != Viewer::kFlying) start.binds_until_sim_s = clock_.toSim_s(launch_wall_s);
   out.push_back(std::move(start));
   if (health_.deafToMe(peer)) {
-    for (conflict::Obstruction& o : certainAtRest(std::move(traj), peer))
-      out.push_back(std::move(o));
+    append(out, certainAtRest(std::move(traj), peer));
   } else if (launching(peer, now_wall_s)) {
     if (viewer != Viewer::kPlanning) {
       traj.binds_until_sim_s =
           clock_.toSim_s(std::max(now_wall_s, launch_wall_s) + options_.give_way_wall_s);
     }
-    for (conflict::Obstruction& o : certainAtRest(std::move(traj), peer))
-      out.push_back(std::move(o));
+    append(out, certainAtRest(std::move(traj), peer));
   }
   return out;
 }
@@ -184,15 +193,11 @@ std::vector<conflict::Obstruction> PeerObstructions::inFlight(
   std::vector<conflict::Obstruction> out;
   for (const auto& [pid, peer] : peers.peers()) {
     if (peer.trajectory.status == msg::TrajectoryStatus::kNegotiating && !peer.lost) {
-      for (conflict::Obstruction& o : waiting(peer, now_wall_s, Viewer::kFlying)) {
-        out.push_back(std::move(o));
-      }
+      append(out, waiting(peer, now_wall_s, Viewer::kFlying));
       continue;
     }
     if (health_.cannotYield(peer) || ahead.count(pid)) {
-      for (conflict::Obstruction& o : certainAtRest(trajectoryOf(peer), peer)) {
-        out.push_back(std::move(o));
-      }
+      append(out, certainAtRest(trajectoryOf(peer), peer));
     } else if (all) {
       // It gives way once it has heard this vehicle's new plan; until then, and where it parks
       // at its end, it binds.
@@ -200,17 +205,14 @@ std::vector<conflict::Obstruction> PeerObstructions::inFlight(
       conflict::Obstruction parked = flying;
       parked.binds_from_sim_s = flying.timed().endTime();
       flying.binds_until_sim_s = clock_.toSim_s(now_wall_s + options_.give_way_wall_s);
-      for (conflict::Obstruction* piece : {&flying, &parked}) {
-        for (conflict::Obstruction& o : certainAtRest(std::move(*piece), peer)) {
-          out.push_back(std::move(o));
-        }
-      }
+      append(out, certainAtRest(std::move(flying), peer));
+      append(out, certainAtRest(std::move(parked), peer));
     }
     if (peer.lost) {
-      for (conflict::Obstruction& o : lostRegion(peer, now_wall_s)) out.push_back(std::move(o));
+      append(out, lostRegion(peer, now_wall_s));
     }
   }
-  for (conflict::Obstruction& o : unheardStarts(peers, now_wall_s)) out.push_back(std::move(o));
+  append(out, unheardStarts(peers, now_wall_s));
   return out;
 }
 
