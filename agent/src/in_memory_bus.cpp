@@ -97,46 +97,40 @@ void InMemoryBus::releaseDue() {
   }
 }
 
-void InMemoryBus::deliver(VehicleId from, const msg::Trajectory& t) {
-  ++published_;
-  latest_[from] = t;
+void InMemoryBus::sendToOthers(VehicleId from, const std::function<bool(VehicleId)>& include,
+                               std::function<void(Inbox&)> put) {
   for (const auto& entry : endpoints_) {
     const VehicleId to = entry.first;
-    if (to == from || (filter_ && !filter_(t, to))) continue;
+    if (to == from || !include(to)) continue;
     // Looked up when handed over: the endpoint may have left meanwhile.
-    send([this, to, t] {
-      if (auto e = endpoints_.find(to); e != endpoints_.end()) {
-        e->second->inbox().trajectories.push_back(t);
-      }
+    send([this, to, put] {
+      if (auto e = endpoints_.find(to); e != endpoints_.end()) put(e->second->inbox());
     });
   }
 }
 
+void InMemoryBus::deliver(VehicleId from, const msg::Trajectory& t) {
+  ++published_;
+  latest_[from] = t;
+  sendToOthers(
+      from, [&](VehicleId to) { return !filter_ || filter_(t, to); },
+      [t](Inbox& in) { in.trajectories.push_back(t); });
+}
+
 void InMemoryBus::deliver(VehicleId from, const msg::VehicleState& s) {
-  for (const auto& entry : endpoints_) {
-    const VehicleId to = entry.first;
-    if (to == from) continue;
-    send([this, to, s] {
-      auto e = endpoints_.find(to);
-      if (e == endpoints_.end()) return;
-      e->second->inbox().states.push_back(s);
-      // Until poll the age field holds the arrival time (poll turns it into the age).
-      if (now_) e->second->inbox().state_ages_wall_s.push_back(now_());
-    });
-  }
+  sendToOthers(
+      from, [](VehicleId) { return true; },
+      [this, s](Inbox& in) {
+        in.states.push_back(s);
+        // Until poll the age field holds the arrival time (poll turns it into the age).
+        if (now_) in.state_ages_wall_s.push_back(now_());
+      });
 }
 
 void InMemoryBus::deliver(VehicleId from, const msg::Obstacle& o) {
   obstacles_[o.id] = o;
-  for (const auto& entry : endpoints_) {
-    const VehicleId to = entry.first;
-    if (to == from) continue;
-    send([this, to, o] {
-      if (auto e = endpoints_.find(to); e != endpoints_.end()) {
-        e->second->inbox().obstacles.push_back(o);
-      }
-    });
-  }
+  sendToOthers(
+      from, [](VehicleId) { return true; }, [o](Inbox& in) { in.obstacles.push_back(o); });
 }
 
 }  // namespace swarm::agent

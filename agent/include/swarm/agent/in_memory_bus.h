@@ -58,6 +58,9 @@ class InMemoryBus {
   void deliver(VehicleId from, const msg::Obstacle& o);
   /// Runs `hand_over` now, or once the latency has passed.
   void send(std::function<void()> hand_over);
+  /// Sends `put` to the inbox of every endpoint but `from`'s that `include` accepts.
+  void sendToOthers(VehicleId from, const std::function<bool(VehicleId)>& include,
+                    std::function<void(Inbox&)> put);
   /// Hands over every held sample whose latency has passed.
   void releaseDue();
 
