@@ -117,6 +117,21 @@ TEST(Conflict, HoldsBeforeStartAndAfterEnd) {
   EXPECT_GT(*r.t_conflict_s, 100.0);
 }
 
+TEST(Conflict, AnEmptyWindowChecksNothing) {
+  const auto a = line({0, 0, 2}, {10, 0, 2});
+  const TimedCurve ta = makeTimedCurve(a, 0), tb = makeTimedCurve(a, 0);
+  ASSERT_TRUE(checkSeparation(ta, tb, 1.0).inConflict());
+  CheckOptions empty;
+  empty.from_sim_s = 10.0;
+  empty.until_sim_s = 5.0;
+  const SeparationReport r = checkSeparation(ta, tb, 1.0, empty);
+  EXPECT_FALSE(r.inConflict());
+  EXPECT_TRUE(std::isinf(r.min_separation_m));
+  // A window of one instant is still checked.
+  empty.until_sim_s = 10.0;
+  EXPECT_TRUE(checkSeparation(ta, tb, 1.0, empty).inConflict());
+}
+
 /// Every piece holds its part of the curve (position in the box, speed within the bound), and
 /// the pieces follow each other without gap from −∞ to +∞.
 TEST(Conflict, SpacetimeBoxesHoldTheCurve) {

@@ -106,6 +106,33 @@ TEST(Rank, TheCacheGivesTheSameOrderAndFollowsAChangedPath) {
   EXPECT_TRUE(now.a_first);
 }
 
+/// An obstruction seen from t0 on binds from t0 at the earliest. A peer's doubt-widened region on
+/// its way in (3 m, binding until it surely arrived) went on binding for ever at its goal, where
+/// at rest 1 m holds: a vehicle parked 2.6 m from that goal never resumed (swarm16 at 300 ms).
+TEST(ClippedFrom, AWindowThatClosedBeforeTheClipNoLongerBinds) {
+  const Vec3 goal(41, 16, 5.5);
+  conflict::Obstruction widened =
+      conflict::makeObstruction(VehicleId(13), spline::BSpline::constant(goal, 0.0, 1.0), 0.0, 3.0);
+  widened.binds_until_sim_s = 50.0;
+  // Parked 2.6 m from the goal, checked from t = 100 on.
+  const spline::BSpline parked = spline::BSpline::constant(Vec3(42.3, 13.75, 5.5), 0.0, 1.0);
+  const conflict::TimedCurve mine = conflict::makeTimedCurve(parked, 100.0);
+  EXPECT_FALSE(conflict::firstConflict(mine, {conflict::clippedFrom(widened, 100.0)}));
+  const conflict::Obstruction seen = conflict::clippedFrom(widened, 100.0);
+  EXPECT_FALSE(conflict::checkAgainst(mine, seen).inConflict());
+  // While its window is open the region binds, and a vehicle waiting before its start is held
+  // at its first point there.
+  const auto open = conflict::firstConflict(mine, {conflict::clippedFrom(widened, 40.0)});
+  ASSERT_TRUE(open);
+  EXPECT_GE(open->t_sim_s, 40.0);
+  EXPECT_LE(open->t_sim_s, 50.0);
+  // At rest (the bare 1 m) nothing binds at 2.6 m.
+  conflict::Obstruction bare = widened;
+  bare.required_m = 1.0;
+  bare.binds_until_sim_s = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(conflict::firstConflict(mine, {conflict::clippedFrom(bare, 100.0)}));
+}
+
 TEST(Rescale, LowerPriorityStretchesUntilTheConflictIsGone) {
   const auto high = fit({{0, 5, 2}, {10, 5, 2}});
   const auto low = fit({{5, 0, 2}, {5, 10, 2}});

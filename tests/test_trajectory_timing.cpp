@@ -127,11 +127,8 @@ TEST(TimedFit, AShortRestRampOnALongSegmentStillEndsOnAPoint) {
   }
 }
 
-/// Straights whose cruise is long against their ramps fly within 1.10 × T* (issue 12): a second
-/// timing point one ramp after each rest ramp lets the curve leave the ramp's acceleration before
-/// the long cruise piece, which alone bulged in speed and was scaled down to meet the limits
-/// (80 m at 0.6 m/s: 1.46 × T*; 30 m at 1 m/s: 1.15). Shorter straights, mostly ramps, stay at
-/// 1.10–1.22 (12 m at 1 m/s: 1.13).
+/// Long straights, whose cruise once bulged in speed and was scaled down (80 m at 0.6 m/s: 1.46 ×
+/// T*), fly near the bound.
 TEST(TimedFit, LongStraightsFlyNearTheBound) {
   const std::vector<std::pair<double, double>> cases{{0.6, 12.0}, {0.6, 30.0}, {0.6, 80.0},
                                                      {1.0, 20.0}, {1.0, 50.0}, {1.0, 80.0},
@@ -148,6 +145,53 @@ TEST(TimedFit, LongStraightsFlyNearTheBound) {
     expectWithinLimits(s, o, what);
     EXPECT_GE(messageCompression(s), 50.0) << what;
   }
+}
+
+/// Every straight flies its S-curve (jerk ramps of a tenth of the acceleration time), within
+/// about 1.05 × T* whatever its length against its ramps (issue 12 asks 1.10). Before, straights
+/// that were mostly ramps flew 1.10–1.22 × T* (12 m at 1 m/s: 1.13; 20 m at 3 m/s, 0.5 m/s²: 1.22).
+TEST(TimedFit, EveryStraightFliesWithinTenPercentOfTheBound) {
+  for (const double v : {0.5, 1.0, 2.0, 3.0}) {
+    for (const double a : {0.5, 1.0, 2.0}) {
+      for (const double length : {0.2, 0.5, 1.0, 2.0, 4.0, 8.0, 12.0, 20.0, 50.0}) {
+        FitOptions o;
+        o.v_max_mps = v;
+        o.a_max_mps2 = a;
+        const std::vector<Vec3> w{Vec3(1, 2, 1), Vec3(1, 2, 1) + length * Vec3(0.6, 0.8, 0.0)};
+        const BSpline s = planned(w, o);
+        const double ratio = s.duration() / restToRestTimeBound(length, v, a);
+        const std::string what = std::to_string(length) + " m at " + std::to_string(v) + " m/s, " +
+                                 std::to_string(a) + " m/s²";
+        EXPECT_LE(ratio, 1.06) << what;
+        EXPECT_GE(ratio, 1.0) << what;
+        expectWithinLimits(s, o, what);
+        EXPECT_LT((s.eval(s.tEnd()) - w.back()).norm(), 1e-9) << what;
+      }
+    }
+  }
+}
+
+/// The fit reproduces the S-curve from any points on it that include the timing points (its
+/// knots stay among the spline's), and from the two ends alone it still meets the limits.
+TEST(TimedFit, AStraightKeepsItsTimingWhenDensifiedAndMeetsTheLimitsFromItsEnds) {
+  const FitOptions o = unitLimits();
+  const std::vector<Vec3> ends{Vec3(0, 0, 1), Vec3(12, 0, 1)};
+  const std::vector<Vec3> timed = withTimingWaypoints(ends, o);
+  ASSERT_EQ(timed.size(), 6u);
+  std::vector<Vec3> dense = timed;
+  dense.insert(dense.begin() + 3, (timed[2] + timed[3]) / 2.0);
+  dense.insert(dense.begin() + 1, (timed[0] + timed[1]) / 2.0);
+  const auto a = fitTimedSpline(timed, o);
+  const auto b = fitTimedSpline(dense, o);
+  const auto c = fitTimedSpline(ends, o);
+  ASSERT_TRUE(a && b && c);
+  EXPECT_NEAR(a->duration(), b->duration(), 1e-6);
+  for (int k = 0; k <= 200; ++k) {
+    const double t = a->duration() * k / 200;
+    EXPECT_LT((a->eval(t) - b->eval(t)).norm(), 1e-6);
+  }
+  expectWithinLimits(*b, o, "densified");
+  expectWithinLimits(*c, o, "two ends");
 }
 
 TEST(TimedFit, LAndZigzagPaths) {
@@ -188,7 +232,7 @@ TEST(TimedFit, ShortPathTriangularProfile) {
     const double bound = restToRestTimeBound(len, 1.0, 1.0);
     std::cout << "short " << len << " m: " << s.duration() << " s, bound " << bound << " s, ratio "
               << s.duration() / bound << "\n";
-    EXPECT_LE(s.duration(), 1.3 * bound);
+    EXPECT_LE(s.duration(), 1.10 * bound);
     expectWithinLimits(s, o, "short");
   }
 }

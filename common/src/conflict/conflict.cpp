@@ -65,6 +65,10 @@ SeparationReport checkSeparation(const TimedCurve& a, const std::vector<Spacetim
                                  const TimedCurve& b, const std::vector<SpacetimeBox>& pb,
                                  double required_m, const CheckOptions& options) {
   SeparationReport r;
+  if (options.until_sim_s < options.from_sim_s) {
+    r.min_separation_m = kInf;  // an empty window: nothing to check
+    return r;
+  }
   const double t0 = std::max(options.from_sim_s, std::min(a.beginTime(), b.beginTime()));
   const double t1 = std::max(t0, std::min(options.until_sim_s, std::max(a.endTime(), b.endTime())));
   const auto pieceAt = [t0](const std::vector<SpacetimeBox>& p) {

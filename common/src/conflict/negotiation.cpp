@@ -218,14 +218,21 @@ Obstruction makeObstruction(VehicleId id, spline::BSpline curve, double start_si
 
 Obstruction clippedFrom(const Obstruction& o, double t0) {
   const double rel = t0 - o.start_sim_s;
-  if (rel <= o.curve.tBegin()) return o;
-  if (rel < o.curve.tEnd())
-    return withBinding(makeObstruction(o.id, o.curve.tailFrom(rel), o.start_sim_s, o.required_m),
-                       o);
-  const Vec3 end = o.curve.eval(o.curve.tEnd());
-  return withBinding(makeObstruction(o.id, spline::BSpline::constant(end, rel, rel + 1),
-                                     o.start_sim_s, o.required_m),
-                     o);
+  Obstruction out = o;
+  if (rel >= o.curve.tEnd()) {
+    const Vec3 end = o.curve.eval(o.curve.tEnd());
+    out = withBinding(makeObstruction(o.id, spline::BSpline::constant(end, rel, rel + 1),
+                                      o.start_sim_s, o.required_m),
+                      o);
+  } else if (rel > o.curve.tBegin()) {
+    out = withBinding(makeObstruction(o.id, o.curve.tailFrom(rel), o.start_sim_s, o.required_m), o);
+  }
+  // Seen from t0 on, it binds from t0 at the earliest. Otherwise a window that closed before t0
+  // was checked at t0 (both curves start there, and the check spans at least an instant): a
+  // peer's doubt-widened region on its way in went on binding at its goal for ever (swarm16 at
+  // 300 ms: a vehicle parked 2.6 m from a neighbour's goal, 1 m apart at rest, never resumed).
+  out.binds_from_sim_s = std::max(out.binds_from_sim_s, t0);
+  return out;
 }
 
 SeparationReport checkAgainst(const TimedCurve& mine, const Obstruction& o) {

@@ -46,12 +46,18 @@ std::size_t spanOf(const std::vector<double>& U, std::size_t n_ctrl, double t) {
   return static_cast<std::size_t>(it - U.begin()) - 1;
 }
 
-std::vector<double> knotVector(const std::vector<double>& times) {
+/// Where the two pseudo knots sit, as fractions of the first and the last interval.
+struct PseudoKnots {
+  double first = kPseudoKnotFraction;
+  double last = kPseudoKnotFraction;
+};
+
+std::vector<double> knotVector(const std::vector<double>& times, const PseudoKnots& pseudo) {
   const std::size_t n = times.size() - 1;
   std::vector<double> U(kDegree + 1, times.front());
-  U.push_back(times[0] + kPseudoKnotFraction * (times[1] - times[0]));
+  U.push_back(times[0] + pseudo.first * (times[1] - times[0]));
   for (std::size_t i = 1; i < n; ++i) U.push_back(times[i]);
-  U.push_back(times[n] - kPseudoKnotFraction * (times[n] - times[n - 1]));
+  U.push_back(times[n] - pseudo.last * (times[n] - times[n - 1]));
   U.insert(U.end(), kDegree + 1, times.back());
   return U;
 }
@@ -62,7 +68,8 @@ std::vector<double> knotVector(const std::vector<double>& times) {
 class InterpolationSolver {
  public:
   std::optional<BSpline> solve(const std::vector<Vec3>& Q, const std::vector<double>& times,
-                               const EndState& start, const EndState& end) {
+                               const EndState& start, const EndState& end,
+                               const PseudoKnots& pseudo = {}) {
     if (Q.size() < 2 || Q.size() != times.size()) {
       throw std::invalid_argument("interpolateWaypoints: need >= 2 waypoints with one time each");
     }
@@ -71,7 +78,7 @@ class InterpolationSolver {
         throw std::invalid_argument("interpolateWaypoints: times must be strictly increasing");
       }
     }
-    const std::vector<double> U = knotVector(times);
+    const std::vector<double> U = knotVector(times, pseudo);
     const std::size_t m = U.size() - kDegree - 1;  // control points, = waypoints + 4
     Eigen::SparseMatrix<double> A(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
     Eigen::MatrixXd rhs(static_cast<Eigen::Index>(m), 3);
@@ -371,6 +378,136 @@ std::optional<BSpline> stretchedSplice(const std::vector<Vec3>& waypoints, std::
   return s;
 }
 
+/// Share of the ideal acceleration time (v/a, or √(L/a) when shorter) a straight's jerk ramps
+/// take. Each acceleration phase lasts one ramp longer than the trapezoid's, so a straight flies
+/// within about 1 + kJerkRampShare / 2 of T*.
+constexpr double kJerkRampShare = 0.1;
+
+/// Rest-to-rest motion along a straight line with piecewise-linear acceleration (an S-curve):
+/// the acceleration rises to a_max in τ, holds, falls to zero in τ, the vehicle cruises, and the
+/// braking mirrors it. Each acceleration phase lasts v/a + τ and covers v·(v/a + τ)/2, so
+/// L = v·(v/a + τ) + v·T_cruise. The cruise lasts at least τ: on a short line the cruise speed
+/// is lowered to v = a·(√(τ² + L/a) − τ) instead (then the profile costs about as much as the
+/// triangular one, 2√(L/a) + τ). A cubic B-spline with knots at the breakpoints holds it
+/// exactly: its acceleration is piecewise linear.
+class StraightProfile {
+ public:
+  StraightProfile(double length_m, double v_max_mps, double a_max_mps2) {
+    const double a = a_max_mps2;
+    tau_ = kJerkRampShare * std::min(v_max_mps / a, std::sqrt(length_m / a));
+    const double v = std::min(v_max_mps, a * (std::sqrt(tau_ * tau_ + length_m / a) - tau_));
+    const double ramp = v / a + tau_;
+    const double cruise = length_m / v - ramp;
+    const std::vector<std::pair<double, double>> accel{{0.0, 0.0},
+                                                       {tau_, a},
+                                                       {ramp - tau_, a},
+                                                       {ramp, 0.0},
+                                                       {ramp + cruise, 0.0},
+                                                       {ramp + cruise + tau_, -a},
+                                                       {2.0 * ramp + cruise - tau_, -a},
+                                                       {2.0 * ramp + cruise, 0.0}};
+    breaks_.push_back({0.0, 0.0, 0.0, 0.0});
+    for (std::size_t k = 1; k < accel.size(); ++k) {
+      const Break& b = breaks_.back();
+      const double dt = accel[k].first - b.t;
+      const double jerk = (accel[k].second - b.a) / dt;
+      breaks_.push_back({accel[k].first, accel[k].second, b.v + b.a * dt + 0.5 * jerk * dt * dt,
+                         b.x + b.v * dt + 0.5 * b.a * dt * dt + jerk * dt * dt * dt / 6.0});
+    }
+  }
+
+  double duration() const { return breaks_.back().t; }
+  double ramp() const { return tau_; }
+
+  /// Arc length reached at time t.
+  double arcAt(double t) const {
+    t = std::clamp(t, 0.0, duration());
+    std::size_t k = 0;
+    while (k + 2 < breaks_.size() && breaks_[k + 1].t <= t) ++k;
+    const Break& b = breaks_[k];
+    const double dt = t - b.t;
+    const double jerk = (breaks_[k + 1].a - b.a) / (breaks_[k + 1].t - b.t);
+    return b.x + b.v * dt + 0.5 * b.a * dt * dt + jerk * dt * dt * dt / 6.0;
+  }
+
+  /// Time at which arc s is reached: the arc grows strictly inside (0, T), so bisection.
+  double timeAt(double s) const {
+    double lo = 0.0, hi = duration();
+    for (int it = 0; it < 200 && hi - lo > 1e-13 * duration(); ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (arcAt(mid) < s ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  }
+
+  /// The breakpoints between the first ramp's end and the last ramp's start: the times of the
+  /// timing waypoints (the two ramp ends are the interpolation's pseudo knots).
+  std::vector<double> innerBreakTimes() const {
+    std::vector<double> t;
+    for (std::size_t k = 2; k + 2 < breaks_.size(); ++k) t.push_back(breaks_[k].t);
+    return t;
+  }
+
+ private:
+  struct Break {
+    double t, a, v, x;  ///< time, and the acceleration, speed and arc there
+  };
+  std::vector<Break> breaks_;
+  double tau_ = 0.0;
+};
+
+/// Arc positions of waypoints that lie, in order, on the segment from the first to the last (a
+/// straight path); empty otherwise.
+std::vector<double> straightArcs(const std::vector<Vec3>& w) {
+  const double length = (w.back() - w.front()).norm();
+  if (w.size() < 2 || !(length > 1e-9)) return {};
+  const Vec3 dir = (w.back() - w.front()) / length;
+  const double tolerance = 1e-9 * std::max(1.0, length);
+  std::vector<double> arcs;
+  for (const Vec3& p : w) {
+    const Vec3 d = p - w.front();
+    const double s = d.dot(dir);
+    if ((d - s * dir).norm() > tolerance) return {};
+    if (!arcs.empty() && !(s > arcs.back() + tolerance)) return {};
+    arcs.push_back(s);
+  }
+  arcs.back() = length;
+  return arcs;
+}
+
+/// A straight path from rest to rest timed by its S-curve: waypoint times from the profile,
+/// pseudo knots on the ramp ends, then certified like every fit and scaled to the limits (and to
+/// the durations asked for). When the waypoints are the ones withTimingWaypoints placed, the
+/// curve is the S-curve itself. nullopt for a path that is not straight.
+std::optional<BSpline> straightSpline(const std::vector<Vec3>& waypoints,
+                                      const std::vector<double>& requested, const FitOptions& o,
+                                      double t0) {
+  const std::vector<double> arcs = straightArcs(waypoints);
+  if (arcs.empty()) return std::nullopt;
+  const StraightProfile profile(arcs.back(), o.v_max_mps, o.a_max_mps2);
+  std::vector<double> times{t0};
+  for (std::size_t i = 1; i + 1 < arcs.size(); ++i) times.push_back(t0 + profile.timeAt(arcs[i]));
+  times.push_back(t0 + profile.duration());
+  if (!increasing(times)) return std::nullopt;
+  const double tau = profile.ramp();
+  const double first = times[1] - times[0];
+  const double last = times.back() - times[times.size() - 2];
+  PseudoKnots pseudo;
+  if (tau < kPseudoKnotFraction * first) pseudo.first = tau / first;
+  if (tau < kPseudoKnotFraction * last) pseudo.last = tau / last;
+  InterpolationSolver solver;
+  const std::optional<BSpline> s = solver.solve(waypoints, times, {}, {}, pseudo);
+  if (!s) return std::nullopt;
+  const LimitBounds b = limitBounds(*s, o.bound_relative_tolerance);
+  double scale = std::max(b.speed_mps / o.v_max_mps, std::sqrt(b.accel_mps2 / o.a_max_mps2));
+  if (!std::isfinite(scale) || !(scale > 0.0)) return std::nullopt;
+  scale *= 1.0 + 1e-9;
+  for (std::size_t i = 0; i < requested.size(); ++i) {
+    scale = std::max(scale, requested[i] / (times[i + 1] - times[i]));
+  }
+  return s->scaledInTime(t0, scale);
+}
+
 }  // namespace
 
 double restToRestTimeBound(double length_m, double v, double a) {
@@ -393,6 +530,15 @@ std::vector<Vec3> withTimingWaypoints(const std::vector<Vec3>& w, const FitOptio
   if (w.size() < 2) return w;
   for (std::size_t i = 0; i + 1 < w.size(); ++i) {
     if (!((w[i + 1] - w[i]).norm() > 1e-9)) return w;
+  }
+  if (const std::vector<double> arcs = straightArcs(w); !arcs.empty()) {
+    // A straight path's points sit on its S-curve's breakpoints, which the fit then reproduces.
+    const StraightProfile profile(arcs.back(), o.v_max_mps, o.a_max_mps2);
+    const Vec3 dir = (w.back() - w.front()) / arcs.back();
+    std::vector<Vec3> out{w.front()};
+    for (double t : profile.innerBreakTimes()) out.push_back(w.front() + profile.arcAt(t) * dir);
+    out.push_back(w.back());
+    return out;
   }
   const std::size_t n = w.size() - 1;
   const PathProfile p = initialProfile(w, std::vector<double>(n, 0.0), o, 0.0, 0.0);
@@ -523,8 +669,17 @@ std::optional<BSpline> fitTimedSplineWithDurations(const std::vector<Vec3>& wayp
     }
     if (worst <= kSettledRatio) break;
   }
-  if (!best || !(best_worst > 0.0)) return std::nullopt;
-  return best->scaledInTime(t0, std::max(best_worst * (1.0 + 1e-9), best_floor));
+  std::optional<BSpline> fitted;
+  if (best && best_worst > 0.0) {
+    fitted = best->scaledInTime(t0, std::max(best_worst * (1.0 + 1e-9), best_floor));
+  }
+  // A straight path flies its S-curve where that is faster: the profile above is trapezoidal,
+  // with steps in acceleration that no C² curve follows, and its fit loses 10–20 % on short lines.
+  if (end.velocity_mps.isZero(0.0) && end.acceleration_mps2.isZero(0.0)) {
+    std::optional<BSpline> straight = straightSpline(waypoints, requested, o, t0);
+    if (straight && (!fitted || straight->duration() < fitted->duration())) return straight;
+  }
+  return fitted;
 }
 
 }  // namespace swarm::spline

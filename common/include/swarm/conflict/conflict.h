@@ -89,7 +89,8 @@ struct CheckOptions {
 /// check never steps over a conflict: from separation d the next possible violation is at least
 /// (d − required)/(v̄_a + v̄_b) away, v̄ the pieces' speed bounds, and the step never falls below
 /// tolerance/(v̄_a + v̄_b), so a missed dip is shallower than the tolerance. The same rule with the
-/// running minimum keeps the reported minimum within min_accuracy_m.
+/// running minimum keeps the reported minimum within min_accuracy_m. An empty window (until before
+/// from) checks nothing: no conflict, an infinite minimum.
 SeparationReport checkSeparation(const TimedCurve& a, const TimedCurve& b, double required_m,
                                  const CheckOptions& options = {});
 /// The same check with each curve's spacetimeBoxes given (one curve checked against many

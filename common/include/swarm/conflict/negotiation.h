@@ -199,6 +199,8 @@ struct Obstruction {
 /// The obstruction seen only from absolute time t0 on: its curve's part after t0 (or a hover at
 /// its end point once it has ended). Before its own start an obstruction holds at its first
 /// point, so without this a vehicle checked from now would meet where the other was in the past.
+/// It binds from t0 at the earliest: an obstruction whose binding window closed before t0 no
+/// longer binds.
 Obstruction clippedFrom(const Obstruction& o, double t0);
 
 /// The separation check of `mine` against an obstruction, over the time it binds.
