@@ -132,13 +132,22 @@ bool FlightSupervisor::check(double now_wall_s, const FlightThreats& threats,
     if (options_.tight_keep_out_fraction < 1.0) {
       fractions.push_back(options_.tight_keep_out_fraction);
     }
-    for (const double fraction : fractions) {
-      plan::PlanOptions around = plan;
-      around.query.keep_out.insert(around.query.keep_out.end(), threats.standing.begin(),
-                                   threats.standing.end());
-      for (roadmap::KeepOut& k : around.query.keep_out) k.radius_m *= fraction;
-      result = plan::resumeToGoal(in, threats.validate, plan::WorldValidity(world, around), around,
-                                  options_.replan);
+    // Last, without the negotiation's keep-outs round blockers' paths: flown and left long ago
+    // they can wall off the only way home (fr079_corridor6 at 300 ms: 85 regions round vehicle
+    // 2's path kept vehicle 3 parked by its start after everyone else had arrived). The resumed
+    // trajectory is still checked against every vehicle's trajectory.
+    for (const bool blocker_paths : {true, false}) {
+      if (!blocker_paths && plan.query.keep_out.empty()) break;
+      for (const double fraction : fractions) {
+        plan::PlanOptions around = plan;
+        if (!blocker_paths) around.query.keep_out.clear();
+        around.query.keep_out.insert(around.query.keep_out.end(), threats.standing.begin(),
+                                     threats.standing.end());
+        for (roadmap::KeepOut& k : around.query.keep_out) k.radius_m *= fraction;
+        result = plan::resumeToGoal(in, threats.validate, plan::WorldValidity(world, around),
+                                    around, options_.replan);
+        if (result.status != plan::ReplanStatus::kRouteUnrepairable) break;
+      }
       if (result.status != plan::ReplanStatus::kRouteUnrepairable) break;
     }
     why = "parked short of the goal";

@@ -279,6 +279,37 @@ TEST_F(Fixture, AResumeWalledInByRegionsTriesThemTighter) {
   EXPECT_LT((curve.eval(curve.tEnd()) - Vec3(18, 5, 2)).norm(), 0.05);
 }
 
+/// The same wall as the negotiation's keep-outs round a blocker's path (the plan's, not where
+/// anyone stands): flown and left long ago, it walled off the only way home (fr079_corridor6 at
+/// 300 ms: vehicle 3 stayed parked by its start after everyone else had arrived). The resume
+/// tries without those keep-outs last; where anyone stands is still kept out of.
+TEST_F(Fixture, AResumeWalledInByABlockersPathGoesHomeWithoutIt) {
+  config::Scenario dense = scenario;
+  dense.roadmap.samples = 3000;
+  const plan::World dense_world{dense};
+  plan::PlanOptions walled = plan::planOptionsFor(dense);
+  for (double y = 0.0; y < 11.0; y += 1.0) {
+    for (double z = 0.0; z < 6.0; z += 1.0) walled.query.keep_out.push_back({Vec3(14, y, z), 1.25});
+  }
+  FlightThreats threats;
+  threats.standing.push_back({Vec3(16, 5, 2), 1.25});
+  FlightOptions o;
+  o.tight_keep_out_fraction = 1.05 / 1.25;
+  FlightSupervisor f = launchedStraight({}, o, Vec3(10, 5, 2));
+  const double now = kLaunch + f.curve().tEnd() / clock.scale() + 1.0;
+  ASSERT_TRUE(f.parkedShortOfGoal(now));
+  ASSERT_TRUE(f.check(now, threats, dense_world, walled));
+  const spline::BSpline& c = f.curve();
+  EXPECT_LT((c.eval(c.tEnd()) - Vec3(18, 5, 2)).norm(), 0.05);
+  // The way home keeps clear of the vehicle standing at (16, 5, 2), on the straight line.
+  double nearest = 1e9;
+  for (int k = 0; k <= 2000; ++k) {
+    const double t = c.tBegin() + c.duration() * k / 2000;
+    nearest = std::min(nearest, (c.eval(t) - Vec3(16, 5, 2)).norm());
+  }
+  EXPECT_GE(nearest, 1.0);
+}
+
 /// A lost vehicle's region walls off the world at x = 12 (it may be anywhere there) while a
 /// vehicle heard flies head-on along the path. Nothing clears both; braking on the path waits
 /// where the oncoming vehicle arrives. The replan keeps clear of the vehicle surely there.
