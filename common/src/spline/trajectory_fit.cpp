@@ -459,8 +459,9 @@ class StraightProfile {
 /// Arc positions of waypoints that lie, in order, on the segment from the first to the last (a
 /// straight path); empty otherwise.
 std::vector<double> straightArcs(const std::vector<Vec3>& w) {
+  if (w.size() < 2) return {};
   const double length = (w.back() - w.front()).norm();
-  if (w.size() < 2 || !(length > 1e-9)) return {};
+  if (!(length > 1e-9)) return {};
   const Vec3 dir = (w.back() - w.front()) / length;
   const double tolerance = 1e-9 * std::max(1.0, length);
   std::vector<double> arcs;
