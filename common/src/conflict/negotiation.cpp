@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "swarm/core/hash.h"
 
@@ -218,15 +219,14 @@ Obstruction makeObstruction(VehicleId id, spline::BSpline curve, double start_si
 
 Obstruction clippedFrom(const Obstruction& o, double t0) {
   const double rel = t0 - o.start_sim_s;
-  Obstruction out = o;
-  if (rel >= o.curve.tEnd()) {
-    const Vec3 end = o.curve.eval(o.curve.tEnd());
-    out = withBinding(makeObstruction(o.id, spline::BSpline::constant(end, rel, rel + 1),
-                                      o.start_sim_s, o.required_m),
-                      o);
-  } else if (rel > o.curve.tBegin()) {
-    out = withBinding(makeObstruction(o.id, o.curve.tailFrom(rel), o.start_sim_s, o.required_m), o);
-  }
+  const auto seen = [&]() -> Obstruction {
+    if (rel <= o.curve.tBegin()) return o;
+    spline::BSpline rest = rel < o.curve.tEnd() ? o.curve.tailFrom(rel)
+                                                : spline::BSpline::constant(
+                                                      o.curve.eval(o.curve.tEnd()), rel, rel + 1);
+    return withBinding(makeObstruction(o.id, std::move(rest), o.start_sim_s, o.required_m), o);
+  };
+  Obstruction out = seen();
   // Seen from t0 on, it binds from t0 at the earliest. Otherwise a window that closed before t0
   // was checked at t0 (both curves start there, and the check spans at least an instant): a
   // peer's doubt-widened region on its way in went on binding at its goal for ever (swarm16 at
